@@ -1,0 +1,8 @@
+# Example programs link the shared library exactly as a user's program would.
+if get_option('examples')
+  foreach e : ['swim', 'bench_forces', 'bench_fcm']
+    if fs.is_file(e + '.c')
+      executable(e, e + '.c', dependencies : magswim_dep, install : false)
+    endif
+  endforeach
+endif

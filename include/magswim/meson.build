@@ -1,0 +1,19 @@
+ver = meson.project_version().split('.')
+version_conf = configuration_data()
+version_conf.set('MS_VERSION_MAJOR', ver[0])
+version_conf.set('MS_VERSION_MINOR', ver[1])
+version_conf.set('MS_VERSION_PATCH', ver[2])
+version_conf.set_quoted('MS_VERSION_STRING', meson.project_version())
+version_h = configure_file(input : 'version.h.in', output : 'version.h',
+                           configuration : version_conf)
+
+ms_public_headers = files(
+  'magswim.h', 'export.h', 'status.h', 'field.h', 'swimmer.h',
+)
+foreach h : ['fluid.h', 'stepper.h', 'farfield.h']
+  if fs.is_file(h)
+    ms_public_headers += files(h)
+  endif
+endforeach
+install_headers(ms_public_headers, version_h, subdir : 'magswim')
+ms_inc = include_directories('..', '.')

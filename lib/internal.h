@@ -1,0 +1,56 @@
+/* Shared by every compilation unit of the library; never installed.
+ * Internal functions carry the `ms__` prefix so that even the static library
+ * puts nothing but ms_-prefixed names into a user's link. */
+#ifndef MS_INTERNAL_H
+#define MS_INTERNAL_H
+
+#include <magswim/status.h>
+
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* Messages that name the offending parameter or particle pair are kept in
+ * the handle that failed; 200 characters hold any of them. */
+#define MS_MSG_LEN 200
+
+/* Formats a message into buf (of MS_MSG_LEN) and returns status, so a
+ * failing path reads `return ms__fail(h->msg, MS_ERR_INVALID, "...", ...);`. */
+ms_status ms__fail(char *buf, ms_status status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Copies src into a caller's buffer of len bytes (NULL or 0: nothing). */
+void ms__copy_msg(char *dst, size_t len, const char *src);
+
+static inline int ms__finite3(const double v[3]) {
+  return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
+static inline double ms__dot3(const double a[3], const double b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static inline void ms__cross3(const double a[3], const double b[3], double out[3]) {
+  double x = a[1] * b[2] - a[2] * b[1];
+  double y = a[2] * b[0] - a[0] * b[2];
+  double z = a[0] * b[1] - a[1] * b[0];
+  out[0] = x;
+  out[1] = y;
+  out[2] = z;
+}
+
+static inline double ms__norm3(const double a[3]) { return sqrt(ms__dot3(a, a)); }
+
+/* Largest deviation of a frame (rows t, p, q) from orthonormal and
+ * right-handed: max over |R R^T - I| entries and |t x p - q|. */
+double ms__frame_defect(const double axes[9]);
+
+#endif

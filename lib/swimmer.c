@@ -1,0 +1,284 @@
+/* Swimmer parameters, the Mn/Sp mapping (eqs. 24, 25) and the geometry. */
+#include "internal.h"
+#include "swimmer_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* Filament length L = N (2a + l) - l (Sec. III A). */
+static double filament_length(int n, double a, double l) { return n * (2 * a + l) - l; }
+
+ms_status ms_swimmer_params_default(ms_swimmer_params *p) {
+  if (!p) return MS_ERR_NULL;
+  ms_dimensionless d;
+  ms_dimensionless_default(&d);
+  return ms_dimensionless_to_params(&d, p, NULL);
+}
+
+ms_status ms_dimensionless_default(ms_dimensionless *d) {
+  if (!d) return MS_ERR_NULL;
+  memset(d, 0, sizeof *d);
+  d->Mn = 10.0;
+  d->Sp = 3.0;
+  d->h0 = 1.0;
+  d->C_over_kappa = 1.0;
+  d->n_beads = 15;
+  d->bead_radius = 1.0;
+  d->link_length = 0.2;
+  d->R_over_L = 6.0 / filament_length(15, 1.0, 0.2);
+  d->chi = 1.0;
+  d->viscosity = 1.0;
+  d->mu0 = 1.0;
+  d->omega = 1.0;
+  return MS_OK;
+}
+
+static ms_status check_swimmer(const ms_swimmer_params *p, char *msg) {
+  if (p->n_beads < 1 || p->n_beads > MS_MAX_BEADS)
+    return ms__fail(msg, MS_ERR_INVALID, "n_beads = %d must be in [1, %d]", p->n_beads,
+                    MS_MAX_BEADS);
+  const double v[6] = {p->bead_radius, p->link_length, p->sphere_radius,
+                       p->chi,         p->kappa,       p->twist_modulus};
+  const char *names[6] = {"bead_radius", "link_length", "sphere_radius",
+                          "chi",         "kappa",       "twist_modulus"};
+  for (int i = 0; i < 6; i++)
+    if (!isfinite(v[i]))
+      return ms__fail(msg, MS_ERR_NONFINITE, "swimmer %s is not finite", names[i]);
+  for (int i = 0; i < 6; i++) {
+    int may_be_zero = (i == 3 || i == 5); /* chi and C */
+    if (may_be_zero ? !(v[i] >= 0) : !(v[i] > 0))
+      return ms__fail(msg, MS_ERR_INVALID, "swimmer %s = %g must be %s", names[i], v[i],
+                      may_be_zero ? ">= 0" : "> 0");
+  }
+  return MS_OK;
+}
+
+ms_status ms_swimmer_params_check(const ms_swimmer_params *p, char *msg, size_t msglen) {
+  char buf[MS_MSG_LEN] = "";
+  ms_status st = p ? check_swimmer(p, buf) : ms__fail(buf, MS_ERR_NULL, "swimmer params are NULL");
+  ms__copy_msg(msg, msglen, buf);
+  return st;
+}
+
+static ms_status check_dimensionless(const ms_dimensionless *d) {
+  const double v[11] = {d->Mn,          d->Sp,          d->h0,  d->C_over_kappa,
+                        d->R_over_L,    d->bead_radius, d->link_length, d->chi,
+                        d->viscosity,   d->mu0,         d->omega};
+  for (int i = 0; i < 11; i++)
+    if (!isfinite(v[i])) return MS_ERR_NONFINITE;
+  if (d->n_beads < 1 || d->n_beads > MS_MAX_BEADS) return MS_ERR_INVALID;
+  if (!(d->Mn > 0) || !(d->Sp > 0) || !(d->h0 >= 0) || !(d->C_over_kappa >= 0) ||
+      !(d->R_over_L > 0) || !(d->bead_radius > 0) || !(d->link_length > 0) ||
+      !(d->chi > 0 && d->chi < 6) || !(d->viscosity > 0) || !(d->mu0 > 0) || !(d->omega > 0))
+    return MS_ERR_INVALID;
+  return MS_OK;
+}
+
+/* The factor (1 - chi/6)(1 + chi/12) of eq. (24). */
+static double mn_chi_factor(double chi) { return (1 - chi / 6) * (1 + chi / 12); }
+
+ms_status ms_dimensionless_to_params(const ms_dimensionless *d, ms_swimmer_params *sw,
+                                     ms_field_params *field) {
+  if (!d || !sw) return MS_ERR_NULL;
+  ms_status st = check_dimensionless(d);
+  if (st != MS_OK) return st;
+  double a = d->bead_radius, l = d->link_length;
+  double L = filament_length(d->n_beads, a, l);
+  double Kb = 4 * M_PI * d->viscosity * d->omega * pow(L, 4) / pow(d->Sp, 4); /* eq. (25) */
+  double kappa = l * Kb / (2 * a + l);
+  /* eq. (24) solved for H0 */
+  double H0 = sqrt(6 * Kb * mn_chi_factor(d->chi) * d->Mn / (M_PI * d->mu0)) / (d->chi * a * L);
+  ms_swimmer_params p = {
+      .n_beads = d->n_beads,
+      .bead_radius = a,
+      .link_length = l,
+      .sphere_radius = d->R_over_L * L,
+      .chi = d->chi,
+      .kappa = kappa,
+      .twist_modulus = d->C_over_kappa * kappa,
+  };
+  st = check_swimmer(&p, NULL); /* over- or underflow would show here */
+  if (st != MS_OK) return st;
+  if (field && !(isfinite(H0) && H0 > 0)) return MS_ERR_INVALID;
+  *sw = p;
+  if (field) {
+    field->H0 = H0;
+    field->h0 = d->h0;
+    field->omega = d->omega;
+    field->mu0 = d->mu0;
+  }
+  return MS_OK;
+}
+
+ms_status ms_dimensionless_from_params(const ms_swimmer_params *sw, const ms_field_params *field,
+                                       double viscosity, ms_dimensionless *d) {
+  if (!sw || !field || !d) return MS_ERR_NULL;
+  ms_status st = check_swimmer(sw, NULL);
+  if (st != MS_OK) return st;
+  st = ms_field_params_check(field, NULL, 0);
+  if (st != MS_OK) return st;
+  if (!isfinite(viscosity)) return MS_ERR_NONFINITE;
+  if (!(viscosity > 0) || !(sw->chi > 0 && sw->chi < 6)) return MS_ERR_INVALID;
+  double a = sw->bead_radius, l = sw->link_length;
+  double L = filament_length(sw->n_beads, a, l);
+  double Kb = (2 * a + l) * sw->kappa / l;
+  double cah = sw->chi * a * field->H0 * L;
+  ms_dimensionless r = {
+      .Mn = M_PI * field->mu0 * cah * cah / (6 * Kb * mn_chi_factor(sw->chi)), /* eq. (24) */
+      .Sp = pow(4 * M_PI * viscosity * field->omega * pow(L, 4) / Kb, 0.25),  /* eq. (25) */
+      .h0 = field->h0,
+      .C_over_kappa = sw->twist_modulus / sw->kappa,
+      .R_over_L = sw->sphere_radius / L,
+      .n_beads = sw->n_beads,
+      .bead_radius = a,
+      .link_length = l,
+      .chi = sw->chi,
+      .viscosity = viscosity,
+      .mu0 = field->mu0,
+      .omega = field->omega,
+  };
+  *d = r;
+  return MS_OK;
+}
+
+ms_status ms_swimmer_params_derived(const ms_swimmer_params *p, double *L, double *K_b) {
+  if (!p) return MS_ERR_NULL;
+  ms_status st = check_swimmer(p, NULL);
+  if (st != MS_OK) return st;
+  if (L) *L = filament_length(p->n_beads, p->bead_radius, p->link_length);
+  if (K_b) *K_b = (2 * p->bead_radius + p->link_length) * p->kappa / p->link_length;
+  return MS_OK;
+}
+
+/* Straight chain: bead n (0-based) at origin + n (2a + l) e1, the sphere
+ * a + l + R beyond the last bead, all frames equal to `frame`. */
+static void straight(const ms_swimmer_params *p, size_t np, const double origin[3],
+                     const double frame[9], double *pos, double *axes) {
+  double a = p->bead_radius, l = p->link_length;
+  for (size_t i = 0; i < np; i++) {
+    double s = (double)i * (2 * a + l);
+    if (i + 1 == np) s = (double)(np - 2) * (2 * a + l) + a + l + p->sphere_radius;
+    for (int k = 0; k < 3; k++) pos[3 * i + k] = origin[k] + s * frame[k];
+    memcpy(axes + 9 * i, frame, 9 * sizeof(double));
+  }
+}
+
+static const double identity_frame[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+
+ms_status ms_swimmer_create(const ms_swimmer_params *p, ms_swimmer **out) {
+  if (out) *out = NULL;
+  if (!p || !out) return MS_ERR_NULL;
+  ms_status st = check_swimmer(p, NULL);
+  if (st != MS_OK) return st;
+  ms_swimmer *s = calloc(1, sizeof *s);
+  if (!s) return MS_ERR_NOMEM;
+  s->p = *p;
+  s->np = (size_t)p->n_beads + 1;
+  s->pos = malloc(3 * s->np * sizeof(double));
+  s->axes = malloc(9 * s->np * sizeof(double));
+  if (!s->pos || !s->axes) {
+    ms_swimmer_destroy(s);
+    return MS_ERR_NOMEM;
+  }
+  const double zero[3] = {0, 0, 0};
+  straight(p, s->np, zero, identity_frame, s->pos, s->axes);
+  *out = s;
+  return MS_OK;
+}
+
+void ms_swimmer_destroy(ms_swimmer *s) {
+  if (!s) return;
+  free(s->pos);
+  free(s->axes);
+  free(s);
+}
+
+ms_status ms_swimmer_get_params(const ms_swimmer *s, ms_swimmer_params *out) {
+  if (!s || !out) return MS_ERR_NULL;
+  *out = s->p;
+  return MS_OK;
+}
+
+size_t ms_swimmer_n_particles(const ms_swimmer *s) { return s ? s->np : 0; }
+
+ms_status ms_swimmer_place(ms_swimmer *s, const double sphere_centre[3], const double frame[9]) {
+  if (!s || !sphere_centre || !frame) return MS_ERR_NULL;
+  for (int k = 0; k < 9; k++)
+    if (!isfinite(frame[k])) return MS_ERR_NONFINITE;
+  if (!ms__finite3(sphere_centre)) return MS_ERR_NONFINITE;
+  if (!(ms__frame_defect(frame) <= MS_FRAME_TOL)) return MS_ERR_FRAME;
+  /* bead 1 sits L_total behind the sphere along e1 */
+  const ms_swimmer_params *p = &s->p;
+  double back = (double)(s->np - 2) * (2 * p->bead_radius + p->link_length) + p->bead_radius +
+                p->link_length + p->sphere_radius;
+  double origin[3];
+  for (int k = 0; k < 3; k++) origin[k] = sphere_centre[k] - back * frame[k];
+  straight(p, s->np, origin, frame, s->pos, s->axes);
+  return MS_OK;
+}
+
+ms_status ms_swimmer_get_positions(const ms_swimmer *s, double *buf, size_t len) {
+  if (!s || !buf) return MS_ERR_NULL;
+  if (len != 3 * s->np) return MS_ERR_SIZE;
+  memcpy(buf, s->pos, len * sizeof(double));
+  return MS_OK;
+}
+
+int ms__find_overlap(size_t n, const double *pos, const double *radius, size_t lo, size_t hi,
+                     size_t *pi, size_t *pj) {
+  for (size_t i = lo; i < hi; i++) {
+    for (size_t j = 0; j < n; j++) {
+      if (j == i || (j >= lo && j < i)) continue; /* each pair once */
+      double d[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
+                     pos[3 * i + 2] - pos[3 * j + 2]};
+      double r = radius[i] + radius[j];
+      if (ms__dot3(d, d) <= r * r) {
+        *pi = i < j ? i : j;
+        *pj = i < j ? j : i;
+        return 1;
+      }
+    }
+  }
+  return 0;
+}
+
+ms_status ms_swimmer_set_positions(ms_swimmer *s, const double *buf, size_t len) {
+  if (!s || !buf) return MS_ERR_NULL;
+  if (len != 3 * s->np) return MS_ERR_SIZE;
+  for (size_t i = 0; i < len; i++)
+    if (!isfinite(buf[i])) return MS_ERR_NONFINITE;
+  for (size_t i = 0; i < s->np; i++) {
+    for (size_t j = i + 1; j < s->np; j++) {
+      double d[3] = {buf[3 * i] - buf[3 * j], buf[3 * i + 1] - buf[3 * j + 1],
+                     buf[3 * i + 2] - buf[3 * j + 2]};
+      double r = ms__swimmer_radius(s, i) + ms__swimmer_radius(s, j);
+      if (ms__dot3(d, d) <= r * r) return MS_ERR_OVERLAP;
+    }
+  }
+  memcpy(s->pos, buf, len * sizeof(double));
+  return MS_OK;
+}
+
+ms_status ms_swimmer_get_axes(const ms_swimmer *s, double *buf, size_t len) {
+  if (!s || !buf) return MS_ERR_NULL;
+  if (len != 9 * s->np) return MS_ERR_SIZE;
+  memcpy(buf, s->axes, len * sizeof(double));
+  return MS_OK;
+}
+
+ms_status ms_swimmer_set_axes(ms_swimmer *s, const double *buf, size_t len) {
+  if (!s || !buf) return MS_ERR_NULL;
+  if (len != 9 * s->np) return MS_ERR_SIZE;
+  for (size_t i = 0; i < len; i++)
+    if (!isfinite(buf[i])) return MS_ERR_NONFINITE;
+  for (size_t i = 0; i < s->np; i++)
+    if (!(ms__frame_defect(buf + 9 * i) <= MS_FRAME_TOL)) return MS_ERR_FRAME;
+  memcpy(s->axes, buf, len * sizeof(double));
+  return MS_OK;
+}
+
+ms_status ms_swimmer_sphere_centre(const ms_swimmer *s, double out[3]) {
+  if (!s || !out) return MS_ERR_NULL;
+  memcpy(out, s->pos + 3 * (s->np - 1), 3 * sizeof(double));
+  return MS_OK;
+}

@@ -1,0 +1,28 @@
+project('libmagswim', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 1.0.0',
+  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=debugoptimized',
+                     'default_library=both'])
+
+# The release number (project version) and the ABI number move separately:
+# bump soversion whenever a public struct layout or signature changes.
+ms_soversion = '0'
+
+cc = meson.get_compiler('c')
+fs = import('fs')
+
+m_dep = cc.find_library('m', required : true)
+fftw_dep = dependency('fftw3')
+blas_dep = dependency('openblas')
+ms_deps = [m_dep, fftw_dep, blas_dep]
+
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+
+subdir('include/magswim')
+subdir('lib')
+subdir('pkgconfig')
+subdir('examples')
+if get_option('tests')
+  subdir('tests')
+endif
