@@ -10,6 +10,9 @@ foreach u : ['magnetics', 'elastica', 'fcm_kernels', 'fcm_unbounded', 'fcm_spect
 endforeach
 
 ms_c_args = ['-DMS_BUILDING_LIBRARY']
+if fs.is_file('fcm_spectral.c')
+  ms_c_args += ['-DMS_HAVE_SPECTRAL']
+endif
 
 # The objects are compiled once and shared by both libraries; the tests link
 # the static archive so they can reach internal (hidden) functions.

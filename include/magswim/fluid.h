@@ -1,0 +1,153 @@
+/**
+ * @file fluid.h
+ * @brief The force-coupling method (FCM) fluid solver, eqs. (12)-(18).
+ *
+ * Given the centres of n spherical particles and the forces and torques on
+ * them, the solver returns each particle's velocity (17) and rotation rate
+ * (18) in a Stokes flow of viscosity eta. Two backends:
+ * - MS_FLUID_UNBOUNDED: closed-form pair sums in an unbounded fluid at rest
+ *   at infinity; exact for the FCM model and the default for one or a few
+ *   swimmers.
+ * - MS_FLUID_PERIODIC: a triply periodic box, Gaussian spreading on a grid
+ *   and FFTW transforms. The zero Fourier mode is removed: the net force on
+ *   the box is balanced by a uniform pressure gradient, and velocities are
+ *   relative to the mean fluid velocity, which is zero.
+ * Three fidelity levels (model no more than the scene needs):
+ * - MS_FCM_FORCES: monopoles only; the rotation rate is half the
+ *   Xi-averaged vorticity plus the particle's own torque / (8 pi eta a^3).
+ * - MS_FCM_TORQUES: monopoles and rotlets, full coupling.
+ * - MS_FCM_FULL: also the stresslets that make every particle's Xi-averaged
+ *   strain rate vanish (16).
+ *
+ * Units: those of the inputs (forces, lengths, viscosity); velocities come
+ * out in length/time, rotation rates in 1/time. Buffers hold 3 doubles per
+ * particle (x, y, z) in particle order; stresslets 9 (row-major 3 x 3).
+ */
+#ifndef MAGSWIM_FLUID_H
+#define MAGSWIM_FLUID_H
+
+#include <magswim/export.h>
+#include <magswim/status.h>
+#include <magswim/swimmer.h>
+
+#include <stddef.h>
+
+MS_BEGIN_DECLS
+
+/** Where the fluid is. */
+typedef enum ms_fluid_backend {
+  MS_FLUID_UNBOUNDED = 0, /**< unbounded, fluid at rest at infinity. */
+  MS_FLUID_PERIODIC = 1   /**< triply periodic box. */
+} ms_fluid_backend;
+
+/** Which FCM multipoles are kept. */
+typedef enum ms_fcm_level {
+  MS_FCM_FORCES = 1,  /**< monopoles; self-rotation from the torque. */
+  MS_FCM_TORQUES = 2, /**< monopoles and rotlets. */
+  MS_FCM_FULL = 3     /**< monopoles, rotlets and stresslets (16). */
+} ms_fcm_level;
+
+/** Fluid solver parameters. Fill with ms_fluid_params_default() first. */
+typedef struct ms_fluid_params {
+  double viscosity;         /**< eta, > 0. Default 1. */
+  ms_fluid_backend backend; /**< Default MS_FLUID_UNBOUNDED. */
+  ms_fcm_level level;       /**< Default MS_FCM_FULL. */
+  double stresslet_tol;     /**< relative residual of iterative stresslet solves,
+                                 in (0, 1). Default 1e-10. */
+  int stresslet_iter_max;   /**< iteration cap of those solves, >= 1. Default 500. */
+  size_t dense_max;         /**< unbounded, full level: solve the stresslets with a
+                                 dense factorisation up to this many particles,
+                                 by conjugate gradient above. Default 512. */
+  double box[3];            /**< periodic: box side lengths, > 0. Default 0 (unset). */
+  double grid_tol;          /**< periodic: requested relative accuracy of the
+                                 velocities, in [1e-12, 0.1]. Default 1e-4. */
+  int grid[3];              /**< periodic: grid points per side, 0 = chosen from
+                                 grid_tol (all three 0 or all three >= 8). Default 0. */
+  int support;              /**< periodic: Gaussian support in grid points per
+                                 direction, 0 = chosen from grid_tol. Default 0. */
+} ms_fluid_params;
+
+/** Opaque fluid solver handle. */
+typedef struct ms_fluid ms_fluid;
+
+/** @brief Fills p with the defaults listed in ms_fluid_params. @return MS_ERR_NULL if p is NULL. */
+MS_API ms_status ms_fluid_params_default(ms_fluid_params *p);
+
+/**
+ * @brief Checks parameters as ms_fluid_create() does and says what is wrong.
+ * @param msg out, may be NULL: one line ("" when valid); msglen its size.
+ * @return MS_OK, MS_ERR_NULL, MS_ERR_NONFINITE or MS_ERR_INVALID.
+ */
+MS_API ms_status ms_fluid_params_check(const ms_fluid_params *p, char *msg, size_t msglen);
+
+/**
+ * @brief Creates a solver for n particles of the given radii.
+ * Plans every transform and allocates every workspace here; ms_fluid_solve()
+ * does not allocate. For the periodic backend the grid is chosen from the
+ * smallest radius and grid_tol unless set; a box smaller than the Gaussian
+ * support of the largest particle is refused with MS_ERR_BOX, and a user grid
+ * too coarse for grid_tol with MS_ERR_GRID.
+ * FFTW planning is not thread-safe: create periodic fluids from one thread at
+ * a time (solving on distinct fluids from distinct threads is safe).
+ * @param radii n radii, > 0; copied.
+ * @param out   receives the handle; NULL on failure.
+ * @return MS_OK or MS_ERR_NULL, MS_ERR_INVALID, MS_ERR_NONFINITE, MS_ERR_BOX,
+ *         MS_ERR_GRID, MS_ERR_NOMEM.
+ */
+MS_API ms_status ms_fluid_create(const ms_fluid_params *p, size_t n, const double *radii,
+                                 ms_fluid **out);
+
+/**
+ * @brief Creates a solver for the particles of a list of swimmers, in order
+ *        (each swimmer's beads, then its sphere), as a stepper expects.
+ */
+MS_API ms_status ms_fluid_create_for_swimmers(const ms_fluid_params *p,
+                                              ms_swimmer *const *swimmers, size_t nswim,
+                                              ms_fluid **out);
+
+/** @brief Frees a solver; NULL is a no-op. */
+MS_API void ms_fluid_destroy(ms_fluid *f);
+
+/** @brief Number of particles the solver was created for (0 for NULL). */
+MS_API size_t ms_fluid_n_particles(const ms_fluid *f);
+
+/** @brief Copies the parameters, with the grid and support actually chosen, into out. */
+MS_API ms_status ms_fluid_get_params(const ms_fluid *f, ms_fluid_params *out);
+
+/**
+ * @brief Solves the mobility problem.
+ * @param pos    3n centres (periodic: any real values, wrapped into the box).
+ * @param force  3n forces on the particles (the F_ext of eq. 12).
+ * @param torque 3n torques, or NULL for none.
+ * @param vel    out: 3n velocities (17).
+ * @param rot    out: 3n rotation rates (18).
+ * @return MS_OK; MS_ERR_NULL; MS_ERR_NONFINITE for non-finite input;
+ *         MS_ERR_NOCONV if an iterative stresslet solve does not converge;
+ *         MS_ERR_LINALG if a dense one fails. Outputs untouched on failure.
+ * Overlapping particles are allowed (FCM is regular at contact).
+ */
+MS_API ms_status ms_fluid_solve(ms_fluid *f, const double *pos, const double *force,
+                                const double *torque, double *vel, double *rot);
+
+/**
+ * @brief The stresslets S^n (symmetric, traceless) of the last solve.
+ * The particle's FCM dipole of eq. (12) is G^n = S^n + (1/2) eps . tau^n.
+ * Zero below MS_FCM_FULL.
+ * @param len must be 9n.
+ */
+MS_API ms_status ms_fluid_stresslets(const ms_fluid *f, double *S, size_t len);
+
+/**
+ * @brief The fluid velocity u(x) of the last solve at m points (unbounded only).
+ * @param points 3m coordinates; u out: 3m.
+ * @return MS_OK; MS_ERR_STATE before the first solve or for the periodic backend.
+ */
+MS_API ms_status ms_fluid_velocity_at(const ms_fluid *f, size_t m, const double *points,
+                                      double *u);
+
+/** @brief The message of the last failure on f ("" if none); never NULL. */
+MS_API const char *ms_fluid_last_error(const ms_fluid *f);
+
+MS_END_DECLS
+
+#endif
