@@ -13,6 +13,10 @@
 
 #include <cmocka.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 /* Passes when |got - want| <= atol + rtol * |want|; fails on NaN or Inf in
  * either value, printing both values, the difference and the bound. */
 static inline void ms_check_close(double got, double want, double rtol, double atol,

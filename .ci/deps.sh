@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Installs the build and test dependencies with apt-get, only when missing.
+set -euo pipefail
+pkgs=(meson ninja-build pkg-config gcc g++ libfftw3-dev libopenblas-dev libcmocka-dev gnuplot-nox)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}" >&2
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
