@@ -150,15 +150,21 @@ ms_status ms_swimmer_params_derived(const ms_swimmer_params *p, double *L, doubl
   return MS_OK;
 }
 
-/* Straight chain: bead n (0-based) at origin + n (2a + l) e1, the sphere
- * a + l + R beyond the last bead, all frames equal to `frame`. */
-static void straight(const ms_swimmer_params *p, size_t np, const double origin[3],
+/* Distance from bead 1's centre to the sphere's centre in the straight chain. */
+static double chain_span(const ms_swimmer_params *p) {
+  return (p->n_beads - 1) * (2 * p->bead_radius + p->link_length) + p->bead_radius +
+         p->link_length + p->sphere_radius;
+}
+
+/* Straight chain behind the sphere: bead n (0-based) at
+ * centre - (span - n (2a + l)) e1, so the sphere lands exactly on `centre`;
+ * every frame equals `frame`. */
+static void straight(const ms_swimmer_params *p, size_t np, const double centre[3],
                      const double frame[9], double *pos, double *axes) {
-  double a = p->bead_radius, l = p->link_length;
+  double span = chain_span(p);
   for (size_t i = 0; i < np; i++) {
-    double s = (double)i * (2 * a + l);
-    if (i + 1 == np) s = (double)(np - 2) * (2 * a + l) + a + l + p->sphere_radius;
-    for (int k = 0; k < 3; k++) pos[3 * i + k] = origin[k] + s * frame[k];
+    double back = i + 1 == np ? 0.0 : span - (double)i * (2 * p->bead_radius + p->link_length);
+    for (int k = 0; k < 3; k++) pos[3 * i + k] = centre[k] - back * frame[k];
     memcpy(axes + 9 * i, frame, 9 * sizeof(double));
   }
 }
@@ -180,8 +186,8 @@ ms_status ms_swimmer_create(const ms_swimmer_params *p, ms_swimmer **out) {
     ms_swimmer_destroy(s);
     return MS_ERR_NOMEM;
   }
-  const double zero[3] = {0, 0, 0};
-  straight(p, s->np, zero, identity_frame, s->pos, s->axes);
+  const double centre[3] = {chain_span(p), 0, 0};
+  straight(p, s->np, centre, identity_frame, s->pos, s->axes);
   *out = s;
   return MS_OK;
 }
@@ -207,13 +213,7 @@ ms_status ms_swimmer_place(ms_swimmer *s, const double sphere_centre[3], const d
     if (!isfinite(frame[k])) return MS_ERR_NONFINITE;
   if (!ms__finite3(sphere_centre)) return MS_ERR_NONFINITE;
   if (!(ms__frame_defect(frame) <= MS_FRAME_TOL)) return MS_ERR_FRAME;
-  /* bead 1 sits L_total behind the sphere along e1 */
-  const ms_swimmer_params *p = &s->p;
-  double back = (double)(s->np - 2) * (2 * p->bead_radius + p->link_length) + p->bead_radius +
-                p->link_length + p->sphere_radius;
-  double origin[3];
-  for (int k = 0; k < 3; k++) origin[k] = sphere_centre[k] - back * frame[k];
-  straight(p, s->np, origin, frame, s->pos, s->axes);
+  straight(&s->p, s->np, sphere_centre, frame, s->pos, s->axes);
   return MS_OK;
 }
 
