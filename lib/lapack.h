@@ -33,4 +33,14 @@ void dgemm_(const char *ta, const char *tb, const int *m, const int *n, const in
 void dsymv_(const char *uplo, const int *n, const double *alpha, const double *a, const int *lda,
             const double *x, const int *incx, const double *beta, double *y, const int *incy);
 
+/* Reciprocal condition estimates after dpotrf / dsytrf (used by magnetics.c). */
+void dpocon_(const char *uplo, const int *n, const double *a, const int *lda, const double *anorm,
+             double *rcond, double *work, int *iwork, int *info);
+void dsycon_(const char *uplo, const int *n, const double *a, const int *lda, const int *ipiv,
+             const double *anorm, double *rcond, double *work, int *iwork, int *info);
+
+/* Triangular solve and symmetric rank-k update (fcm_unbounded.c: the dense effective mobility). */
+void dtrsm_(const char *side, const char *uplo, const char *ta, const char *diag, const int *m, const int *n, const double *alpha, const double *a, const int *lda, double *b, const int *ldb);
+void dsyrk_(const char *uplo, const char *trans, const int *n, const int *k, const double *alpha, const double *a, const int *lda, const double *beta, double *c, const int *ldc);
+
 #endif

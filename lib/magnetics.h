@@ -21,6 +21,8 @@ typedef struct ms__mag_params {
   int cross_coupling; /* 1: beads of different groups induce each other and
                          exert forces on each other; 0: each group alone
                          (the paper's Sec. III C, Fig. 8) */
+  double rcond_min;   /* dense solve refused (MS_ERR_LINALG) when LAPACK's estimate of
+                         the reciprocal 1-norm condition number is below this */
 } ms__mag_params;
 
 void ms__mag_params_default(ms__mag_params *p);
@@ -55,6 +57,10 @@ double ms__mag_energy(const ms__mag *m, const double H[3], double mu0);
 /* Which solver the last call used (DENSE or ITERATIVE) and its iterations. */
 ms__mag_solver ms__mag_last_solver(const ms__mag *m);
 int ms__mag_last_iterations(const ms__mag *m);
+
+/* 1 if the last dense solve found the system indefinite and used the
+ * Bunch-Kaufman factorisation instead of Cholesky, else 0. */
+int ms__mag_last_indefinite(const ms__mag *m);
 
 /* Explanation of the last failure ("" if none). */
 const char *ms__mag_error(const ms__mag *m);
