@@ -1,0 +1,296 @@
+/* FCM pair couplings from one master function (eqs. 12-18, MODEL.md s. 5a).
+ *
+ * Every coupling between two Gaussian envelopes is a derivative of
+ *   psi_s(r) = -(s/8pi) P(r/s),  P(x) = (x + 1/x) erf(x/sqrt2) + q exp(-x^2/2),
+ * q = sqrt(2/pi), the Gaussian-smoothed -r/(8 pi) (s^2 = sum of the two
+ * variances). With J = (grad grad - I lap) psi_s / eta (the doubly averaged
+ * Oseen tensor):
+ *   velocity from force     V_c    = J_cd F_d
+ *   velocity from dipole G  V_c    = (d_b J_ca) G_ab      (G = S + eps.tau/2)
+ *   gradient from force     W_ab   = (d_a J_bc) F_c       (W = <grad u>_Xi)
+ *   gradient from dipole    W_ab   = (d_a d_e J_bd) G_de
+ * and Omega = eps:W/2, E = sym W. The derivative tensors of the radial psi_s
+ * follow from f_n = ((1/r) d/dr)^n psi_s alone, so the whole table reduces to
+ * four radial functions and tensor contractions. */
+#include "fcm_kernels.h"
+
+#include "internal.h"
+
+#include <string.h>
+
+ms__fcm_width ms__fcm_widths(double a) {
+  ms__fcm_width w;
+  w.d = a / sqrt(M_PI);              /* eq. (14) */
+  w.x = a / cbrt(6.0 * sqrt(M_PI));  /* eq. (15) */
+  return w;
+}
+
+unsigned ms__fcm_mask_transpose(unsigned mask) {
+  unsigned t = 0;
+  for (unsigned rg = 0; rg < 3; rg++)
+    for (unsigned cg = 0; cg < 3; cg++)
+      if (mask & MS__FCM_BLK(rg, cg)) t |= MS__FCM_BLK(cg, rg);
+  return t;
+}
+
+/* ---- radial functions ------------------------------------------------- */
+
+/* P_n = ((1/x) d/dx)^n P = a_n(x) erf(x/sqrt2) + q exp(-x^2/2) b_n(x), with the
+ * Laurent polynomials from a_{n+1} = a_n'/x, b_{n+1} = (a_n + b_n' - x b_n)/x,
+ * a_0 = x + 1/x, b_0 = 1. Coefficients of x^-k, k = 0..9. */
+static const double coef_a[4][10] = {
+    {0, 1, 0, -1, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, -1, 0, 3, 0, 0, 0, 0},
+    {0, 0, 0, 0, 0, 3, 0, -15, 0, 0},
+    {0, 0, 0, 0, 0, 0, 0, -15, 0, 105},
+};
+static const double coef_b[4][10] = {
+    {0, 0, 1, 0, 0, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, -3, 0, 0, 0, 0, 0},
+    {0, 0, 0, 0, 2, 0, 15, 0, 0, 0},
+    {0, 0, 0, 0, -2, 0, -20, 0, -105, 0},
+};
+
+/* Below these x = r/s the closed form of P_n cancels worse than the series
+ * (measured against 50-digit references, docs/fcm.md): both are within
+ * ~2e-15 relative at the switch. */
+static const double switch_x[4] = {1.0, 2.0, 2.25, 2.5};
+
+double ms__fcm_switch(int n) { return (n >= 1 && n <= 4) ? switch_x[n - 1] : 0.0; }
+
+static void p_closed(double x, double P[4]) {
+  const double q = sqrt(2.0 / M_PI);
+  double E, G;
+  if (x > 10.0) { /* erfc(10/sqrt2) ~ 1e-23, G x^3 ~ 2e-19: exact to round-off */
+    E = 1.0;
+    G = 0.0;
+  } else {
+    E = erf(x / sqrt(2.0));
+    G = exp(-0.5 * x * x);
+  }
+  double inv = 1.0 / x, pw[10];
+  pw[0] = 1.0;
+  for (int k = 1; k < 10; k++) pw[k] = pw[k - 1] * inv;
+  for (int n = 0; n < 4; n++) {
+    double a = 0.0, b = 0.0;
+    for (int k = 9; k >= 0; k--) {
+      a += coef_a[n][k] * pw[k];
+      b += coef_b[n][k] * pw[k];
+    }
+    P[n] = a * E + q * G * b;
+  }
+}
+
+/* Taylor series in x^2 (P is entire): from P(x) = -2q sum_k (-1)^k x^2k /
+ * (2^k k! (4k^2 - 1)),
+ *   P_n(x) = -2q (-1)^n sum_j (-x^2/2)^j / (j! (4 (j+n)^2 - 1)).
+ * Terms fall like (x^2/2)^j / j!; stop when the next is below 1e-17 of
+ * every partial sum (at x <= 2.5 within 40 terms). */
+static void p_series(double x, double P[4]) {
+  const double q = sqrt(2.0 / M_PI);
+  double sum[4] = {0, 0, 0, 0};
+  double t = 1.0, y = -0.5 * x * x;
+  for (int j = 0; j < 200; j++) {
+    double smallest = INFINITY;
+    for (int n = 0; n < 4; n++) {
+      double m = (double)(j + n + 1);
+      sum[n] += t / (4.0 * m * m - 1.0);
+      if (fabs(sum[n]) < smallest) smallest = fabs(sum[n]);
+    }
+    t *= y / (double)(j + 1);
+    if (fabs(t) < 1e-17 * smallest) break;
+  }
+  for (int n = 0; n < 4; n++) P[n] = -2.0 * q * ((n % 2 == 0) ? -1.0 : 1.0) * sum[n];
+}
+
+void ms__fcm_radial(double r, double s, int method, double f[4]) {
+  double x = r / s, P[4];
+  if (method == 1) {
+    p_closed(x, P);
+  } else if (method == 2) {
+    p_series(x, P);
+  } else {
+    double Pc[4], Ps[4];
+    int need_series = x < switch_x[3], need_closed = x >= switch_x[0];
+    if (need_series) p_series(x, Ps);
+    if (need_closed) p_closed(x, Pc);
+    for (int n = 0; n < 4; n++) P[n] = x < switch_x[n] ? Ps[n] : Pc[n];
+  }
+  /* f_n(r) = -(1/8pi) s^(1-2n) P_n(r/s) */
+  double sc = -s / (8.0 * M_PI), is2 = 1.0 / (s * s);
+  for (int n = 0; n < 4; n++) {
+    sc *= is2;
+    f[n] = sc * P[n];
+  }
+}
+
+/* ---- derivative tensors ----------------------------------------------- */
+
+static inline double kd(int a, int b) { return a == b ? 1.0 : 0.0; }
+
+/* For a radial f with f_n = ((1/r) d/dr)^n f:
+ *   d_a f             = f1 x_a
+ *   d_a d_b f         = f1 d_ab + f2 x_a x_b
+ *   d_a d_b d_c f     = f2 (d_ab x_c + d_ac x_b + d_bc x_a) + f3 x_a x_b x_c
+ *   d_a d_b d_c d_d f = f2 (3 dd terms) + f3 (6 d x x terms) + f4 x_a x_b x_c x_d */
+static void tensors_from_radial(const double x[3], const double f[4], double D2[9], double D3[27],
+                                double D4[81]) {
+  const double f1 = f[0], f2 = f[1], f3 = f[2], f4 = f[3];
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      if (D2) D2[3 * a + b] = f1 * kd(a, b) + f2 * x[a] * x[b];
+      for (int c = 0; c < 3; c++) {
+        if (D3)
+          D3[9 * a + 3 * b + c] = f2 * (kd(a, b) * x[c] + kd(a, c) * x[b] + kd(b, c) * x[a]) +
+                                  f3 * x[a] * x[b] * x[c];
+        if (!D4) continue;
+        for (int d = 0; d < 3; d++)
+          D4[27 * a + 9 * b + 3 * c + d] =
+              f2 * (kd(a, b) * kd(c, d) + kd(a, c) * kd(b, d) + kd(a, d) * kd(b, c)) +
+              f3 * (kd(a, b) * x[c] * x[d] + kd(a, c) * x[b] * x[d] + kd(a, d) * x[b] * x[c] +
+                    kd(b, c) * x[a] * x[d] + kd(b, d) * x[a] * x[c] + kd(c, d) * x[a] * x[b]) +
+              f4 * x[a] * x[b] * x[c] * x[d];
+      }
+    }
+}
+
+void ms__fcm_psi_tensors(const double x[3], double s, double D2[9], double D3[27], double D4[81]) {
+  double f[4];
+  ms__fcm_radial(ms__norm3(x), s, 0, f);
+  tensors_from_radial(x, f, D2, D3, D4);
+}
+
+/* ---- dipole bases ------------------------------------------------------ */
+
+static const double R2 = 0.70710678118654752440; /* 1/sqrt2 */
+static const double R6 = 0.40824829046386301637; /* 1/sqrt6 */
+
+/* The 8 unit dipoles: k = 0..2 the torque e_k as G = eps.e_k / 2
+ * (G_de = eps_dek / 2, eq. 12's antisymmetric part), k = 3..7 the stresslet
+ * basis. The same matrices read rows: Omega_a = (1/2) eps_acd W_cd is the
+ * contraction with dipole a; E_k = B_k : W. */
+static const double dip[8][9] = {
+    {0, 0, 0, 0, 0, 0.5, 0, -0.5, 0},
+    {0, 0, -0.5, 0, 0, 0, 0.5, 0, 0},
+    {0, 0.5, 0, -0.5, 0, 0, 0, 0, 0},
+    {0, R2, 0, R2, 0, 0, 0, 0, 0},
+    {0, 0, R2, 0, 0, 0, R2, 0, 0},
+    {0, 0, 0, 0, 0, R2, 0, R2, 0},
+    {R2, 0, 0, 0, -R2, 0, 0, 0, 0},
+    {R6, 0, 0, 0, R6, 0, 0, 0, -2 * R6},
+};
+
+void ms__fcm_sym_to5(const double S[9], double s5[5]) {
+  for (int k = 0; k < 5; k++) {
+    double acc = 0.0;
+    for (int e = 0; e < 9; e++) acc += dip[3 + k][e] * S[e];
+    s5[k] = acc;
+  }
+}
+
+void ms__fcm_5_to_sym(const double s5[5], double S[9]) {
+  for (int e = 0; e < 9; e++) {
+    double acc = 0.0;
+    for (int k = 0; k < 5; k++) acc += s5[k] * dip[3 + k][e];
+    S[e] = acc;
+  }
+}
+
+/* ---- couplings ---------------------------------------------------------- */
+
+/* Column (or row) index of dipole k inside an 11-vector. */
+static inline int dip_index(int k) { return 3 + k; }
+/* Receiver sign: +1 for Omega rows, -1 for the -E rows. */
+static inline double dip_sign(int k) { return k < 3 ? 1.0 : -1.0; }
+/* Group of dipole k: 1 (torque / rotation) or 2 (stresslet / strain). */
+static inline unsigned dip_group(int k) { return k < 3 ? 1u : 2u; }
+
+/* J1_abc = d_a J_bc = D3_abc - d_bc D3_aee (times eta). */
+static void make_j1(const double x[3], double s, double J1[27]) {
+  double D3[27];
+  ms__fcm_psi_tensors(x, s, NULL, D3, NULL);
+  for (int a = 0; a < 3; a++) {
+    double tr = D3[9 * a + 0] + D3[9 * a + 4] + D3[9 * a + 8];
+    for (int b = 0; b < 3; b++)
+      for (int c = 0; c < 3; c++) J1[9 * a + 3 * b + c] = D3[9 * a + 3 * b + c] - kd(b, c) * tr;
+  }
+}
+
+void ms__fcm_pair_block(const double x[3], const ms__fcm_width *recv, const ms__fcm_width *src,
+                        unsigned mask, double eta, double B[MS__FCM_NC * MS__FCM_NC]) {
+  const double ie = 1.0 / eta;
+  memset(B, 0, sizeof(double) * MS__FCM_NC * MS__FCM_NC);
+
+  if (mask & MS__FCM_BLK(0, 0)) { /* V from F: J = D2 - I tr D2 */
+    double D2[9];
+    ms__fcm_psi_tensors(x, sqrt(recv->d * recv->d + src->d * src->d), D2, NULL, NULL);
+    double tr = D2[0] + D2[4] + D2[8];
+    for (int c = 0; c < 3; c++)
+      for (int d = 0; d < 3; d++) B[MS__FCM_NC * c + d] = ie * (D2[3 * c + d] - kd(c, d) * tr);
+  }
+
+  if (mask & (MS__FCM_BLK(0, 1) | MS__FCM_BLK(0, 2))) { /* V from dipole: (d_b J_ca) G_ab */
+    double J1[27];
+    make_j1(x, sqrt(recv->d * recv->d + src->x * src->x), J1);
+    for (int k = 0; k < 8; k++) {
+      if (!(mask & MS__FCM_BLK(0, dip_group(k)))) continue;
+      for (int c = 0; c < 3; c++) {
+        double acc = 0.0;
+        for (int a = 0; a < 3; a++)
+          for (int b = 0; b < 3; b++) acc += J1[9 * b + 3 * c + a] * dip[k][3 * a + b];
+        B[MS__FCM_NC * c + dip_index(k)] = ie * acc;
+      }
+    }
+  }
+
+  if (mask & (MS__FCM_BLK(1, 0) | MS__FCM_BLK(2, 0))) { /* gradient from force: (d_a J_bc) F_c */
+    double J1[27];
+    make_j1(x, sqrt(recv->x * recv->x + src->d * src->d), J1);
+    for (int m = 0; m < 8; m++) {
+      if (!(mask & MS__FCM_BLK(dip_group(m), 0))) continue;
+      for (int c = 0; c < 3; c++) {
+        double acc = 0.0;
+        for (int a = 0; a < 3; a++)
+          for (int b = 0; b < 3; b++) acc += dip[m][3 * a + b] * J1[9 * a + 3 * b + c];
+        B[MS__FCM_NC * dip_index(m) + c] = ie * dip_sign(m) * acc;
+      }
+    }
+  }
+
+  const unsigned dd = MS__FCM_BLK(1, 1) | MS__FCM_BLK(1, 2) | MS__FCM_BLK(2, 1) | MS__FCM_BLK(2, 2);
+  if (mask & dd) { /* gradient from dipole: (d_a d_e J_bd) G_de */
+    double D4[81], J2[81];
+    ms__fcm_psi_tensors(x, sqrt(recv->x * recv->x + src->x * src->x), NULL, NULL, D4);
+    for (int a = 0; a < 3; a++)
+      for (int e = 0; e < 3; e++) {
+        int ae = 27 * a + 9 * e;
+        double tr = D4[ae + 0] + D4[ae + 4] + D4[ae + 8];
+        for (int b = 0; b < 3; b++)
+          for (int d = 0; d < 3; d++) J2[ae + 3 * b + d] = D4[ae + 3 * b + d] - kd(b, d) * tr;
+      }
+    for (int k = 0; k < 8; k++) {
+      unsigned cg = dip_group(k);
+      if (!(mask & (MS__FCM_BLK(1, cg) | MS__FCM_BLK(2, cg)))) continue;
+      double X[9]; /* W_ab from unit dipole k */
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+          double acc = 0.0;
+          for (int d = 0; d < 3; d++)
+            for (int e = 0; e < 3; e++) acc += J2[27 * a + 9 * e + 3 * b + d] * dip[k][3 * d + e];
+          X[3 * a + b] = acc;
+        }
+      for (int m = 0; m < 8; m++) {
+        if (!(mask & MS__FCM_BLK(dip_group(m), cg))) continue;
+        double acc = 0.0;
+        for (int e = 0; e < 9; e++) acc += dip[m][e] * X[e];
+        B[MS__FCM_NC * dip_index(m) + dip_index(k)] = ie * dip_sign(m) * acc;
+      }
+    }
+  }
+}
+
+void ms__fcm_self(double a, double eta, double diag[3]) {
+  diag[0] = 1.0 / (6.0 * M_PI * eta * a);
+  diag[1] = 1.0 / (8.0 * M_PI * eta * a * a * a);
+  diag[2] = 3.0 / (20.0 * M_PI * eta * a * a * a);
+}
