@@ -315,10 +315,11 @@ static void check_one_over_h(const config *c, double eta) {
   double GT[9], F[3], GS[9], GA[9];
   total_of(c, c->yref, GT, F);
   assert_status(ms_farfield_split(GT, GS, GA, NULL), MS_OK);
-  /* force-free to round-off: the forces were built to cancel */
+  /* force-free to round-off: the forces were built to cancel, with the
+   * rounded mean removed (n + 2 roundings) and summed again (n more) */
   double fsum = 0;
   for (size_t p = 0; p < c->n; p++) fsum += norm3(c->force + 3 * p);
-  assert_true(norm3(F) <= 8 * EPS * fsum);
+  assert_true(norm3(F) <= 2 * (c->n + 2) * EPS * fsum);
   enum { K = 11 };
   for (int d = 0; d < 6; d++) {
     double e[3] = {dirs[d][0], dirs[d][1], dirs[d][2]}, en = norm3(e);

@@ -25,8 +25,9 @@
  * Units: any consistent set. G has units of force x length; the flows are
  * velocities for G in force x length and eta in force x time / length^2.
  *
- * Every function here is pure (no state, no allocation) and thread-safe on
- * distinct outputs. On failure no output is written. NaN or infinite inputs
+ * No function allocates or keeps state: all are pure except the
+ * ms_farfield_mean_* ones, which change only the struct they are given, and
+ * all are thread-safe on distinct outputs. On failure no output is written. NaN or infinite inputs
  * give MS_ERR_NONFINITE; a result that would overflow gives
  * MS_ERR_NONFINITE too, never a silent Inf or NaN.
  *
@@ -260,9 +261,10 @@ MS_API ms_status ms_farfield_mean_add_trapezoid(ms_farfield_mean *m, double t,
  * @param weight out: the total weight (elapsed time in the trapezoid mode);
  *               may be NULL.
  * @return MS_OK; MS_ERR_NULL; MS_ERR_STATE when the total weight is zero
- *         (no samples, a single trapezoid sample, or only zero weights):
- *         the mean is undefined then, and mean is left untouched rather than
- *         set to NaN.
+ *         (no samples, a single trapezoid sample, or only zero weights) or
+ *         the mode field is unknown: the mean is undefined then, and mean is
+ *         left untouched rather than set to NaN; MS_ERR_NONFINITE if the
+ *         quotient overflows (a total weight near the smallest doubles).
  */
 MS_API ms_status ms_farfield_mean_get(const ms_farfield_mean *m, double mean[9],
                                       double *weight);
