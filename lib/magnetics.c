@@ -358,9 +358,16 @@ static ms_status solve_dense(ms__mag *m, size_t s, size_t e, int *indef) {
   double *rhs = m->w + 3 * s;
   for (int i = 0; i < n3; i++) rhs[i] = m->b[3 * s + (size_t)i];
   double anorm = assemble(m, s, e, n3), rcond = 0;
+  /* B = I - E with |E|_1 = anorm - 1 (unit diagonal, zero within a bead's
+   * block): if that is < 1 the Neumann series bounds |B^-1|_1 <= 1/(2 - anorm),
+   * so rcond >= (2 - anorm)/anorm without the O(n^2) estimator, which costs
+   * twice the factorisation at swimmer sizes. */
+  double rbound = anorm < 2 ? (2 - anorm) / anorm : 0;
   dpotrf_("L", &n3, m->A, &n3, &info);
   if (info == 0) {
-    dpocon_("L", &n3, m->A, &n3, &anorm, &rcond, m->work, m->iwork, &info);
+    rcond = rbound;
+    if (rbound < m->par.rcond_min)
+      dpocon_("L", &n3, m->A, &n3, &anorm, &rcond, m->work, m->iwork, &info);
     if (info == 0 && rcond >= m->par.rcond_min) dpotrs_("L", &n3, &one, m->A, &n3, rhs, &n3, &info);
   } else if (info > 0) {
     /* Not positive definite: the induced dipoles are past the polarisation
