@@ -27,5 +27,6 @@
 #include <magswim/status.h>
 #include <magswim/field.h>
 #include <magswim/swimmer.h>
+#include <magswim/farfield.h>
 
 #endif
