@@ -57,10 +57,13 @@ typedef struct link_eval {
   double F[3];   /* force of the link on i, (10) */
   double ti[3];  /* torque on i about its centre, (10) */
   double tj[3];  /* torque on j about its centre, (10) */
+  double il;     /* 1 / l */
 } link_eval;
 
-static inline void eval_link(const ms__link *lk, double k, const double *pos, const double *axes,
-                             const double *radius, link_eval *e) {
+/* kp points at the tension penalty, NULL for the default (one division per
+ * link, 1/l, serves everything). */
+static inline void eval_link(const ms__link *lk, const double *kp, const double *pos,
+                             const double *axes, const double *radius, link_eval *e) {
   const double *yi = pos + 3 * lk->i, *yj = pos + 3 * lk->j;
   const double *fi = axes + 9 * lk->i, *fj = axes + 9 * lk->j;
   for (int m = 0; m < 3; m++) {
@@ -91,6 +94,8 @@ static inline void eval_link(const ms__link *lk, double k, const double *pos, co
   }
   double l = lk->length, il = 1.0 / l, hl = 0.5 * l;
   double K = 12.0 * lk->kappa * il * il * il;
+  double k = kp ? *kp : 2.0 * K;
+  e->il = il;
   /* Tension by the penalty scheme (Sec. II C), shear in closed form from
    * the p0, q0 parts of (9) with (7)-(8) solved without their lambda1
    * terms: |lambda1| l^2/kappa ~ 1e-2 at most in the paper's scenes, and
@@ -119,10 +124,6 @@ static inline void eval_link(const ms__link *lk, double k, const double *pos, co
   for (int c = 0; c < 3; c++) e->tj[c] = rf[c] - e->ti[c];
 }
 
-static inline double link_penalty(const double *penalty, size_t n, const ms__link *lk) {
-  return penalty ? penalty[n] : 2.0 * shear_stiffness(lk);
-}
-
 void ms__elastica_forces(size_t nlinks, const ms__link *links, const double *penalty,
                          const double *pos, const double *axes, const double *radius,
                          double *force, double *torque, double *max_len_err) {
@@ -135,7 +136,7 @@ void ms__elastica_forces(size_t nlinks, const ms__link *links, const double *pen
   for (size_t n = 0; n < nlinks; n++) {
     const ms__link *lk = &links[n];
     link_eval e;
-    eval_link(lk, link_penalty(penalty, n, lk), pos, axes, radius, &e);
+    eval_link(lk, penalty ? penalty + n : NULL, pos, axes, radius, &e);
     double *fi = force + 3 * lk->i, *fj = force + 3 * lk->j;
     double *gi = torque + 3 * lk->i, *gj = torque + 3 * lk->j;
     for (int c = 0; c < 3; c++) {
@@ -146,7 +147,7 @@ void ms__elastica_forces(size_t nlinks, const ms__link *links, const double *pen
     }
     /* Every input reaches lambda or c, so one sum catches NaN/Inf anywhere. */
     double chk = e.lam[0] + e.lam[1] + e.lam[2] + e.c[0] + e.c[1] + e.c[2];
-    double err = fabs(e.d[0] - lk->length) / lk->length;
+    double err = fabs(e.d[0] - lk->length) * e.il;
     if (!isfinite(chk) || !isfinite(err))
       bad = 1;
     else if (err > worst)
@@ -181,8 +182,8 @@ void ms__elastica_diagnostics(size_t nlinks, const ms__link *links, const double
   for (size_t n = 0; n < nlinks && !bad; n++) {
     const ms__link *lk = &links[n];
     link_eval e;
-    eval_link(lk, link_penalty(penalty, n, lk), pos, axes, radius, &e);
-    double err = fabs(e.d[0] - lk->length) / lk->length;
+    eval_link(lk, penalty ? penalty + n : NULL, pos, axes, radius, &e);
+    double err = fabs(e.d[0] - lk->length) * e.il;
     double rot = ms__norm3(e.th);
     double ten = fabs(e.lam[0]) * lk->length * lk->length / lk->kappa;
     double chk = e.lam[0] + e.lam[1] + e.lam[2] + e.c[0] + e.c[1] + e.c[2];
@@ -205,7 +206,7 @@ void ms__elastica_diagnostics(size_t nlinks, const ms__link *links, const double
 void ms__elastica_link_forces(const ms__link *link, double penalty, const double *pos,
                               const double *axes, const double *radius, double f[12]) {
   link_eval e;
-  eval_link(link, penalty, pos, axes, radius, &e);
+  eval_link(link, &penalty, pos, axes, radius, &e);
   for (int c = 0; c < 3; c++) {
     f[c] = e.F[c];
     f[3 + c] = e.ti[c];
@@ -238,7 +239,7 @@ static void skew(const double v[3], double X[3][3]) {
 void ms__elastica_link_jacobian(const ms__link *link, double penalty, const double *pos,
                                 const double *axes, const double *radius, double J[144]) {
   link_eval e;
-  eval_link(link, penalty, pos, axes, radius, &e);
+  eval_link(link, &penalty, pos, axes, radius, &e);
   double l = link->length, il = 1.0 / l, hl = 0.5 * l;
   double K = 12.0 * link->kappa * il * il * il;
   double kl = link->kappa * il, cl = link->twist * il, arm = hl + e.ai;
