@@ -277,6 +277,17 @@ static ms_status factor(ms__unbounded *u, char *msg) {
                     "stresslet matrix: Cholesky failed at row %d of %d (particle %d: coincident "
                     "centres?)",
                     info, ls, info > 0 ? (info - 1) / 5 : -1);
+  /* Coincident centres with equal radii make M_SS singular, but round-off
+   * can leave a tiny positive pivot: refuse pivots below 1e-12 of their own
+   * diagonal (the self term), where the stresslets would be amplified 1e12. */
+  for (int k = 0; k < ls; k++) {
+    double l = u->D[(size_t)k * (size_t)(ls + 1)];
+    if (!(l * l >= 1e-12 * u->self[3 * (k / 5) + 2]))
+      return ms__fail(msg, MS_ERR_LINALG,
+                      "stresslet matrix nearly singular at particle %d (pivot %.3g of its self "
+                      "term): nearly coincident centres?",
+                      k / 5, l * l / u->self[3 * (k / 5) + 2]);
+  }
   return MS_OK;
 }
 
