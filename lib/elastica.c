@@ -16,9 +16,8 @@
 /* Shear stiffness: the p0 and q0 parts of (9), with the shapes that (7)-(8)
  * give once the lambda1 terms are dropped, fix lambda2,3 = 12 kappa/l^3 x
  * (lateral offset of the gap less what the end rotation accounts for). */
-static inline double shear_stiffness(const ms__link *lk) {
-  double l = lk->length;
-  return 12.0 * lk->kappa / (l * l * l);
+static inline double shear_stiffness(const ms__link *lk, double il) {
+  return 12.0 * lk->kappa * il * il * il; /* il = 1/l; the same rounding everywhere */
 }
 
 /* k = 2 x 12 kappa / l^3. Two requirements bound it from both sides:
@@ -38,7 +37,7 @@ static inline double shear_stiffness(const ms__link *lk) {
  *   much stiffer penalty would lower it in proportion. */
 double ms__elastica_default_penalty(const ms__link *link) {
   if (!link) return 0.0; /* rejected by ms__elastica_validate */
-  return 2.0 * shear_stiffness(link);
+  return 2.0 * shear_stiffness(link, 1.0 / link->length);
 }
 
 /* Everything one link's generalised force needs; the Jacobian reuses it. */
@@ -93,7 +92,7 @@ static inline void eval_link(const ms__link *lk, const double *kp, const double 
     e->ang[m] = ms__dot3(e->th, e->e0[m]);
   }
   double l = lk->length, il = 1.0 / l, hl = 0.5 * l;
-  double K = 12.0 * lk->kappa * il * il * il;
+  double K = shear_stiffness(lk, il);
   double k = kp ? *kp : 2.0 * K;
   e->il = il;
   /* Tension by the penalty scheme (Sec. II C), shear in closed form from
@@ -241,7 +240,7 @@ void ms__elastica_link_jacobian(const ms__link *link, double penalty, const doub
   link_eval e;
   eval_link(link, &penalty, pos, axes, radius, &e);
   double l = link->length, il = 1.0 / l, hl = 0.5 * l;
-  double K = 12.0 * link->kappa * il * il * il;
+  double K = shear_stiffness(link, il);
   double kl = link->kappa * il, cl = link->twist * il, arm = hl + e.ai;
   const double *t1 = e.e1[0];
 
@@ -366,7 +365,7 @@ ms_status ms__elastica_validate(size_t np, size_t nlinks, const ms__link *links,
         return ms__fail(msg, MS_ERR_INVALID, "link %zu: penalty = %g must be > 0", n, penalty[n]);
     }
     /* The shear stiffness 12 kappa / l^3 must be representable too. */
-    double K = shear_stiffness(lk);
+    double K = shear_stiffness(lk, 1.0 / lk->length);
     if (!isfinite(K))
       return ms__fail(msg, MS_ERR_INVALID, "link %zu: 12 kappa / l^3 overflows", n);
   }

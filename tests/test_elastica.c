@@ -637,6 +637,76 @@ static void test_jacobian_fd(void **state) {
   }
 }
 
+/* The link blocks assembled over a whole chain (particle p's rows and
+ * columns at 6p: force or dY, then torque or dphi) are the Jacobian of
+ * ms__elastica_forces: indices and signs as the implicit stepper will use
+ * them. Same measured-truncation tolerance as check_jacobian. */
+static void chain_forces6(const chain *c, double *out) {
+  double F[3 * MAXP], T[3 * MAXP], err;
+  forces_of(c, NULL, F, T, &err);
+  for (size_t p = 0; p < c->np; p++)
+    for (int m = 0; m < 3; m++) {
+      out[6 * p + m] = F[3 * p + m];
+      out[6 * p + 3 + m] = T[3 * p + m];
+    }
+}
+
+static void chain_fd(const chain *c, size_t col, double h, double *out) {
+  chain cp = *c, cm = *c;
+  size_t p = col / 6;
+  int m = (int)(col % 6);
+  if (m < 3) {
+    cp.pos[3 * p + m] += h;
+    cm.pos[3 * p + m] -= h;
+  } else {
+    double w[3] = {0, 0, 0};
+    w[m - 3] = h;
+    rotate_frame(w, cp.axes + 9 * p);
+    w[m - 3] = -h;
+    rotate_frame(w, cm.axes + 9 * p);
+  }
+  double fp[6 * MAXP], fm[6 * MAXP];
+  chain_forces6(&cp, fp);
+  chain_forces6(&cm, fm);
+  for (size_t r = 0; r < 6 * c->np; r++) out[r] = (fp[r] - fm[r]) / (2 * h);
+}
+
+static void test_jacobian_chain(void **state) {
+  (void)state;
+  ms_rng g = {8080};
+  enum { NB = 4, NP = NB + 1, N6 = 6 * NP };
+  chain c;
+  double frame[9], origin[3] = {0.4, -0.3, 0.2};
+  random_frame(&g, frame);
+  straight_chain(&c, NB, frame, origin);
+  perturb_chain(&c, &g, 0.02, 0.1);
+  static double Jg[N6 * N6];
+  memset(Jg, 0, sizeof Jg);
+  for (size_t n = 0; n < c.nl; n++) {
+    const ms__link *lk = &c.links[n];
+    double J[144];
+    ms__elastica_link_jacobian(lk, ms__elastica_default_penalty(lk), c.pos, c.axes, c.radius, J);
+    const size_t at[2] = {6 * lk->i, 6 * lk->j};
+    for (int r = 0; r < 12; r++)
+      for (int q = 0; q < 12; q++) Jg[(at[r / 6] + r % 6) * N6 + at[q / 6] + q % 6] += J[r * 12 + q];
+  }
+  double jmax = max_abs(Jg, N6 * N6), X = 0;
+  for (size_t p = 0; p < c.np; p++) X += norm(c.pos + 3 * p) + c.radius[p];
+  /* rounding as in check_jacobian, with X the sum of all coordinate sizes
+   * and arms up to X */
+  double h = 1e-5, round = 4 * EPS * X * 2 * shear_k() * (1 + X) / h;
+  double d1[N6], d2[N6];
+  for (size_t col = 0; col < N6; col++) {
+    chain_fd(&c, col, h, d1);
+    chain_fd(&c, col, 2 * h, d2);
+    for (size_t r = 0; r < N6; r++) {
+      double trunc = fabs(d2[r] - d1[r]) / 3;
+      assert_true(trunc <= 1e-8 * jmax);
+      assert_close(Jg[r * N6 + col], d1[r], 0, 2 * trunc + round);
+    }
+  }
+}
+
 /* Exact identities of the Jacobian: a common translation changes nothing; a
  * common infinitesimal rotation w (dY = w x Y, dphi = w) turns every output
  * by w x (.). */
@@ -1014,6 +1084,7 @@ int main(void) {
       cmocka_unit_test(test_energy_translation),
       cmocka_unit_test(test_energy_small_rotation),
       cmocka_unit_test(test_jacobian_fd),
+      cmocka_unit_test(test_jacobian_chain),
       cmocka_unit_test(test_jacobian_rigid_modes),
       cmocka_unit_test(test_jacobian_straight),
       cmocka_unit_test(test_length_error),
