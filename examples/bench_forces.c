@@ -236,9 +236,10 @@ int main(void) {
     scene_free(&lat);
 
     /* Crossover: k side-by-side swimmers (15 k magnetic beads, one block). */
-    size_t crossover = 0;
-    const int ks[] = {1, 2, 3, 4, 6, 8, 16, 32, 64};
-    for (size_t c = 0; c < sizeof ks / sizeof ks[0]; c++) {
+    enum { NK = 9 };
+    const int ks[NK] = {1, 2, 3, 4, 6, 8, 16, 32, 64};
+    double ratio[NK];
+    for (size_t c = 0; c < NK; c++) {
       int k = ks[c];
       bench_scene sw = {0};
       if (!scene_swimmers(&sw, k, sp.n_beads, a, l, R, sp.chi, 2 * R + 2 * a)) return 1;
@@ -249,10 +250,13 @@ int main(void) {
       double td = mag_bench(kd, &sw, field, fp.mu0, MS__MAG_DENSE, 1, NULL);
       double ti = mag_bench(ki, &sw, field, fp.mu0, MS__MAG_ITERATIVE, 1, NULL);
       failed |= td < 0 || ti < 0;
-      if (!crossover && td > 0 && ti > 0 && ti < td) crossover = M;
+      ratio[c] = (td > 0 && ti > 0) ? td / ti : 0;
       scene_free(&sw);
     }
-    printf("mag_crossover_M = %zu\n", crossover);
+    /* smallest size from which CG is more than 10% faster at every larger size */
+    size_t from = 0;
+    for (size_t c = NK; c-- > 0 && ratio[c] > 1.1;) from = (size_t)ks[c] * (size_t)sp.n_beads;
+    printf("mag_cg_10pct_faster_from_M = %zu\n", from);
   }
 
   /* ==== Further sections go here, before the cleanup. Available: `one`

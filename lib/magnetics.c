@@ -50,12 +50,13 @@ struct ms__mag {
 void ms__mag_params_default(ms__mag_params *p) {
   if (!p) return;
   p->solver = MS__MAG_AUTO;
-  /* Measured crossover (examples/bench_forces.c, docs/magnetics.md): the dense
-   * solve costs ~9 M^3 flops, CG ~k M^2/2 pair terms with k ~ 10-15. */
+  /* Measured (examples/bench_forces.c, docs/magnetics.md): up to 45 beads the
+   * dense solve costs the same as warm-started CG within 5% and is exact; at
+   * 60 it is 13% slower, at 90 30%, at 240 2.2x (M^3 against ~7 M^2/2 pairs). */
   p->dense_max = 64;
   /* Forces are bilinear in m: a relative residual of 1e-12 keeps them within
    * ~1e-11 of the exact solve, far below any integrator's tolerance, and CG
-   * reaches it in ~10-15 iterations for chi ~ 1 (kappa(B) ~ 1.5). */
+   * reaches it in ~10 iterations cold, ~6 warm, for chi ~ 1 (kappa(B) ~ 1.3). */
   p->iter_tol = 1e-12;
   p->iter_max = 500;
   p->cross_coupling = 1;
@@ -142,7 +143,7 @@ ms_status ms__mag_create(size_t np, const double *radius, const double *chi, con
   m->idx = malloc(nalloc * sizeof *m->idx);
   m->rad = malloc(nalloc * sizeof *m->rad);
   m->sq = malloc(nalloc * sizeof *m->sq);
-  m->x = calloc(10 * 3 * nalloc, sizeof(double)); /* x y w b r p q z f, one spare */
+  m->x = calloc(9 * 3 * nalloc, sizeof(double)); /* x y w b r p q z f */
   m->mom = calloc(3 * np, sizeof(double));
   m->htot = calloc(3 * np, sizeof(double));
   if (!keys || !m->blk || !m->idx || !m->rad || !m->sq || !m->x || !m->mom || !m->htot) {

@@ -394,6 +394,8 @@ static void test_energy_gradient_fd(void **state) {
       if (fabs(F0[i] - fd) > err[c]) err[c] = fabs(F0[i] - fd);
     }
   }
+  print_message("# FD error / max|F|: h=1e-4 %.3g, h=0.02 %.3g, h=0.01 %.3g\n", err[0] / fmax,
+                err[1] / fmax, err[2] / fmax);
   assert_true(err[1] > 0 && err[2] > 0);
   assert_close(err[1] / err[2], 4.0, 0.01, 0);
   ms__mag_destroy(m);
@@ -640,6 +642,8 @@ static void test_dense_vs_iterative(void **state) {
   }
   bn = sqrt(bn);
   dy = sqrt(dy);
+  print_message("# |y_cg - y_dense| / |b| = %.3g (bound %.3g, G = %.3f)\n", dy / bn,
+                tol / (1 - G) + 1e-13, G);
   assert_true(dy <= tol * bn / (1 - G) + 1e-13 * bn);
   for (int n = 0; n < N; n++) {
     double bound = 0, mn = ms__norm3(m1 + 3 * n), dn, d[3];
