@@ -2,7 +2,7 @@
 if get_option('examples')
   foreach e : ['swim', 'bench_forces', 'bench_fcm', 'bench_spectral']
     if fs.is_file(e + '.c')
-      executable(e, e + '.c', dependencies : e == 'bench_forces' ? magswim_static_dep : magswim_dep, install : false)
+      executable(e, e + '.c', dependencies : e.startswith('bench_') ? magswim_static_dep : magswim_dep, install : false)
     endif
   endforeach
 endif
