@@ -57,7 +57,8 @@ typedef struct ms_fluid_params {
   int stresslet_iter_max;   /**< iteration cap of those solves, >= 1. Default 500. */
   size_t dense_max;         /**< unbounded, full level: solve the stresslets with a
                                  dense factorisation up to this many particles,
-                                 by conjugate gradient above. Default 512. */
+                                 by conjugate gradient above (any value; 0: always
+                                 CG). The dense path keeps 55 n^2 doubles. Default 512. */
   double box[3];            /**< periodic: box side lengths, > 0. Default 0 (unset). */
   double grid_tol;          /**< periodic: requested relative accuracy of the
                                  velocities, in [1e-12, 0.1]. Default 1e-4. */
@@ -89,6 +90,10 @@ MS_API ms_status ms_fluid_params_check(const ms_fluid_params *p, char *msg, size
  * too coarse for grid_tol with MS_ERR_GRID.
  * FFTW planning is not thread-safe: create periodic fluids from one thread at
  * a time (solving on distinct fluids from distinct threads is safe).
+ * Without the periodic backend compiled in (lib/fcm_spectral.c), a periodic
+ * request returns MS_ERR_INVALID. There is no handle to hold a message on
+ * failure: ms_fluid_params_check() says which parameter is wrong.
+ * @param n     number of particles, 1 <= n <= INT_MAX / 11 (LAPACK indices).
  * @param radii n radii, > 0; copied.
  * @param out   receives the handle; NULL on failure.
  * @return MS_OK or MS_ERR_NULL, MS_ERR_INVALID, MS_ERR_NONFINITE, MS_ERR_BOX,
