@@ -33,4 +33,54 @@ void ms__spectral_grid(const ms__spectral *s, int grid[3], int *support, double 
  * (for the benchmark). */
 void ms__spectral_timings(const ms__spectral *s, double *spread, double *fft, double *interp);
 
+/* ---- Extensions (tests, benchmark, diagnostics) ---- */
+
+/* How the rotation rate and the strain rate are integrated against Xi.
+ * ADJOINT (default): by parts, Omega_k = (1/2) eps_kij sum_g u_i d_j Xi dV and
+ * E_ij = -sym sum_g u_i d_j Xi dV, the exact transpose of the dipole
+ * spreading, so the discrete grand mobility is a symmetric Gram matrix and the
+ * stresslet CG works on an exactly symmetric operator; 3 inverse FFTs.
+ * FOURIER: vorticity (and, at the full level, strain) computed spectrally
+ * from u_k and averaged with Xi (eq. 18 read literally); 3 more inverse
+ * FFTs (8 at the full level), symmetric only to the grid tolerance. Both are consistent
+ * discretisations of (16)-(18) and agree to grid_tol. */
+typedef enum ms__spectral_deriv {
+  MS__SPECTRAL_ADJOINT = 0,
+  MS__SPECTRAL_FOURIER = 1
+} ms__spectral_deriv;
+
+typedef struct ms__spectral_opts {
+  ms__spectral_deriv deriv; /* default MS__SPECTRAL_ADJOINT */
+  unsigned fftw_flags;      /* FFTW planner rigour: FFTW_ESTIMATE (default, reproducible
+                               plans, no planning time), FFTW_MEASURE or FFTW_PATIENT */
+} ms__spectral_opts;
+
+void ms__spectral_opts_default(ms__spectral_opts *o);
+
+/* ms__spectral_create with options (NULL: defaults). */
+ms_status ms__spectral_create_ex(const ms_fluid_params *p, size_t n, const double *radii,
+                                 const ms__spectral_opts *o, ms__spectral **out, char *msg);
+
+/* One pass of (12)-(18) for given multipoles, without solving for S: force
+ * (3n) spread with Delta, torque (3n) and S (9n) as G = S + (1/2) eps.tau
+ * with grad Xi (either may be NULL, whatever the level). Returns V (17),
+ * O = half the Xi-averaged vorticity (18), and E (9n, may be NULL) the
+ * Xi-averaged strain rate, the left side of (16). No allocation. */
+ms_status ms__spectral_apply(ms__spectral *s, const double *pos, const double *force,
+                             const double *torque, const double *S, double *vel, double *rot,
+                             double *E, char *msg);
+
+/* CG iterations and final relative residual of the last full-level solve
+ * (0 and 0 below the full level). */
+void ms__spectral_stats(const ms__spectral *s, int *iterations, double *residual);
+
+/* The grid rule: for a requested relative accuracy tol at a level, the
+ * smallest sigma_X,min / dx and the truncation half-width of the envelopes
+ * in units of each particle's sigma_Delta (see docs/fcm_periodic.md). */
+void ms__spectral_rule(ms_fcm_level level, double tol, double *sigma_dx, double *half_width);
+
+/* Envelope widths of eqs. (14)-(15). */
+static inline double ms__sigma_delta(double a) { return a / sqrt(M_PI); }
+static inline double ms__sigma_xi(double a) { return a / cbrt(6.0 * sqrt(M_PI)); }
+
 #endif
