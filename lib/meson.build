@@ -2,7 +2,8 @@
 # up when their file exists, so parallel work can land one unit at a time.
 ms_sources = files('status.c', 'internal.c', 'field.c', 'swimmer.c')
 foreach u : ['magnetics', 'elastica', 'fcm_kernels', 'fcm_unbounded', 'fcm_spectral',
-             'fluid', 'farfield']
+             'fluid', 'farfield', 'stepper', 'stepper_explicit', 'stepper_implicit',
+             'checkpoint']
   if fs.is_file(u + '.c')
     ms_sources += files(u + '.c')
   endif

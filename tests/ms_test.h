@@ -45,6 +45,14 @@ static inline void ms_check_close(double got, double want, double rtol, double a
     }                                                                                \
   } while (0)
 
+/* A diagnostic line in the test log; the "# " prefix keeps it a TAP comment. */
+#define test_note(...)        \
+  do {                        \
+    printf("# ");             \
+    printf(__VA_ARGS__);      \
+    fflush(stdout);           \
+  } while (0)
+
 /* A small deterministic generator (xorshift64*) so property tests are
  * reproducible without global state. */
 typedef struct ms_rng {

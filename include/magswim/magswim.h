@@ -27,6 +27,8 @@
 #include <magswim/status.h>
 #include <magswim/field.h>
 #include <magswim/swimmer.h>
+#include <magswim/fluid.h>
+#include <magswim/stepper.h>
 #include <magswim/farfield.h>
 
 #endif

@@ -1,0 +1,220 @@
+/**
+ * @file stepper.h
+ * @brief Time integration of a scene: one or more swimmers in one field and
+ *        one fluid (eqs. 1-2 and 19-22).
+ *
+ * At every evaluation the stepper solves the induced dipoles (3-5), the link
+ * forces and torques (6-11) and the mobility problem (12-18), and moves the
+ * particles: dY/dt = V, d(t, p, q)/dt = Omega x (t, p, q).
+ *
+ * Two methods share the handle:
+ * - MS_METHOD_IMPLICIT (default): BDF2, started with one backward-Euler
+ *   step, solved by a modified Newton iteration in which the link forces and
+ *   the magnetic forces are implicit and the mobility is frozen over the step
+ *   at the state extrapolated to the new time (second order overall). The
+ *   step is set by accuracy (hundreds to thousands of steps per period).
+ * - MS_METHOD_EXPLICIT: the paper's explicit stiffly stable second-order
+ *   scheme (its ref. [22]), started with one Euler step. Stable only for
+ *   steps below the stiffest link mode's time scale (about 3e-7 of a period
+ *   at the paper's parameters): a reference for short runs and tests.
+ *
+ * The stepper borrows the swimmers, the field and the fluid: they must
+ * outlive it. After every accepted step it writes the new positions and axes
+ * back into the swimmers, so ms_swimmer_get_positions() shows the current
+ * state. A failed step (non-finite state, length error above tolerance,
+ * touching particles, Newton not converging) returns a status and leaves the
+ * stepper and the swimmers at the last good state.
+ *
+ * Nothing allocates after ms_stepper_create() except the file checkpoint calls.
+ */
+#ifndef MAGSWIM_STEPPER_H
+#define MAGSWIM_STEPPER_H
+
+#include <magswim/export.h>
+#include <magswim/field.h>
+#include <magswim/fluid.h>
+#include <magswim/status.h>
+#include <magswim/swimmer.h>
+
+#include <stddef.h>
+#include <stdint.h>
+
+MS_BEGIN_DECLS
+
+/** Time integration method. */
+typedef enum ms_method {
+  MS_METHOD_IMPLICIT = 0, /**< BDF2 + modified Newton (default). */
+  MS_METHOD_EXPLICIT = 1  /**< the paper's explicit second-order scheme. */
+} ms_method;
+
+/** Stepper parameters. Fill with ms_stepper_params_default() first. */
+typedef struct ms_stepper_params {
+  ms_method method;        /**< Default MS_METHOD_IMPLICIT. */
+  double dt;               /**< time step, > 0. 0 (the default) means: implicit,
+                                one field period / 1000; explicit has no default
+                                and refuses 0. */
+  double t0;               /**< initial time, finite. Default 0. */
+  double length_tol;       /**< largest relative link length error |D.t0 - l| / l
+                                an accepted state may have, in (0, 0.5).
+                                Default 1e-3 (the paper's bound). */
+  double penalty_scale;    /**< tension penalty as a multiple of the default
+                                24 kappa / l^3, > 0. Default 1. */
+  int magnetic_cross_coupling; /**< 1: beads of different swimmers interact
+                                    magnetically; 0: each swimmer alone (the
+                                    paper's Sec. III C). Default 1. */
+  double newton_tol;       /**< implicit: stop when the largest Newton update
+                                of a position (in bead radii) or of a rotation
+                                (radians) is below this, in (0, 1e-2). Default 1e-10. */
+  int newton_max_iter;     /**< implicit: iterations before the Jacobian is
+                                rebuilt and, failing again, the step is refused
+                                with MS_ERR_NOCONV; in [2, 200]. Default 10. */
+} ms_stepper_params;
+
+/** Opaque stepper handle. */
+typedef struct ms_stepper ms_stepper;
+
+/**
+ * Progress callback, called after each accepted step by ms_stepper_advance().
+ * @param t     time reached. @param t_end target time. @param steps steps taken so far.
+ * @param user  ms_stepper_set_progress's pointer.
+ * @return MS_OK to continue; anything else stops the advance, which then
+ *         returns MS_ERR_CALLBACK with the state at time t kept.
+ */
+typedef ms_status (*ms_progress_fn)(double t, double t_end, uint64_t steps, void *user);
+
+/** @brief Fills p with the defaults listed in ms_stepper_params. */
+MS_API ms_status ms_stepper_params_default(ms_stepper_params *p);
+
+/** @brief Checks parameters as ms_stepper_create() does; msg (may be NULL) says what is wrong. */
+MS_API ms_status ms_stepper_params_check(const ms_stepper_params *p, char *msg, size_t msglen);
+
+/**
+ * @brief Creates a stepper for a scene.
+ * @param p        parameters (copied).
+ * @param swimmers nswim >= 1 distinct swimmers, borrowed. Their particles are
+ *                 numbered swimmer after swimmer (beads, then the sphere).
+ * @param field    the applied field, borrowed.
+ * @param fluid    the fluid solver, borrowed; created for exactly these
+ *                 particles (see ms_fluid_create_for_swimmers(); MS_ERR_SIZE
+ *                 otherwise). One fluid serves one stepper at a time.
+ * @param out      receives the handle, NULL on failure.
+ * @return MS_OK; MS_ERR_NULL, MS_ERR_INVALID, MS_ERR_NONFINITE, MS_ERR_SIZE,
+ *         MS_ERR_OVERLAP if particles of different swimmers touch,
+ *         MS_ERR_LENGTH if the start already breaks length_tol, MS_ERR_NOMEM.
+ *         ms_stepper_params_check() explains a parameter failure in words.
+ */
+MS_API ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
+                                   size_t nswim, const ms_field *field, ms_fluid *fluid,
+                                   ms_stepper **out);
+
+/** @brief Frees a stepper; NULL is a no-op. The borrowed objects are not touched. */
+MS_API void ms_stepper_destroy(ms_stepper *s);
+
+/**
+ * @brief Advances the time by dt.
+ * The explicit method takes one step. The implicit method takes one step
+ * when its Newton iteration converges; an attempt that fails (no
+ * convergence, a non-finite or too stretched or touching trial state) is
+ * retried at half the size, and the pieces grow back by factors of two, down
+ * to dt / 4096 (counted by ms_stepper_rejected_steps()).
+ * @return MS_OK; MS_ERR_UNSTABLE (non-finite state), MS_ERR_LENGTH,
+ *         MS_ERR_OVERLAP, MS_ERR_NOCONV, MS_ERR_CALLBACK (field callback),
+ *         MS_ERR_LINALG; on failure the state is the last accepted one and
+ *         ms_stepper_last_error() explains.
+ */
+MS_API ms_status ms_stepper_step(ms_stepper *s);
+
+/**
+ * @brief Steps until the time reaches t_end (the last step is shortened to
+ *        land on t_end exactly when needed; the step size then returns to dt).
+ * @return as ms_stepper_step(); MS_ERR_INVALID if t_end is before the current time.
+ */
+MS_API ms_status ms_stepper_advance(ms_stepper *s, double t_end);
+
+/** @brief Sets (or with fn = NULL clears) the progress callback of ms_stepper_advance(). */
+MS_API ms_status ms_stepper_set_progress(ms_stepper *s, ms_progress_fn fn, void *user);
+
+/** @brief Current time. */
+MS_API double ms_stepper_time(const ms_stepper *s);
+/** @brief Accepted steps since creation (or since the restored state's creation). */
+MS_API uint64_t ms_stepper_steps(const ms_stepper *s);
+/** @brief Right-hand-side evaluations (force evaluations) so far. */
+MS_API uint64_t ms_stepper_rhs_evals(const ms_stepper *s);
+/** @brief Newton matrix factorisations so far (0 for the explicit method). */
+MS_API uint64_t ms_stepper_jacobian_builds(const ms_stepper *s);
+/** @brief Implicit step attempts that failed and were retried at half the size. */
+MS_API uint64_t ms_stepper_rejected_steps(const ms_stepper *s);
+/** @brief Largest relative link length error seen on accepted states. */
+MS_API double ms_stepper_max_length_error(const ms_stepper *s);
+/** @brief Number of particles of the scene. */
+MS_API size_t ms_stepper_n_particles(const ms_stepper *s);
+/** @brief The step size in use. */
+MS_API double ms_stepper_dt(const ms_stepper *s);
+/** @brief The message of the last failure ("" if none); never NULL. */
+MS_API const char *ms_stepper_last_error(const ms_stepper *s);
+
+/**
+ * @brief Velocities and rotation rates of the last step (3n each, may be NULL).
+ * Explicit: those of the state the step started from. Implicit: those the
+ * step used at its end (with the mobility of the extrapolated state).
+ */
+MS_API ms_status ms_stepper_last_velocities(const ms_stepper *s, double *vel, double *rot,
+                                            size_t len);
+
+/**
+ * @brief Evaluates everything at the current state, without stepping.
+ * Any output may be NULL; each non-NULL buffer has 3n doubles (stresslets 9n):
+ * total force (magnetic + elastic) and elastic torque on each particle, the
+ * induced moments, velocities, rotation rates and FCM stresslets from a fresh
+ * fluid solve at this state. Counts as one right-hand-side evaluation.
+ */
+typedef struct ms_evaluation {
+  double *force;     /**< 3n: F_mag + F_elas. */
+  double *torque;    /**< 3n: tau_elas. */
+  double *moment;    /**< 3n: induced dipoles m_n (zero for the sphere). */
+  double *vel;       /**< 3n: V_n (17). */
+  double *rot;       /**< 3n: Omega_n (18). */
+  double *stresslet; /**< 9n: S_n (zero below MS_FCM_FULL). */
+} ms_evaluation;
+
+/** @brief See ms_evaluation. @param len the particle count n the buffers are sized for. */
+MS_API ms_status ms_stepper_evaluate(ms_stepper *s, const ms_evaluation *out, size_t len);
+
+/** @brief Bytes needed by ms_stepper_save(). */
+MS_API size_t ms_stepper_state_size(const ms_stepper *s);
+
+/**
+ * @brief Saves the complete integrator state (time, steps, positions, axes,
+ *        history, warm starts and Jacobian) into buf, so that a stepper of the
+ *        same scene restored from it continues bit-for-bit as this one would.
+ * @param len at least ms_stepper_state_size() (MS_ERR_SIZE).
+ */
+MS_API ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len);
+
+/**
+ * @brief Restores a state saved by ms_stepper_save() from a stepper of the
+ *        same scene (same particle count, radii, parameters and method).
+ * @return MS_OK; MS_ERR_FORMAT for a truncated, corrupt or foreign buffer
+ *         (nothing changed); MS_ERR_SIZE for a wrong length. Writes the
+ *         restored positions and axes into the swimmers.
+ */
+MS_API ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len);
+
+/**
+ * @brief Writes the state to a file atomically (a temporary file in the same
+ *        directory, flushed, then renamed over path), so an interrupted write
+ *        never leaves a corrupt checkpoint.
+ * @return MS_OK, MS_ERR_IO (message names the file and the system error), MS_ERR_NOMEM.
+ */
+MS_API ms_status ms_stepper_checkpoint_write(ms_stepper *s, const char *path);
+
+/**
+ * @brief Reads a checkpoint written by ms_stepper_checkpoint_write().
+ * @return MS_OK; MS_ERR_IO if it cannot be read; MS_ERR_FORMAT if it is
+ *         truncated, corrupt or from another scene (nothing changed).
+ */
+MS_API ms_status ms_stepper_checkpoint_read(ms_stepper *s, const char *path);
+
+MS_END_DECLS
+
+#endif

@@ -1,0 +1,255 @@
+/* Saving and restoring the integrator state, in memory and in files.
+ *
+ * Layout (native byte order; the header records it so a file from a machine
+ * of the other order is refused, not misread):
+ *   8  magic "MSWIMCK1"
+ *   4  format version (1)       4  byte-order mark 0x01020304
+ *   8  total size in bytes      8  scene fingerprint (FNV-1a of the scene
+ *                                  and of the parameters that shape the state)
+ *   ... the state, doubles and counters, in the order of write_state()
+ *   8  FNV-1a checksum of every byte before it
+ * Everything that influences later steps is saved, including the cached
+ * magnetic Jacobian and its age, so a restored run continues bit-for-bit. */
+#include "stepper_internal.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static const char magic[8] = {'M', 'S', 'W', 'I', 'M', 'C', 'K', '1'};
+#define CK_VERSION 1u
+#define CK_BOM 0x01020304u
+#define CK_HEADER 32u
+
+static uint64_t fnv1a(uint64_t h, const void *data, size_t n) {
+  const unsigned char *p = data;
+  for (size_t i = 0; i < n; i++) {
+    h ^= p[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+#define FNV_SEED 14695981039346656037ULL
+
+/* Identifies the scene: particle count, radii, susceptibilities, links and
+ * the parameters that change what the state means. */
+static uint64_t fingerprint(const ms_stepper *s) {
+  uint64_t h = FNV_SEED;
+  uint64_t np = s->np, nl = s->scene.nlinks, ns = s->nswim;
+  uint32_t method = (uint32_t)s->p.method;
+  h = fnv1a(h, &np, sizeof np);
+  h = fnv1a(h, &nl, sizeof nl);
+  h = fnv1a(h, &ns, sizeof ns);
+  h = fnv1a(h, &method, sizeof method);
+  h = fnv1a(h, s->scene.radius, np * sizeof(double));
+  h = fnv1a(h, s->scene.chi, np * sizeof(double));
+  h = fnv1a(h, s->penalty, nl * sizeof(double));
+  for (size_t l = 0; l < nl; l++) {
+    const ms__link *L = &s->scene.links[l];
+    double v[3] = {L->length, L->kappa, L->twist};
+    uint64_t ij[2] = {L->i, L->j};
+    h = fnv1a(h, v, sizeof v);
+    h = fnv1a(h, ij, sizeof ij);
+  }
+  return h;
+}
+
+/* The state as a list of (pointer, bytes) pieces, in file order. */
+typedef struct {
+  void *ptr;
+  size_t bytes;
+} piece;
+
+static size_t state_pieces(ms_stepper *s, piece *out) {
+  size_t np = s->np, nd = s->ndof, k = 0;
+  int imp = s->p.method == MS_METHOD_IMPLICIT;
+  piece list[] = {
+      {&s->t, sizeof s->t},
+      {&s->dt, sizeof s->dt},
+      {&s->last_h, sizeof s->last_h},
+      {&s->steps, sizeof s->steps},
+      {&s->rhs_evals, sizeof s->rhs_evals},
+      {&s->jac_builds, sizeof s->jac_builds},
+      {&s->rejected, sizeof s->rejected},
+      {&s->max_len_err, sizeof s->max_len_err},
+      {s->pos, 3 * np * sizeof(double)},
+      {s->axes, 9 * np * sizeof(double)},
+      {s->prev_pos, 3 * np * sizeof(double)},
+      {s->prev_axes, 9 * np * sizeof(double)},
+      {s->prev_vel, 3 * np * sizeof(double)},
+      {s->prev_rot, 3 * np * sizeof(double)},
+      {s->inc, nd * sizeof(double)},
+      {s->vel, 3 * np * sizeof(double)},
+      {s->rot, 3 * np * sizeof(double)},
+      {&s->have_kmag, sizeof s->have_kmag},
+      {&s->kmag_age, sizeof s->kmag_age},
+      {imp ? s->Kmag : NULL, imp ? nd * nd * sizeof(double) : 0},
+  };
+  for (size_t i = 0; i < sizeof list / sizeof list[0]; i++)
+    if (list[i].bytes) {
+      if (out) out[k] = list[i];
+      k++;
+    }
+  return k;
+}
+
+#define MAX_PIECES 32
+
+size_t ms_stepper_state_size(const ms_stepper *s) {
+  if (!s) return 0;
+  piece pcs[MAX_PIECES];
+  size_t n = state_pieces((ms_stepper *)s, pcs), total = CK_HEADER + 8;
+  for (size_t i = 0; i < n; i++) total += pcs[i].bytes;
+  return total;
+}
+
+ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len) {
+  if (!s || !buf) return MS_ERR_NULL;
+  size_t need = ms_stepper_state_size(s);
+  if (len < need) return MS_ERR_SIZE;
+  unsigned char *b = buf;
+  uint32_t ver = CK_VERSION, bom = CK_BOM;
+  uint64_t total = need, fp = fingerprint(s);
+  memcpy(b, magic, 8);
+  memcpy(b + 8, &ver, 4);
+  memcpy(b + 12, &bom, 4);
+  memcpy(b + 16, &total, 8);
+  memcpy(b + 24, &fp, 8);
+  size_t off = CK_HEADER;
+  piece pcs[MAX_PIECES];
+  size_t n = state_pieces((ms_stepper *)s, pcs);
+  for (size_t i = 0; i < n; i++) {
+    memcpy(b + off, pcs[i].ptr, pcs[i].bytes);
+    off += pcs[i].bytes;
+  }
+  uint64_t sum = fnv1a(FNV_SEED, b, off);
+  memcpy(b + off, &sum, 8);
+  return MS_OK;
+}
+
+/* Checks a buffer without changing anything. */
+static ms_status validate(ms_stepper *s, const unsigned char *b, size_t len) {
+  size_t need = ms_stepper_state_size(s);
+  if (len < CK_HEADER + 8)
+    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint of %zu bytes is truncated", len);
+  if (memcmp(b, magic, 8) != 0)
+    return ms__fail(s->msg, MS_ERR_FORMAT, "not a libmagswim checkpoint (bad magic)");
+  uint32_t ver, bom;
+  uint64_t total, fp, sum;
+  memcpy(&ver, b + 8, 4);
+  memcpy(&bom, b + 12, 4);
+  memcpy(&total, b + 16, 8);
+  memcpy(&fp, b + 24, 8);
+  if (bom != CK_BOM)
+    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint has the other byte order");
+  if (ver != CK_VERSION)
+    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint format version %u, this library reads %u",
+                    ver, CK_VERSION);
+  if (total != len || len != need)
+    return ms__fail(s->msg, MS_ERR_FORMAT,
+                    "checkpoint is %zu bytes, its header says %llu, this scene needs %zu", len,
+                    (unsigned long long)total, need);
+  if (fp != fingerprint(s))
+    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint is from a different scene or method");
+  memcpy(&sum, b + len - 8, 8);
+  if (sum != fnv1a(FNV_SEED, b, len - 8))
+    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint checksum mismatch (corrupt)");
+  return MS_OK;
+}
+
+ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len) {
+  if (!s || !buf) return MS_ERR_NULL;
+  const unsigned char *b = buf;
+  ms_status st = validate(s, b, len);
+  if (st != MS_OK) return st;
+  size_t off = CK_HEADER;
+  piece pcs[MAX_PIECES];
+  size_t n = state_pieces(s, pcs);
+  for (size_t i = 0; i < n; i++) {
+    memcpy(pcs[i].ptr, b + off, pcs[i].bytes);
+    off += pcs[i].bytes;
+  }
+  ms__stepper_scatter(s); /* the swimmers follow the restored state */
+  return MS_OK;
+}
+
+/* Raw copies of the state pieces, for rolling a failed step back. */
+size_t ms__stepper_snapshot_size(ms_stepper *s) {
+  piece pcs[MAX_PIECES];
+  size_t n = state_pieces(s, pcs), total = 0;
+  for (size_t i = 0; i < n; i++) total += pcs[i].bytes;
+  return total;
+}
+
+void ms__stepper_snapshot(ms_stepper *s, void *buf, int restore) {
+  piece pcs[MAX_PIECES];
+  size_t n = state_pieces(s, pcs), off = 0;
+  unsigned char *b = buf;
+  for (size_t i = 0; i < n; i++) {
+    if (restore)
+      memcpy(pcs[i].ptr, b + off, pcs[i].bytes);
+    else
+      memcpy(b + off, pcs[i].ptr, pcs[i].bytes);
+    off += pcs[i].bytes;
+  }
+}
+
+ms_status ms_stepper_checkpoint_write(ms_stepper *s, const char *path) {
+  if (!s || !path) return MS_ERR_NULL;
+  size_t len = ms_stepper_state_size(s);
+  unsigned char *buf = malloc(len);
+  if (!buf) return MS_ERR_NOMEM;
+  ms_stepper_save(s, buf, len);
+  size_t plen = strlen(path);
+  char *tmp = malloc(plen + 16);
+  if (!tmp) {
+    free(buf);
+    return MS_ERR_NOMEM;
+  }
+  snprintf(tmp, plen + 16, "%s.tmp", path);
+  ms_status st = MS_OK;
+  FILE *f = fopen(tmp, "wb");
+  if (!f) {
+    st = ms__fail(s->msg, MS_ERR_IO, "cannot create %s: %s", tmp, strerror(errno));
+  } else {
+    int bad = fwrite(buf, 1, len, f) != len;
+    bad |= fflush(f) != 0;
+    bad |= fsync(fileno(f)) != 0; /* on disk before the rename makes it visible */
+    bad |= fclose(f) != 0;
+    if (bad) {
+      st = ms__fail(s->msg, MS_ERR_IO, "cannot write %s: %s", tmp, strerror(errno));
+      remove(tmp);
+    } else if (rename(tmp, path) != 0) {
+      st = ms__fail(s->msg, MS_ERR_IO, "cannot rename %s to %s: %s", tmp, path, strerror(errno));
+      remove(tmp);
+    }
+  }
+  free(tmp);
+  free(buf);
+  return st;
+}
+
+ms_status ms_stepper_checkpoint_read(ms_stepper *s, const char *path) {
+  if (!s || !path) return MS_ERR_NULL;
+  FILE *f = fopen(path, "rb");
+  if (!f) return ms__fail(s->msg, MS_ERR_IO, "cannot open %s: %s", path, strerror(errno));
+  size_t need = ms_stepper_state_size(s);
+  /* read one byte more than needed so that a longer file is recognised */
+  unsigned char *buf = malloc(need + 1);
+  if (!buf) {
+    fclose(f);
+    return MS_ERR_NOMEM;
+  }
+  size_t got = fread(buf, 1, need + 1, f);
+  int err = ferror(f);
+  fclose(f);
+  ms_status st;
+  if (err)
+    st = ms__fail(s->msg, MS_ERR_IO, "cannot read %s", path);
+  else
+    st = ms_stepper_restore(s, buf, got);
+  free(buf);
+  return st;
+}

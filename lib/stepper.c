@@ -1,0 +1,468 @@
+/* The stepper handle: scene assembly, the right-hand side (eqs. 1-2 with
+ * 3-11), state checks, the driver and the getters. The two methods live in
+ * stepper_explicit.c and stepper_implicit.c. */
+#include "stepper_internal.h"
+
+#include "elastica.h"
+#include "fluid_internal.h"
+#include "swimmer_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+ms_status ms_stepper_params_default(ms_stepper_params *p) {
+  if (!p) return MS_ERR_NULL;
+  memset(p, 0, sizeof *p);
+  p->method = MS_METHOD_IMPLICIT;
+  p->dt = 0.0;
+  p->t0 = 0.0;
+  p->length_tol = 1e-3;
+  p->penalty_scale = 1.0;
+  p->magnetic_cross_coupling = 1;
+  p->newton_tol = 1e-10;
+  p->newton_max_iter = 10;
+  return MS_OK;
+}
+
+static ms_status check_params(const ms_stepper_params *p, char *msg) {
+  if (p->method != MS_METHOD_IMPLICIT && p->method != MS_METHOD_EXPLICIT)
+    return ms__fail(msg, MS_ERR_INVALID, "method %d is neither implicit nor explicit",
+                    (int)p->method);
+  const double v[5] = {p->dt, p->t0, p->length_tol, p->penalty_scale, p->newton_tol};
+  const char *names[5] = {"dt", "t0", "length_tol", "penalty_scale", "newton_tol"};
+  for (int i = 0; i < 5; i++)
+    if (!isfinite(v[i])) return ms__fail(msg, MS_ERR_NONFINITE, "stepper %s is not finite", names[i]);
+  if (p->method == MS_METHOD_EXPLICIT ? !(p->dt > 0) : !(p->dt >= 0))
+    return ms__fail(msg, MS_ERR_INVALID, "dt = %g must be > 0%s", p->dt,
+                    p->method == MS_METHOD_EXPLICIT ? " for the explicit method" : " (0: default)");
+  if (!(p->length_tol > 0 && p->length_tol < 0.5))
+    return ms__fail(msg, MS_ERR_INVALID, "length_tol = %g must be in (0, 0.5)", p->length_tol);
+  if (!(p->penalty_scale > 0))
+    return ms__fail(msg, MS_ERR_INVALID, "penalty_scale = %g must be > 0", p->penalty_scale);
+  if (p->magnetic_cross_coupling != 0 && p->magnetic_cross_coupling != 1)
+    return ms__fail(msg, MS_ERR_INVALID, "magnetic_cross_coupling = %d must be 0 or 1",
+                    p->magnetic_cross_coupling);
+  if (!(p->newton_tol > 0 && p->newton_tol < 1e-2))
+    return ms__fail(msg, MS_ERR_INVALID, "newton_tol = %g must be in (0, 1e-2)", p->newton_tol);
+  if (p->newton_max_iter < 2 || p->newton_max_iter > 200)
+    return ms__fail(msg, MS_ERR_INVALID, "newton_max_iter = %d must be in [2, 200]",
+                    p->newton_max_iter);
+  return MS_OK;
+}
+
+ms_status ms_stepper_params_check(const ms_stepper_params *p, char *msg, size_t msglen) {
+  char buf[MS_MSG_LEN] = "";
+  ms_status st = p ? check_params(p, buf) : ms__fail(buf, MS_ERR_NULL, "stepper params are NULL");
+  ms__copy_msg(msg, msglen, buf);
+  return st;
+}
+
+void ms_stepper_destroy(ms_stepper *s) {
+  if (!s) return;
+  ms__mag_destroy(s->mag);
+  double *bufs[] = {s->scene.radius, s->scene.chi, s->penalty, s->pos, s->axes, s->prev_pos,
+                    s->prev_axes, s->prev_vel, s->prev_rot, s->inc, s->vel, s->rot, s->force,
+                    s->torque, s->gen, s->w, s->tpos, s->taxes, s->xpos, s->xaxes, s->M, s->K,
+                    s->Kmag, s->J, s->u, s->du, s->res, s->u_hist, s->pred, s->u_try, s->res_try, s->fd_plus, s->fd_minus};
+  for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++) free(bufs[i]);
+  free(s->scene.group);
+  free(s->scene.first);
+  free(s->scene.links);
+  free(s->ipiv);
+  free(s->snapshot);
+  free(s->swimmers);
+  free(s);
+}
+
+/* Largest |H| over one field period, sampled at 64 points (exact to 0.1 %
+ * for the built-in fields, whose magnitude varies as a single harmonic). */
+static double peak_field(const ms_field *f, double t0) {
+  double T = ms_field_period(f), peak = 0.0;
+  for (int k = 0; k < 64; k++) {
+    double H[3];
+    if (ms_field_eval(f, t0 + T * k / 64.0, H) != MS_OK) continue;
+    double h = ms__norm3(H);
+    if (h > peak) peak = h;
+  }
+  return peak;
+}
+
+/* Tension in the middle of a long straight chain of beads (radius a,
+ * centres r apart, susceptibility chi) aligned with a field of magnitude H:
+ * each moment m = alpha H / (1 - alpha zeta(3) / (pi r^3)) with
+ * alpha = (4/3) pi chi a^3 (eqs. 3-4 summed along the chain), and the pairs
+ * straddling the middle pull with 6 mu0 m^2 zeta(3) / (4 pi r^4) in all. */
+static double chain_tension(double a, double r, double chi, double H, double mu0) {
+  const double zeta3 = 1.2020569031595943;
+  double alpha = 4.0 / 3.0 * M_PI * chi * a * a * a;
+  double denom = 1.0 - alpha * zeta3 / (M_PI * r * r * r);
+  if (!(denom > 0.05)) denom = 0.05; /* beyond chi ~ 6 the estimate is only a scale */
+  double m = alpha * H / denom;
+  return 6.0 * mu0 * m * m * zeta3 / (4.0 * M_PI * r * r * r * r);
+}
+
+/* Flattens the swimmers into the scene arrays and the state. */
+static ms_status build_scene(ms_stepper *s, ms_swimmer *const *sw) {
+  size_t np = 0, nl = 0;
+  for (size_t k = 0; k < s->nswim; k++) {
+    np += sw[k]->np;
+    nl += (size_t)sw[k]->p.n_beads; /* N - 1 bead links and one to the sphere */
+  }
+  s->np = np;
+  s->ndof = 6 * np;
+  ms__scene *sc = &s->scene;
+  sc->np = np;
+  sc->nlinks = nl;
+  sc->nswim = s->nswim;
+  sc->radius = malloc(np * sizeof(double));
+  sc->chi = malloc(np * sizeof(double));
+  sc->group = malloc(np * sizeof(int));
+  sc->first = malloc((s->nswim + 1) * sizeof(size_t));
+  sc->links = malloc(nl * sizeof(ms__link));
+  s->penalty = malloc(nl * sizeof(double));
+  if (!sc->radius || !sc->chi || !sc->group || !sc->first || !sc->links || !s->penalty)
+    return MS_ERR_NOMEM;
+  size_t i0 = 0, l0 = 0;
+  s->min_radius = INFINITY;
+  ms_field_params fp;
+  ms_field_get_params(s->field, &fp);
+  double Hpeak = peak_field(s->field, s->p.t0);
+  for (size_t k = 0; k < s->nswim; k++) {
+    const ms_swimmer *w = sw[k];
+    sc->first[k] = i0;
+    for (size_t i = 0; i < w->np; i++) {
+      int sphere = i + 1 == w->np;
+      sc->radius[i0 + i] = ms__swimmer_radius(w, i);
+      sc->chi[i0 + i] = sphere ? 0.0 : w->p.chi; /* the sphere is not magnetic */
+      sc->group[i0 + i] = (int)k;
+      if (sc->radius[i0 + i] < s->min_radius) s->min_radius = sc->radius[i0 + i];
+      if (i + 1 < w->np) {
+        ms__link *L = &sc->links[l0];
+        L->i = i0 + i;
+        L->j = i0 + i + 1;
+        L->length = w->p.link_length;
+        L->kappa = w->p.kappa;
+        L->twist = w->p.twist_modulus;
+        /* the default tension stiffness: 24 kappa / l^3, raised where the
+         * magnetic tension would otherwise stretch a link by more than half
+         * the length tolerance (short or strongly driven filaments) */
+        double Ft = chain_tension(w->p.bead_radius, 2 * w->p.bead_radius + w->p.link_length,
+                                  w->p.chi, Hpeak, fp.mu0);
+        double k_force = 2.0 * Ft / (L->length * s->p.length_tol);
+        double k_shear = ms__elastica_default_penalty(L);
+        s->penalty[l0] = s->p.penalty_scale * (k_force > k_shear ? k_force : k_shear);
+        l0++;
+      }
+    }
+    i0 += w->np;
+  }
+  sc->first[s->nswim] = i0;
+  return ms__elastica_validate(np, nl, sc->links, s->penalty, sc->radius, s->msg);
+}
+
+/* Copies the swimmers' current state into the stepper. */
+static void gather_state(ms_stepper *s) {
+  for (size_t k = 0; k < s->nswim; k++) {
+    size_t i0 = s->scene.first[k];
+    memcpy(s->pos + 3 * i0, s->swimmers[k]->pos, 3 * s->swimmers[k]->np * sizeof(double));
+    memcpy(s->axes + 9 * i0, s->swimmers[k]->axes, 9 * s->swimmers[k]->np * sizeof(double));
+  }
+}
+
+/* Writes the stepper's state back into the swimmers. */
+void ms__stepper_scatter(ms_stepper *s) {
+  for (size_t k = 0; k < s->nswim; k++) {
+    size_t i0 = s->scene.first[k];
+    memcpy(s->swimmers[k]->pos, s->pos + 3 * i0, 3 * s->swimmers[k]->np * sizeof(double));
+    memcpy(s->swimmers[k]->axes, s->axes + 9 * i0, 9 * s->swimmers[k]->np * sizeof(double));
+  }
+}
+
+static double *alloc_doubles(size_t n, int *fail) {
+  double *p = calloc(n ? n : 1, sizeof(double));
+  if (!p) *fail = 1;
+  return p;
+}
+
+ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
+                            size_t nswim, const ms_field *field, ms_fluid *fluid,
+                            ms_stepper **out) {
+  if (out) *out = NULL;
+  if (!p || !swimmers || !field || !fluid || !out) return MS_ERR_NULL;
+  ms_status st = check_params(p, NULL);
+  if (st != MS_OK) return st;
+  if (nswim == 0) return MS_ERR_INVALID;
+  for (size_t k = 0; k < nswim; k++) {
+    if (!swimmers[k]) return MS_ERR_NULL;
+    for (size_t j = 0; j < k; j++)
+      if (swimmers[j] == swimmers[k]) return MS_ERR_INVALID; /* one swimmer listed twice */
+  }
+  ms_stepper *s = calloc(1, sizeof *s);
+  if (!s) return MS_ERR_NOMEM;
+  s->p = *p;
+  s->nswim = nswim;
+  s->field = field;
+  s->fluid = fluid;
+  s->swimmers = malloc(nswim * sizeof *s->swimmers);
+  if (!s->swimmers) {
+    ms_stepper_destroy(s);
+    return MS_ERR_NOMEM;
+  }
+  memcpy(s->swimmers, swimmers, nswim * sizeof *s->swimmers);
+  st = build_scene(s, swimmers);
+  if (st != MS_OK) {
+    ms_stepper_destroy(s);
+    return st;
+  }
+  if (ms_fluid_n_particles(fluid) != s->np) {
+    ms_stepper_destroy(s);
+    return MS_ERR_SIZE;
+  }
+  size_t np = s->np, nd = s->ndof;
+  int fail = 0;
+  s->pos = alloc_doubles(3 * np, &fail);
+  s->axes = alloc_doubles(9 * np, &fail);
+  s->prev_pos = alloc_doubles(3 * np, &fail);
+  s->prev_axes = alloc_doubles(9 * np, &fail);
+  s->prev_vel = alloc_doubles(3 * np, &fail);
+  s->prev_rot = alloc_doubles(3 * np, &fail);
+  s->inc = alloc_doubles(nd, &fail);
+  s->vel = alloc_doubles(3 * np, &fail);
+  s->rot = alloc_doubles(3 * np, &fail);
+  s->force = alloc_doubles(3 * np, &fail);
+  s->torque = alloc_doubles(3 * np, &fail);
+  s->gen = alloc_doubles(nd, &fail);
+  s->w = alloc_doubles(nd, &fail);
+  s->tpos = alloc_doubles(3 * np, &fail);
+  s->taxes = alloc_doubles(9 * np, &fail);
+  s->xpos = alloc_doubles(3 * np, &fail);
+  s->xaxes = alloc_doubles(9 * np, &fail);
+  if (p->method == MS_METHOD_IMPLICIT) {
+    s->M = alloc_doubles(nd * nd, &fail);
+    s->K = alloc_doubles(nd * nd, &fail);
+    s->Kmag = alloc_doubles(nd * nd, &fail);
+    s->J = alloc_doubles(nd * nd, &fail);
+    s->ipiv = calloc(nd, sizeof(int));
+    if (!s->ipiv) fail = 1;
+    s->u = alloc_doubles(nd, &fail);
+    s->du = alloc_doubles(nd, &fail);
+    s->res = alloc_doubles(nd, &fail);
+    s->u_hist = alloc_doubles(nd, &fail);
+    s->pred = alloc_doubles(nd, &fail);
+    s->u_try = alloc_doubles(nd, &fail);
+    s->res_try = alloc_doubles(nd, &fail);
+    s->fd_plus = alloc_doubles(3 * np, &fail);
+    s->fd_minus = alloc_doubles(3 * np, &fail);
+  }
+  if (fail) {
+    ms_stepper_destroy(s);
+    return MS_ERR_NOMEM;
+  }
+  ms__mag_params mp;
+  ms__mag_params_default(&mp);
+  mp.cross_coupling = p->magnetic_cross_coupling;
+  st = ms__mag_create(np, s->scene.radius, s->scene.chi, s->scene.group, &mp, &s->mag);
+  if (st != MS_OK) {
+    ms_stepper_destroy(s);
+    return st;
+  }
+  s->snapshot = malloc(ms__stepper_snapshot_size(s));
+  if (!s->snapshot) {
+    ms_stepper_destroy(s);
+    return MS_ERR_NOMEM;
+  }
+  gather_state(s);
+  s->period = ms_field_period(field);
+  s->t = p->t0;
+  s->dt = p->dt > 0 ? p->dt : s->period / 1000.0;
+  /* the start must already be a valid state */
+  double len_err = ms__elastica_length_error(s->scene.nlinks, s->scene.links, s->pos, s->axes,
+                                             s->scene.radius);
+  st = ms__stepper_check_state(s, s->pos, s->axes, len_err);
+  if (st != MS_OK) {
+    ms_stepper_destroy(s);
+    return st;
+  }
+  s->max_len_err = len_err;
+  *out = s;
+  return MS_OK;
+}
+
+ms_status ms__stepper_forces(ms_stepper *s, const double *pos, const double *axes, double t,
+                             double *len_err) {
+  double H[3];
+  ms_status st = ms_field_eval(s->field, t, H);
+  if (st != MS_OK)
+    return ms__fail(s->msg, st, "field evaluation at t = %.17g failed: %s", t, ms_strerror(st));
+  double mu0;
+  {
+    ms_field_params fp;
+    ms_field_get_params(s->field, &fp);
+    mu0 = fp.mu0;
+  }
+  st = ms__mag_forces(s->mag, pos, H, mu0, s->force);
+  if (st != MS_OK)
+    return ms__fail(s->msg, st, "magnetic solve at t = %.17g: %s", t, ms__mag_error(s->mag));
+  memset(s->torque, 0, 3 * s->np * sizeof(double));
+  ms__elastica_forces(s->scene.nlinks, s->scene.links, s->penalty, pos, axes, s->scene.radius,
+                      s->force, s->torque, len_err);
+  s->rhs_evals++;
+  return MS_OK;
+}
+
+ms_status ms__stepper_check_state(ms_stepper *s, const double *pos, const double *axes,
+                                  double len_err) {
+  for (size_t i = 0; i < 3 * s->np; i++)
+    if (!isfinite(pos[i]))
+      return ms__fail(s->msg, MS_ERR_UNSTABLE, "non-finite position of particle %zu at t = %.17g",
+                      i / 3, s->t);
+  for (size_t i = 0; i < 9 * s->np; i++)
+    if (!isfinite(axes[i]))
+      return ms__fail(s->msg, MS_ERR_UNSTABLE, "non-finite axes of particle %zu at t = %.17g",
+                      i / 9, s->t);
+  if (!(len_err <= s->p.length_tol))
+    return ms__fail(s->msg, MS_ERR_LENGTH,
+                    "link length error %.3g exceeds length_tol %.3g after t = %.17g "
+                    "(step too large or penalty too soft)",
+                    len_err, s->p.length_tol, s->t);
+  size_t i, j;
+  if (ms__find_overlap(s->np, pos, s->scene.radius, 0, s->np, &i, &j)) {
+    double d[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
+                   pos[3 * i + 2] - pos[3 * j + 2]};
+    return ms__fail(s->msg, MS_ERR_OVERLAP,
+                    "particles %zu and %zu touch (distance %.6g, radii %g + %g) after t = %.17g",
+                    i, j, ms__norm3(d), s->scene.radius[i], s->scene.radius[j], s->t);
+  }
+  return MS_OK;
+}
+
+void ms__stepper_accept(ms_stepper *s, const double *pos, const double *axes, double h,
+                        double len_err) {
+  if (pos != s->pos) memcpy(s->pos, pos, 3 * s->np * sizeof(double));
+  if (axes != s->axes) memcpy(s->axes, axes, 9 * s->np * sizeof(double));
+  s->t += h;
+  s->last_h = h;
+  s->steps++;
+  if (len_err > s->max_len_err) s->max_len_err = len_err;
+  ms__stepper_scatter(s);
+}
+
+void ms__orthonormalise(double a[9]) {
+  double n = ms__norm3(a);
+  for (int k = 0; k < 3; k++) a[k] /= n;
+  double d = ms__dot3(a, a + 3);
+  for (int k = 0; k < 3; k++) a[3 + k] -= d * a[k];
+  n = ms__norm3(a + 3);
+  for (int k = 0; k < 3; k++) a[3 + k] /= n;
+  ms__cross3(a, a + 3, a + 6);
+}
+
+void ms__rotate_frame(const double phi[3], const double in[9], double out[9]) {
+  double th = ms__norm3(phi);
+  /* Rodrigues: v' = v + s (phi x v) + c phi x (phi x v), with s = sin(th)/th
+   * and c = (1 - cos th)/th^2, by series below th = 1e-4 (error < th^4/120) */
+  double sc, cc;
+  if (th < 1e-4) {
+    sc = 1 - th * th / 6;
+    cc = 0.5 - th * th / 24;
+  } else {
+    sc = sin(th) / th;
+    cc = (1 - cos(th)) / (th * th);
+  }
+  for (int r = 0; r < 3; r++) {
+    double c1[3], c2[3];
+    ms__cross3(phi, in + 3 * r, c1);
+    ms__cross3(phi, c1, c2);
+    for (int k = 0; k < 3; k++) out[3 * r + k] = in[3 * r + k] + sc * c1[k] + cc * c2[k];
+  }
+  ms__orthonormalise(out);
+}
+
+ms_status ms_stepper_step(ms_stepper *s) {
+  if (!s) return MS_ERR_NULL;
+  s->msg[0] = '\0';
+  return s->p.method == MS_METHOD_EXPLICIT ? ms__step_explicit(s, s->dt)
+                                           : ms__step_implicit(s, s->dt);
+}
+
+ms_status ms_stepper_advance(ms_stepper *s, double t_end) {
+  if (!s) return MS_ERR_NULL;
+  if (!isfinite(t_end)) return ms__fail(s->msg, MS_ERR_NONFINITE, "t_end is not finite");
+  if (t_end < s->t)
+    return ms__fail(s->msg, MS_ERR_INVALID, "t_end = %.17g is before the current time %.17g",
+                    t_end, s->t);
+  s->msg[0] = '\0';
+  /* Steps of dt, except that a remainder between dt and 2 dt is split into
+   * two equal steps, so consecutive steps never differ by more than a factor
+   * of two (variable-step BDF2 is zero-stable below 1 + sqrt 2). A remainder
+   * below 1e-9 dt is round-off of the time sum, not a step. */
+  const double slack = 1e-9 * s->dt;
+  while (t_end - s->t > slack) {
+    double rem = t_end - s->t, h = s->dt;
+    int last = 0;
+    if (rem <= s->dt + slack) {
+      h = rem;
+      last = 1;
+    } else if (rem < 2 * s->dt) {
+      h = 0.5 * rem;
+    }
+    ms_status st = s->p.method == MS_METHOD_EXPLICIT ? ms__step_explicit(s, h)
+                                                     : ms__step_implicit(s, h);
+    if (st != MS_OK) return st;
+    if (last) s->t = t_end; /* land exactly */
+    if (s->progress) {
+      ms_status ps = s->progress(s->t, t_end, s->steps, s->progress_user);
+      if (ps != MS_OK)
+        return ms__fail(s->msg, MS_ERR_CALLBACK, "progress callback stopped the run at t = %.17g",
+                        s->t);
+    }
+  }
+  return MS_OK;
+}
+
+ms_status ms_stepper_set_progress(ms_stepper *s, ms_progress_fn fn, void *user) {
+  if (!s) return MS_ERR_NULL;
+  s->progress = fn;
+  s->progress_user = user;
+  return MS_OK;
+}
+
+double ms_stepper_time(const ms_stepper *s) { return s ? s->t : 0.0; }
+uint64_t ms_stepper_steps(const ms_stepper *s) { return s ? s->steps : 0; }
+uint64_t ms_stepper_rhs_evals(const ms_stepper *s) { return s ? s->rhs_evals : 0; }
+uint64_t ms_stepper_jacobian_builds(const ms_stepper *s) { return s ? s->jac_builds : 0; }
+uint64_t ms_stepper_rejected_steps(const ms_stepper *s) { return s ? s->rejected : 0; }
+double ms_stepper_max_length_error(const ms_stepper *s) { return s ? s->max_len_err : 0.0; }
+size_t ms_stepper_n_particles(const ms_stepper *s) { return s ? s->np : 0; }
+double ms_stepper_dt(const ms_stepper *s) { return s ? s->dt : 0.0; }
+const char *ms_stepper_last_error(const ms_stepper *s) { return s ? s->msg : "NULL stepper"; }
+
+ms_status ms_stepper_last_velocities(const ms_stepper *s, double *vel, double *rot, size_t len) {
+  if (!s) return MS_ERR_NULL;
+  if (len != 3 * s->np) return MS_ERR_SIZE;
+  if (vel) memcpy(vel, s->vel, len * sizeof(double));
+  if (rot) memcpy(rot, s->rot, len * sizeof(double));
+  return MS_OK;
+}
+
+ms_status ms_stepper_evaluate(ms_stepper *s, const ms_evaluation *out, size_t len) {
+  if (!s || !out) return MS_ERR_NULL;
+  if (len != s->np) return MS_ERR_SIZE;
+  double len_err;
+  ms_status st = ms__stepper_forces(s, s->pos, s->axes, s->t, &len_err);
+  if (st != MS_OK) return st;
+  size_t n3 = 3 * s->np;
+  if (out->force) memcpy(out->force, s->force, n3 * sizeof(double));
+  if (out->torque) memcpy(out->torque, s->torque, n3 * sizeof(double));
+  if (out->moment) memcpy(out->moment, ms__mag_moments(s->mag), n3 * sizeof(double));
+  if (out->vel || out->rot || out->stresslet) {
+    /* tpos/taxes are free between steps: use them for the velocities */
+    st = ms_fluid_solve(s->fluid, s->pos, s->force, s->torque, s->tpos, s->xpos);
+    if (st != MS_OK)
+      return ms__fail(s->msg, st, "fluid solve: %s", ms_fluid_last_error(s->fluid));
+    if (out->vel) memcpy(out->vel, s->tpos, n3 * sizeof(double));
+    if (out->rot) memcpy(out->rot, s->xpos, n3 * sizeof(double));
+    if (out->stresslet) ms_fluid_stresslets(s->fluid, out->stresslet, 9 * s->np);
+  }
+  return MS_OK;
+}

@@ -1,0 +1,323 @@
+/* BDF2 with a Newton iteration (MODEL.md s. 7, the implicit road).
+ *
+ * Unknowns are the increments of the step, u_i = (dY_i, phi_i) per particle:
+ * Y_i <- Y_i + dY_i and every axis of particle i rotated by the rotation
+ * vector phi_i. For a step ratio w = h_k / h_{k-1}, variable-step BDF2 in
+ * increment form reads
+ *   u = w^2/(1+2w) u_prev + (1+w)/(1+2w) h W(u),      (w = 1: u = u_prev/3 + 2h/3 W)
+ * and backward Euler (the first step) u = h W(u). W = M* f(u) is the
+ * generalised velocity (V, Omega) (17-18): f the magnetic and elastic forces
+ * and the elastic torques (5, 10) at the trial state and the new time, M*
+ * the effective FCM mobility at the state extrapolated linearly to the new
+ * time. Freezing M at an O(h^2)-accurate state keeps the method second
+ * order while the stiff forces, which set the stability limit of the
+ * explicit scheme, stay implicit. Rotation increments compose as a world
+ * frame rotation; the Magnus correction is O(h^3) per step.
+ *
+ * The Newton matrix is I - c h M* K with K = df/du. The link part of K is
+ * stiff and rotates with the links: a matrix even a few steps old is off by
+ * (stiffness x rotation), enough to stall the iteration, so it is rebuilt
+ * analytically at every step's predictor (and at the iterate when the
+ * iteration stalls). The magnetic part is soft and costs 6 magnetic solves
+ * per bead by central differences, so it is cached and refreshed every
+ * MS_KMAG_MAX_AGE steps or on a stall. */
+#include "elastica.h"
+#include "fluid_internal.h"
+#include "lapack.h"
+#include "stepper_internal.h"
+
+#include <stdio.h>
+#include <string.h>
+
+/* Steps the cached magnetic Jacobian may serve before it is refreshed. */
+#define MS_KMAG_MAX_AGE 20
+/* An iteration whose updates shrink by less than this factor has stalled. */
+#define MS_NEWTON_STALL 0.5
+/* Newton matrix rebuilds at the current iterate allowed in one step. */
+#define MS_NEWTON_REBUILDS 3
+
+void ms__implicit_trial_state(const ms_stepper *s, const double *u, double scale, double *pos,
+                              double *axes) {
+  for (size_t i = 0; i < s->np; i++) {
+    double phi[3];
+    for (int k = 0; k < 3; k++) {
+      pos[3 * i + k] = s->pos[3 * i + k] + scale * u[6 * i + k];
+      phi[k] = scale * u[6 * i + 3 + k];
+    }
+    ms__rotate_frame(phi, s->axes + 9 * i, axes + 9 * i);
+  }
+}
+
+static void pack(size_t np, const double *a, const double *b, double *g) {
+  for (size_t i = 0; i < np; i++)
+    for (int k = 0; k < 3; k++) {
+      g[6 * i + k] = a[3 * i + k];
+      g[6 * i + 3 + k] = b[3 * i + k];
+    }
+}
+
+static void unpack(size_t np, const double *g, double *a, double *b) {
+  for (size_t i = 0; i < np; i++)
+    for (int k = 0; k < 3; k++) {
+      a[3 * i + k] = g[6 * i + k];
+      b[3 * i + k] = g[6 * i + 3 + k];
+    }
+}
+
+/* res = u - u_hist - ch W(u); W left in s->w. */
+static ms_status residual(ms_stepper *s, double tn, double ch, const double *u, double *res) {
+  double len_err;
+  ms__implicit_trial_state(s, u, 1.0, s->tpos, s->taxes);
+  ms_status st = ms__stepper_forces(s, s->tpos, s->taxes, tn, &len_err);
+  if (st != MS_OK) return st;
+  pack(s->np, s->force, s->torque, s->gen);
+  int n = (int)s->ndof, one = 1;
+  double alpha = 1.0, beta = 0.0;
+  dgemv_("N", &n, &n, &alpha, s->M, &n, s->gen, &one, &beta, s->w, &one);
+  for (size_t i = 0; i < s->ndof; i++) res[i] = u[i] - s->u_hist[i] - ch * s->w[i];
+  return MS_OK;
+}
+
+/* The link part of K at the trial state in s->tpos / s->taxes, into s->K. */
+static void link_jacobian(ms_stepper *s) {
+  size_t nd = s->ndof;
+  memset(s->K, 0, nd * nd * sizeof(double));
+  for (size_t l = 0; l < s->scene.nlinks; l++) {
+    const ms__link *L = &s->scene.links[l];
+    double B[144];
+    ms__elastica_link_jacobian(L, s->penalty[l], s->tpos, s->taxes, s->scene.radius, B);
+    size_t base[2] = {6 * L->i, 6 * L->j};
+    /* B is row-major over (F_i, tau_i, F_j, tau_j) x (dY_i, dphi_i, dY_j, dphi_j) */
+    for (int r = 0; r < 12; r++)
+      for (int c = 0; c < 12; c++)
+        s->K[(base[c / 6] + c % 6) * nd + base[r / 6] + r % 6] += B[12 * r + c];
+  }
+}
+
+/* The magnetic part of K at positions s->tpos and time tn, into s->Kmag.
+ * Magnetic forces depend on bead positions only: central differences with a
+ * step of 1e-6 radii (truncation ~ 1e-12 relative, round-off ~ 1e-10). */
+static ms_status magnetic_jacobian(ms_stepper *s, double tn) {
+  size_t nd = s->ndof, np = s->np;
+  double H[3];
+  ms_status st = ms_field_eval(s->field, tn, H);
+  if (st != MS_OK) return ms__fail(s->msg, st, "field evaluation at t = %.17g failed", tn);
+  ms_field_params fp;
+  ms_field_get_params(s->field, &fp);
+  memset(s->Kmag, 0, nd * nd * sizeof(double));
+  double eps = 1e-6 * s->min_radius;
+  for (size_t i = 0; i < np; i++) {
+    if (s->scene.chi[i] == 0.0) continue;
+    for (int k = 0; k < 3; k++) {
+      double keep = s->tpos[3 * i + k];
+      s->tpos[3 * i + k] = keep + eps;
+      st = ms__mag_forces(s->mag, s->tpos, H, fp.mu0, s->fd_plus);
+      if (st == MS_OK) {
+        s->tpos[3 * i + k] = keep - eps;
+        st = ms__mag_forces(s->mag, s->tpos, H, fp.mu0, s->fd_minus);
+      }
+      s->tpos[3 * i + k] = keep;
+      if (st != MS_OK)
+        return ms__fail(s->msg, st, "magnetic Jacobian: %s", ms__mag_error(s->mag));
+      double *col = s->Kmag + (6 * i + k) * nd;
+      for (size_t m = 0; m < np; m++)
+        for (int c = 0; c < 3; c++)
+          col[6 * m + c] = (s->fd_plus[3 * m + c] - s->fd_minus[3 * m + c]) / (2 * eps);
+    }
+  }
+  s->have_kmag = 1;
+  s->kmag_age = 0;
+  return MS_OK;
+}
+
+ms_status ms__implicit_force_jacobian(ms_stepper *s, double t, const double *u) {
+  ms__implicit_trial_state(s, u, 1.0, s->tpos, s->taxes);
+  link_jacobian(s);
+  ms_status st = magnetic_jacobian(s, t);
+  if (st != MS_OK) return st;
+  size_t nn = s->ndof * s->ndof;
+  for (size_t i = 0; i < nn; i++) s->K[i] += s->Kmag[i];
+  return MS_OK;
+}
+
+/* J = I - ch M K at the trial state of u (magnetic part refreshed when asked
+ * or stale), LU-factorised. */
+static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const double *u,
+                                     int refresh_mag) {
+  size_t nd = s->ndof;
+  ms__implicit_trial_state(s, u, 1.0, s->tpos, s->taxes);
+  if (refresh_mag || !s->have_kmag || s->kmag_age >= MS_KMAG_MAX_AGE) {
+    ms_status st = magnetic_jacobian(s, tn);
+    if (st != MS_OK) return st;
+  }
+  link_jacobian(s);
+  size_t nn = nd * nd;
+  for (size_t i = 0; i < nn; i++) s->K[i] += s->Kmag[i];
+  int n = (int)nd, info = 0;
+  double alpha = -ch, beta = 0.0;
+  dgemm_("N", "N", &n, &n, &n, &alpha, s->M, &n, s->K, &n, &beta, s->J, &n);
+  for (size_t i = 0; i < nd; i++) s->J[i * nd + i] += 1.0;
+  dgetrf_(&n, &n, s->J, &n, s->ipiv, &info);
+  s->jac_builds++;
+  if (info != 0)
+    return ms__fail(s->msg, MS_ERR_LINALG, "Newton matrix is singular (dgetrf info %d)", info);
+  return MS_OK;
+}
+
+/* Largest update: positions in units of the smallest radius, rotations in radians. */
+static double update_norm(const ms_stepper *s, const double *du) {
+  double m = 0.0;
+  for (size_t i = 0; i < s->ndof; i++) {
+    double v = fabs(du[i]) / ((i % 6) < 3 ? s->min_radius : 1.0);
+    if (!(v <= m)) m = v; /* NaN wins */
+  }
+  return m;
+}
+
+static double norm2(size_t n, const double *v) {
+  double m = 0.0;
+  for (size_t i = 0; i < n; i++) m += v[i] * v[i];
+  return sqrt(m);
+}
+
+/* Newton iterations from the predictor in s->pred, with a backtracking line
+ * search on |res| (the straight start in an oblique field has a fast initial
+ * layer where full steps overshoot), and the matrix rebuilt at the iterate
+ * when the updates stop shrinking fast or the search fails. */
+static ms_status newton(ms_stepper *s, double tn, double ch) {
+  size_t nd = s->ndof;
+  memcpy(s->u, s->pred, nd * sizeof(double));
+  ms_status st = build_newton_matrix(s, tn, ch, s->u, 0);
+  if (st != MS_OK) return st;
+  st = residual(s, tn, ch, s->u, s->res);
+  if (st != MS_OK) return st;
+  double rnorm = norm2(nd, s->res), prev = INFINITY;
+  int n = (int)nd, one = 1, info = 0, rebuilds = 0, since = 0;
+  for (int it = 0; it < s->p.newton_max_iter * (1 + MS_NEWTON_REBUILDS); it++) {
+    memcpy(s->du, s->res, nd * sizeof(double));
+    dgetrs_("N", &n, &one, s->J, &n, s->ipiv, s->du, &n, &info);
+    double lambda = 1.0, tnorm = INFINITY;
+    int accepted = 0;
+    for (int ls = 0; ls < 8; ls++, lambda *= 0.5) {
+      for (size_t i = 0; i < nd; i++) s->u_try[i] = s->u[i] - lambda * s->du[i];
+      st = residual(s, tn, ch, s->u_try, s->res_try);
+      if (st == MS_OK) {
+        tnorm = norm2(nd, s->res_try);
+        if (tnorm <= (1 - 1e-4 * lambda) * rnorm || tnorm == 0.0) {
+          accepted = 1;
+          break;
+        }
+      }
+    }
+    double nrm = lambda * update_norm(s, s->du);
+    since++;
+    if (accepted) {
+      memcpy(s->u, s->u_try, nd * sizeof(double));
+      memcpy(s->res, s->res_try, nd * sizeof(double));
+      rnorm = tnorm;
+      if (nrm < s->p.newton_tol) return MS_OK;
+    } else if (!(nrm < s->p.newton_tol) && rebuilds == MS_NEWTON_REBUILDS) {
+      break;
+    }
+    if (!accepted && nrm < s->p.newton_tol) return MS_OK; /* at round-off: no descent left */
+    if (!accepted || (since > 1 && nrm > MS_NEWTON_STALL * prev) ||
+        since >= s->p.newton_max_iter) {
+      if (rebuilds == MS_NEWTON_REBUILDS) break;
+      rebuilds++;
+      st = build_newton_matrix(s, tn, ch, s->u, 1);
+      if (st != MS_OK) return st;
+      since = 0;
+      prev = INFINITY;
+      continue;
+    }
+    prev = nrm;
+  }
+  s->msg[0] = '\0';
+  return ms__fail(s->msg, MS_ERR_NOCONV,
+                  "Newton iteration did not converge in the step from t = %.17g (h = %.3g); "
+                  "reduce dt",
+                  s->t, ch);
+}
+
+static ms_status attempt(ms_stepper *s, double h) {
+  size_t nd = s->ndof;
+  double tn = s->t + h;
+  /* a step more than twice the last restarts the history (BDF2's variable
+   * step formula loses zero-stability above a ratio of 1 + sqrt 2) */
+  int first = s->last_h == 0.0 || h > 2.0 * s->last_h;
+  double r = first ? 0.0 : h / s->last_h;
+  double c_hist = first ? 0.0 : r * r / (1 + 2 * r);
+  double ch = (first ? 1.0 : (1 + r) / (1 + 2 * r)) * h;
+  for (size_t i = 0; i < nd; i++) {
+    s->u_hist[i] = c_hist * s->inc[i];
+    s->pred[i] = first ? 0.0 : r * s->inc[i]; /* the last increment scaled */
+  }
+  /* mobility frozen at the state extrapolated to tn (the current one at the start) */
+  ms__implicit_trial_state(s, s->inc, first ? 0.0 : r, s->xpos, s->xaxes);
+  ms_status st = ms__fluid_mobility_matrix(s->fluid, s->xpos, s->M);
+  if (st != MS_OK)
+    return ms__fail(s->msg, st, "mobility at t = %.17g: %s", tn, ms_fluid_last_error(s->fluid));
+  st = newton(s, tn, ch);
+  if (st != MS_OK) return st;
+  /* the converged state and its own length error */
+  ms__implicit_trial_state(s, s->u, 1.0, s->tpos, s->taxes);
+  double len_err = ms__elastica_length_error(s->scene.nlinks, s->scene.links, s->tpos, s->taxes,
+                                             s->scene.radius);
+  st = ms__stepper_check_state(s, s->tpos, s->taxes, len_err);
+  if (st != MS_OK) return st;
+  /* the generalised velocity the step used: W = (u - u_hist) / (c h) */
+  for (size_t i = 0; i < nd; i++) s->w[i] = (s->u[i] - s->u_hist[i]) / ch;
+  unpack(s->np, s->w, s->vel, s->rot);
+  memcpy(s->inc, s->u, nd * sizeof(double));
+  s->kmag_age++;
+  ms__stepper_accept(s, s->tpos, s->taxes, h, len_err);
+  return MS_OK;
+}
+
+/* One step of size h, split when an attempt fails: a failed attempt is
+ * retried at half the size, a success lets the next piece grow by at most a
+ * factor of two (the BDF2 ratio limit), down to h / 2^MS_MAX_HALVINGS.
+ * The straight start in an oblique field, for one, has an initial layer far
+ * faster than the beat that no step of a beat-resolving size can follow. */
+#define MS_MAX_HALVINGS 12
+ms_status ms__step_implicit(ms_stepper *s, double h) {
+  double t_end = s->t + h, cur = h;
+  ms__stepper_snapshot(s, s->snapshot, 0);
+  while (1) {
+    /* t_end - t may differ from the intended piece by an ulp: a remainder
+     * below 1e-9 h belongs to this piece, never to a piece of its own */
+    double rem = t_end - s->t;
+    int last = cur >= rem - 1e-9 * h;
+    double piece = last ? rem : cur;
+    if (!last && s->last_h > 0 && piece > 2 * s->last_h) piece = 2 * s->last_h;
+    ms_status st = attempt(s, piece);
+    if (st == MS_OK) {
+      if (last) {
+        s->t = t_end; /* land exactly on t + h */
+        return MS_OK;
+      }
+      cur = 2 * piece;
+      continue;
+    }
+    int retry = st == MS_ERR_NOCONV || st == MS_ERR_UNSTABLE || st == MS_ERR_LENGTH ||
+                st == MS_ERR_OVERLAP;
+    s->rejected++;
+    cur = 0.5 * piece;
+    if (!retry || cur < h / (double)(1 << MS_MAX_HALVINGS)) {
+      /* the whole step fails: back to the state it started from, keeping
+       * the work counters */
+      uint64_t rhs = s->rhs_evals, jac = s->jac_builds, rej = s->rejected;
+      ms__stepper_snapshot(s, s->snapshot, 1);
+      s->rhs_evals = rhs;
+      s->jac_builds = jac;
+      s->rejected = rej;
+      ms__stepper_scatter(s);
+      if (retry) {
+        char why[MS_MSG_LEN];
+        snprintf(why, sizeof why, "%s", s->msg);
+        ms__fail(s->msg, st, "%s; still failing at h / %d", why, 1 << MS_MAX_HALVINGS);
+      }
+      return st;
+    }
+  }
+}

@@ -1,0 +1,99 @@
+/* The stepper's state, shared by its units (stepper.c: handle and driver;
+ * stepper_explicit.c; stepper_implicit.c; checkpoint.c). */
+#ifndef MS_STEPPER_INTERNAL_H
+#define MS_STEPPER_INTERNAL_H
+
+#include "internal.h"
+#include "magnetics.h"
+#include "scene.h"
+
+#include <magswim/stepper.h>
+
+#include <stdint.h>
+
+struct ms_stepper {
+  ms_stepper_params p;
+  char msg[MS_MSG_LEN];
+  /* borrowed */
+  size_t nswim;
+  ms_swimmer **swimmers;
+  const ms_field *field;
+  ms_fluid *fluid;
+  ms_progress_fn progress;
+  void *progress_user;
+  /* the scene, flattened */
+  ms__scene scene;
+  double *penalty; /* nlinks tension stiffnesses */
+  ms__mag *mag;
+  size_t np;
+  double min_radius;
+  double period;
+  /* accepted state */
+  double t, dt;
+  uint64_t steps, rhs_evals, jac_builds, rejected;
+  double max_len_err;
+  double *pos, *axes; /* 3np, 9np */
+  double last_h;      /* size of the last accepted step (0 before the first) */
+  /* explicit history: state and velocities of the previous step */
+  double *prev_pos, *prev_axes, *prev_vel, *prev_rot;
+  /* implicit history: last increments (dY_i, psi_i) per particle, 6np */
+  double *inc;
+  /* last velocities (what ms_stepper_last_velocities reports) */
+  double *vel, *rot;
+  /* scratch, sized at create */
+  double *force, *torque, *gen, *w;    /* 3np, 3np, 6np, 6np */
+  double *tpos, *taxes;                /* trial state 3np, 9np */
+  double *xpos, *xaxes;                /* extrapolated state for the mobility */
+  /* implicit: mobility, force Jacobian, Newton matrix (LU) */
+  size_t ndof;                          /* 6np */
+  double *M, *K, *Kmag, *J;             /* ndof x ndof, column-major */
+  int *ipiv;
+  int have_kmag;                        /* Kmag holds a magnetic Jacobian */
+  uint64_t kmag_age;                    /* steps since it was computed */
+  double *u, *du, *res, *u_hist, *pred, *u_try, *res_try; /* ndof */
+  double *fd_plus, *fd_minus;           /* 3np */
+  void *snapshot;                       /* state at the start of a step */
+};
+
+/* Forces (magnetic + elastic) and elastic torques at a state, into
+ * s->force / s->torque; the largest relative length error into *len_err.
+ * Counts one right-hand-side evaluation. */
+ms_status ms__stepper_forces(ms_stepper *s, const double *pos, const double *axes, double t,
+                             double *len_err);
+
+/* Checks a candidate state: finite, length error within tolerance, no
+ * touching particles. Sets the message on failure. */
+ms_status ms__stepper_check_state(ms_stepper *s, const double *pos, const double *axes,
+                                  double len_err);
+
+/* Accepts (pos, axes) as the new state after a step of size h. */
+void ms__stepper_accept(ms_stepper *s, const double *pos, const double *axes, double h,
+                        double len_err);
+
+/* Size of, and copy to (restore = 0) or from (restore = 1) a buffer of, the
+ * whole integrator state, for rolling back a failed step. */
+size_t ms__stepper_snapshot_size(ms_stepper *s);
+void ms__stepper_snapshot(ms_stepper *s, void *buf, int restore);
+
+/* Writes the stepper's state back into the swimmers. */
+void ms__stepper_scatter(ms_stepper *s);
+
+/* Rotates every axis of a frame by the rotation vector phi (Rodrigues), then
+ * re-orthonormalises (Gram-Schmidt in the order t, p; q = t x p). */
+void ms__rotate_frame(const double phi[3], const double in[9], double out[9]);
+
+/* Gram-Schmidt: t normalised, p made orthogonal to t and normalised, q = t x p. */
+void ms__orthonormalise(double axes[9]);
+
+/* Implicit method internals, exposed for the tests: the trial state
+ * (pos, axes) for increments scale * u, and the force Jacobian
+ * K = d(F, tau)/du at the trial state of u and time t, into s->K
+ * (column-major, ndof x ndof). */
+void ms__implicit_trial_state(const ms_stepper *s, const double *u, double scale, double *pos,
+                              double *axes);
+ms_status ms__implicit_force_jacobian(ms_stepper *s, double t, const double *u);
+
+ms_status ms__step_explicit(ms_stepper *s, double h);
+ms_status ms__step_implicit(ms_stepper *s, double h);
+
+#endif

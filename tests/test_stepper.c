@@ -1,0 +1,329 @@
+/* The steppers on small scenes: direction of swimming, force balance,
+ * second-order convergence of both methods, agreement between them,
+ * checkpoints, and failures reported with the last good state kept. */
+#include "ms_test.h"
+
+#include <magswim/magswim.h>
+#include <magswim/stepper.h>
+
+#include <stdlib.h>
+#include <string.h>
+
+/* A short filament is the test problem: the stiffest link rate scales like
+ * (L/a)^4 at fixed Sp, so N = 3 keeps the explicit limit near 1e-3 instead of
+ * 3e-7 and a period costs milliseconds. */
+typedef struct scene {
+  ms_swimmer *sw;
+  ms_field *field;
+  ms_fluid *fluid;
+  ms_stepper *st;
+  size_t np;
+} scene;
+
+/* Builds the scene and, when t_pre > 0, first runs it with a fine implicit
+ * stepper to t_pre, so that the test starts past the straight start's fast
+ * initial layer (a relaxation at rates near 100 omega); the stepper under
+ * test then starts at t0 = t_pre from that state. */
+static void scene_make_ex(scene *s, int N, double Mn, double Sp, ms_field_kind kind,
+                          ms_fcm_level level, ms_method m, double dt, double t_pre) {
+  ms_dimensionless d;
+  ms_dimensionless_default(&d);
+  d.n_beads = N;
+  d.Mn = Mn;
+  d.Sp = Sp;
+  ms_swimmer_params sp;
+  ms_field_params fp;
+  ms_field_params_default(&fp);
+  fp.kind = kind;
+  assert_status(ms_dimensionless_to_params(&d, &sp, &fp), MS_OK);
+  sp.sphere_radius = 2.0; /* R/L as in the paper would make it smaller than a bead */
+  assert_status(ms_swimmer_create(&sp, &s->sw), MS_OK);
+  const double c[3] = {0, 0, 0}, id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  assert_status(ms_swimmer_place(s->sw, c, id), MS_OK);
+  assert_status(ms_field_create(&fp, &s->field), MS_OK);
+  ms_fluid_params qp;
+  ms_fluid_params_default(&qp);
+  qp.level = level;
+  assert_status(ms_fluid_create_for_swimmers(&qp, &s->sw, 1, &s->fluid), MS_OK);
+  ms_stepper_params tp;
+  ms_stepper_params_default(&tp);
+  if (t_pre > 0) {
+    tp.dt = t_pre / 300;
+    assert_status(ms_stepper_create(&tp, &s->sw, 1, s->field, s->fluid, &s->st), MS_OK);
+    assert_status(ms_stepper_advance(s->st, t_pre), MS_OK);
+    ms_stepper_destroy(s->st);
+    tp.t0 = t_pre;
+  }
+  tp.method = m;
+  tp.dt = dt;
+  assert_status(ms_stepper_create(&tp, &s->sw, 1, s->field, s->fluid, &s->st), MS_OK);
+  s->np = ms_swimmer_n_particles(s->sw);
+}
+
+static void scene_make(scene *s, int N, ms_field_kind kind, ms_fcm_level level, ms_method m,
+                       double dt, double t_pre) {
+  scene_make_ex(s, N, 10, 3, kind, level, m, dt, t_pre);
+}
+
+/* A softer scene for the explicit scheme: at Mn = 1, Sp = 6 the link rates
+ * are about 160 times lower (kappa goes as Sp^-4, the magnetic tension as
+ * Mn kappa), so steps of 1e-3 are stable and its O(h^2) error stands well
+ * above round-off. */
+#define SOFT_MN 1.0
+#define SOFT_SP 6.0
+
+static void scene_free(scene *s) {
+  ms_stepper_destroy(s->st);
+  ms_fluid_destroy(s->fluid);
+  ms_field_destroy(s->field);
+  ms_swimmer_destroy(s->sw);
+}
+
+static double *positions(const scene *s) {
+  double *p = malloc(3 * s->np * sizeof(double));
+  ms_swimmer_get_positions(s->sw, p, 3 * s->np);
+  return p;
+}
+
+static double max_diff(const double *a, const double *b, size_t n) {
+  double m = 0;
+  for (size_t i = 0; i < n; i++)
+    if (fabs(a[i] - b[i]) > m) m = fabs(a[i] - b[i]);
+  return m;
+}
+
+static void test_swims_free_end_first(void **state) {
+  (void)state;
+  scene s;
+  scene_make(&s, 5, MS_FIELD_PLANAR, MS_FCM_TORQUES, MS_METHOD_IMPLICIT, 2 * M_PI / 300, 0);
+  double T = ms_field_period(s.field);
+  double *p0 = positions(&s);
+  double *force = malloc(3 * s.np * sizeof(double));
+  double *axes = malloc(9 * s.np * sizeof(double));
+  double fscale = 0;
+  /* sample the force balance along two periods */
+  for (int k = 1; k <= 20; k++) {
+    assert_status(ms_stepper_advance(s.st, k * T / 10), MS_OK);
+    ms_evaluation ev = {.force = force};
+    assert_status(ms_stepper_evaluate(s.st, &ev, s.np), MS_OK);
+    double tot[3] = {0, 0, 0};
+    fscale = 0;
+    for (size_t i = 0; i < s.np; i++)
+      for (int c = 0; c < 3; c++) {
+        tot[c] += force[3 * i + c];
+        if (fabs(force[3 * i + c]) > fscale) fscale = fabs(force[3 * i + c]);
+      }
+    /* magnetic and link forces cancel pair by pair: the sum is round-off of
+     * 2 np terms of size <= fscale */
+    for (int c = 0; c < 3; c++) assert_close(tot[c], 0, 0, 4.0 * s.np * 2.2e-16 * fscale);
+    assert_true(ms_stepper_max_length_error(s.st) <= 1e-3);
+    ms_swimmer_get_axes(s.sw, axes, 9 * s.np);
+    for (size_t i = 0; i < s.np; i++) {
+      const double *a = axes + 9 * i;
+      /* axes rotated exactly and re-orthonormalised every step */
+      for (int r = 0; r < 3; r++)
+        for (int q = 0; q < 3; q++) {
+          double dot = a[3 * r] * a[3 * q] + a[3 * r + 1] * a[3 * q + 1] + a[3 * r + 2] * a[3 * q + 2];
+          assert_close(dot, r == q ? 1.0 : 0.0, 0, 1e-13);
+        }
+    }
+  }
+  double *p1 = positions(&s);
+  /* the sphere and the free end both moved towards -x */
+  assert_true(p1[3 * (s.np - 1)] < p0[3 * (s.np - 1)]);
+  assert_true(p1[0] < p0[0]);
+  assert_true(ms_stepper_steps(s.st) >= 600);
+  free(p0);
+  free(p1);
+  free(force);
+  free(axes);
+  scene_free(&s);
+}
+
+/* Error at time t_end against a run with step h/8, for steps h, h/2, h/4. */
+static void convergence_orders(ms_method m, double Mn, double Sp, double h, double t_pre,
+                               double t_end, double *order1, double *order2) {
+  double *ref = NULL, *res[3];
+  double steps[4] = {h, h / 2, h / 4, h / 8};
+  for (int k = 3; k >= 0; k--) {
+    scene s;
+    scene_make_ex(&s, 3, Mn, Sp, MS_FIELD_PLANAR, MS_FCM_TORQUES, m, steps[k], t_pre);
+    assert_status(ms_stepper_advance(s.st, t_end), MS_OK);
+    if (k == 3) ref = positions(&s);
+    else res[k] = positions(&s);
+    scene_free(&s);
+  }
+  size_t n = 3 * 4;
+  double e0 = max_diff(res[0], ref, n), e1 = max_diff(res[1], ref, n), e2 = max_diff(res[2], ref, n);
+  *order1 = log2(e0 / e1);
+  *order2 = log2(e1 / e2);
+  for (int k = 0; k < 3; k++) free(res[k]);
+  free(ref);
+}
+
+/* For a method of order p measured against a reference at h/8, the error
+ * estimates are e(h)(1 - 8^-p), e(h/2)(1 - 4^-p), e(h/4)(1 - 2^-p), so the
+ * observed orders are p + log2 of those ratios: 2.070 and 2.322 for p = 2
+ * (1.14 and 1.58 for p = 1, 3.01 and 3.17 for p = 3). A window of 0.15
+ * about the p = 2 values covers the O(h) variation of the error constants
+ * at these steps and excludes the neighbouring orders. */
+static void check_second_order(double p1, double p2) {
+  double w1 = 2 + log2((1 - pow(8, -2)) / (1 - pow(4, -2)));
+  double w2 = 2 + log2((1 - pow(4, -2)) / (1 - pow(2, -2)));
+  assert_close(p1, w1, 0, 0.15);
+  assert_close(p2, w2, 0, 0.15);
+}
+
+static void test_implicit_second_order(void **state) {
+  (void)state;
+  double p1, p2;
+  convergence_orders(MS_METHOD_IMPLICIT, 10, 3, 2 * M_PI / 400, 0.5, 0.5 + 2 * M_PI / 4, &p1, &p2);
+  check_second_order(p1, p2);
+}
+
+static void test_explicit_second_order(void **state) {
+  (void)state;
+  double p1, p2;
+  convergence_orders(MS_METHOD_EXPLICIT, SOFT_MN, SOFT_SP, 8e-4, 0.5, 1.0, &p1, &p2);
+  check_second_order(p1, p2);
+}
+
+/* From the same state, the two methods agree over a stretch of the motion
+ * (rotating field, full hydrodynamics) to within the implicit method's own
+ * error, which Richardson's estimate |x_h - x_{h/2}| (4/3) bounds; the
+ * explicit run at 1e-4 is accurate to ~1e-11 (its measured error constant). */
+static void test_explicit_agrees_with_implicit(void **state) {
+  (void)state;
+  scene a, b, c;
+  const double t_pre = 0.5, t_end = 1.5, h = 2 * M_PI / 2000;
+  scene_make_ex(&a, 3, SOFT_MN, SOFT_SP, MS_FIELD_ROTATING, MS_FCM_FULL, MS_METHOD_EXPLICIT, 1e-4,
+                t_pre);
+  scene_make_ex(&b, 3, SOFT_MN, SOFT_SP, MS_FIELD_ROTATING, MS_FCM_FULL, MS_METHOD_IMPLICIT, h,
+                t_pre);
+  scene_make_ex(&c, 3, SOFT_MN, SOFT_SP, MS_FIELD_ROTATING, MS_FCM_FULL, MS_METHOD_IMPLICIT,
+                h / 2, t_pre);
+  assert_status(ms_stepper_advance(a.st, t_end), MS_OK);
+  assert_status(ms_stepper_advance(b.st, t_end), MS_OK);
+  assert_status(ms_stepper_advance(c.st, t_end), MS_OK);
+  double *pa = positions(&a), *pb = positions(&b), *pc = positions(&c), *p0 = NULL;
+  double d = max_diff(pa, pc, 3 * a.np), rich = max_diff(pb, pc, 3 * a.np) * 4.0 / 3.0;
+  test_note("explicit vs implicit(h/2): %.3g, implicit error estimate %.3g\n", d, rich);
+  /* the motion over the stretch is far larger than the tolerance: the test
+   * compares something that moved */
+  scene z;
+  scene_make_ex(&z, 3, SOFT_MN, SOFT_SP, MS_FIELD_ROTATING, MS_FCM_FULL, MS_METHOD_IMPLICIT, h,
+                t_pre);
+  p0 = positions(&z);
+  assert_true(max_diff(pa, p0, 3 * a.np) > 1e3 * (rich / 4 + 1e-10));
+  assert_true(d <= rich / 4 * 2 + 1e-10); /* e(h/2) = e(h)/4, with a factor 2 of margin */
+  free(pa);
+  free(pb);
+  free(pc);
+  free(p0);
+  scene_free(&a);
+  scene_free(&b);
+  scene_free(&c);
+  scene_free(&z);
+}
+
+static void test_checkpoint_bit_for_bit(void **state) {
+  (void)state;
+  scene a, b;
+  scene_make(&a, 4, MS_FIELD_PLANAR, MS_FCM_FULL, MS_METHOD_IMPLICIT, 2 * M_PI / 300, 0);
+  scene_make(&b, 4, MS_FIELD_PLANAR, MS_FCM_FULL, MS_METHOD_IMPLICIT, 2 * M_PI / 300, 0);
+  for (int i = 0; i < 40; i++) assert_status(ms_stepper_step(a.st), MS_OK);
+  uint64_t saved_steps = ms_stepper_steps(a.st);
+  size_t len = ms_stepper_state_size(a.st);
+  void *buf = malloc(len);
+  assert_status(ms_stepper_save(a.st, buf, len), MS_OK);
+  assert_status(ms_stepper_restore(b.st, buf, len), MS_OK);
+  const char *path = "test_stepper_checkpoint.bin";
+  assert_status(ms_stepper_checkpoint_write(a.st, path), MS_OK);
+  for (int i = 0; i < 40; i++) {
+    assert_status(ms_stepper_step(a.st), MS_OK);
+    assert_status(ms_stepper_step(b.st), MS_OK);
+  }
+  double *pa = positions(&a), *pb = positions(&b);
+  assert_true(memcmp(pa, pb, 3 * a.np * sizeof(double)) == 0);
+  assert_true(ms_stepper_time(a.st) == ms_stepper_time(b.st));
+  /* the file restores the state at step 40 */
+  assert_status(ms_stepper_checkpoint_read(b.st, path), MS_OK);
+  assert_int_equal(ms_stepper_steps(b.st), saved_steps);
+  for (int i = 0; i < 40; i++) assert_status(ms_stepper_step(b.st), MS_OK);
+  free(pb);
+  pb = positions(&b);
+  assert_true(memcmp(pa, pb, 3 * a.np * sizeof(double)) == 0);
+
+  /* truncated, corrupt and foreign buffers are refused, nothing changes */
+  unsigned char *c = buf;
+  assert_status(ms_stepper_restore(b.st, buf, len - 1), MS_ERR_FORMAT);
+  c[100] ^= 1;
+  assert_status(ms_stepper_restore(b.st, buf, len), MS_ERR_FORMAT);
+  c[100] ^= 1;
+  c[0] = 'X';
+  assert_status(ms_stepper_restore(b.st, buf, len), MS_ERR_FORMAT);
+  c[0] = 'M';
+  scene other;
+  scene_make(&other, 5, MS_FIELD_PLANAR, MS_FCM_FULL, MS_METHOD_IMPLICIT, 2 * M_PI / 300, 0);
+  assert_status(ms_stepper_checkpoint_read(other.st, path), MS_ERR_FORMAT);
+  assert_status(ms_stepper_checkpoint_read(other.st, "/nonexistent/dir/x.bin"), MS_ERR_IO);
+  assert_status(ms_stepper_checkpoint_write(other.st, "/nonexistent/dir/x.bin"), MS_ERR_IO);
+  free(pb);
+  pb = positions(&b);
+  assert_true(memcmp(pa, pb, 3 * a.np * sizeof(double)) == 0);
+  remove(path);
+  free(buf);
+  free(pa);
+  free(pb);
+  scene_free(&a);
+  scene_free(&b);
+  scene_free(&other);
+}
+
+/* A step far past each method's limit fails with a status and a message,
+ * and the stepper and the swimmer stay exactly at the last accepted state. */
+static void test_absurd_step_reported(void **state) {
+  (void)state;
+  const ms_method methods[2] = {MS_METHOD_EXPLICIT, MS_METHOD_IMPLICIT};
+  /* explicit: 1e4 times its stability limit (about 1e-5 here); implicit: a
+   * step of 1e5 field periods, which stays absurd after the 12 halvings */
+  const double dts[2] = {0.1, 2e5 * M_PI};
+  for (int m = 0; m < 2; m++) {
+    scene s;
+    scene_make(&s, 3, MS_FIELD_PLANAR, MS_FCM_TORQUES, methods[m], dts[m], 0);
+    double *before = malloc(3 * s.np * sizeof(double)), *after = positions(&s);
+    ms_status e = MS_OK;
+    double t_before = 0;
+    uint64_t steps_before = 0;
+    for (int i = 0; i < 200 && e == MS_OK; i++) {
+      memcpy(before, after, 3 * s.np * sizeof(double));
+      t_before = ms_stepper_time(s.st);
+      steps_before = ms_stepper_steps(s.st);
+      e = ms_stepper_step(s.st);
+      ms_swimmer_get_positions(s.sw, after, 3 * s.np);
+    }
+    assert_true(e != MS_OK);
+    test_note("%s method: %s: %s\n", m ? "implicit" : "explicit", ms_status_name(e),
+                  ms_stepper_last_error(s.st));
+    assert_true(strlen(ms_stepper_last_error(s.st)) > 10);
+    assert_true(memcmp(before, after, 3 * s.np * sizeof(double)) == 0);
+    assert_true(ms_stepper_time(s.st) == t_before);
+    assert_true(ms_stepper_steps(s.st) == steps_before);
+    assert_true(ms_stepper_max_length_error(s.st) <= 1e-3);
+    free(before);
+    free(after);
+    scene_free(&s);
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_swims_free_end_first),
+      cmocka_unit_test(test_implicit_second_order),
+      cmocka_unit_test(test_explicit_second_order),
+      cmocka_unit_test(test_explicit_agrees_with_implicit),
+      cmocka_unit_test(test_checkpoint_bit_for_bit),
+      cmocka_unit_test(test_absurd_step_reported),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
