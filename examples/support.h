@@ -1,0 +1,69 @@
+/* Shared by the example programs: building the one-swimmer scene from a
+ * handful of options, running it period by period until its speed
+ * converges, and progress on stderr. Uses only the public API. */
+#ifndef EXAMPLES_SUPPORT_H
+#define EXAMPLES_SUPPORT_H
+
+#include <magswim/magswim.h>
+
+#include <stdio.h>
+
+typedef struct ex_config {
+  ms_field_kind field;      /* planar (23) or rotating (26) */
+  ms_fcm_level level;       /* FCM multipoles */
+  ms_fluid_backend backend; /* unbounded or periodic */
+  ms_method method;         /* implicit or explicit */
+  double Mn, Sp, h0;        /* eqs. (24), (25) and the field ratio */
+  int N;                    /* beads */
+  double R;                 /* sphere radius in bead radii (used when R_over_L <= 0) */
+  double R_over_L;          /* sphere radius over filament length, if > 0 */
+  double dt;                /* time step in 1/omega; 0: the stepper's default */
+  double box;               /* periodic box side in bead radii; 0: 8 L */
+  double grid_tol;          /* periodic grid tolerance */
+  double penalty_scale;     /* link tension penalty multiplier */
+} ex_config;
+
+/* The paper's interaction-study swimmer: planar, full, unbounded, implicit,
+ * Mn = 10, Sp = 3, h0 = 1, N = 15, R = 6. */
+void ex_config_default(ex_config *c);
+
+typedef struct ex_sim {
+  ms_swimmer *sw;
+  ms_field *field;
+  ms_fluid *fluid;
+  ms_stepper *st;
+  ms_swimmer_params sp;
+  ms_field_params fp;
+  double L;       /* filament length */
+  double T;       /* field period */
+  size_t np;      /* particles */
+  int quiet;      /* no progress lines */
+  double x_start; /* sphere x at the start of the current period */
+  /* called after every accepted step inside ex_sim_period, if set */
+  void (*on_step)(struct ex_sim *s, uint64_t steps, void *user);
+  void *on_step_user;
+} ex_sim;
+
+/* Builds the scene: the sphere at the origin, the chain along +x behind it.
+ * On failure prints a one-line reason to stderr and returns the status. */
+ms_status ex_sim_create(const ex_config *c, ex_sim *s);
+void ex_sim_destroy(ex_sim *s);
+
+/* Advances one field period and returns its scaled speed
+ * U = -(x_end - x_start) / (T L omega) of the sphere's centre. */
+ms_status ex_sim_period(ex_sim *s, double *U);
+
+/* Runs periods until |U_p - U_{p-1}| <= tol |U_p| (after min_periods) or
+ * max_periods; reports the last U, the one before, the periods run and
+ * whether it converged. Progress on stderr unless s->quiet. */
+ms_status ex_sim_converge(ex_sim *s, int min_periods, int max_periods, double tol, double *U,
+                          double *U_prev, int *periods, int *converged);
+
+/* Wall-clock seconds (monotonic). */
+double ex_now(void);
+
+/* Parsers for option values: 1 on success. */
+int ex_parse_double(const char *s, double *out);
+int ex_parse_int(const char *s, int *out);
+
+#endif
