@@ -17,6 +17,7 @@
  * test_fcm_spectral_slow.c includes this file with MS_SPECTRAL_SLOW defined
  * to reuse the references. */
 #include "fcm_spectral.h"
+#include "fluid_internal.h"
 #include "lapack.h"
 #include "ms_test.h"
 
@@ -251,12 +252,6 @@ static void check_vec(const double *got, const double *want, size_t len, double 
   }
 }
 
-static double max_abs_diff(const double *a, const double *b, size_t len) {
-  double m = 0;
-  for (size_t k = 0; k < len; k++) m = fmax(m, fabs(a[k] - b[k]));
-  return m;
-}
-
 static void random_config(ms_rng *r, size_t n, const double box[3], double *Y, double *F, double *T) {
   for (size_t k = 0; k < 3 * n; k++) {
     Y[k] = ms_rng_range(r, 0, box[k % 3]);
@@ -265,7 +260,38 @@ static void random_config(ms_rng *r, size_t n, const double box[3], double *Y, d
   }
 }
 
+/* MODEL.md 5a: unbounded translation-from-force pair mobility. */
+static void unbounded_tt(const double r[3], double s2, double eta, double M[9]) {
+  double d = ms__norm3(r), s = sqrt(s2), E = erf(d / (sqrt(2.0) * s)),
+         G = exp(-d * d / (2 * s2)), q = sqrt(2 / M_PI);
+  double A = ((1 + s2 / (d * d)) * E - q * (s / d) * G) / (8 * M_PI * eta * d);
+  double B = ((1 - 3 * s2 / (d * d)) * E + 3 * q * (s / d) * G) / (8 * M_PI * eta * d);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) M[3 * i + j] = (i == j ? A : 0) + B * r[i] * r[j] / (d * d);
+}
+
+/* Frobenius norm of the deviatoric parts of n strain tensors. */
+static double dev_norm(const double *E, size_t n) {
+  double acc = 0;
+  for (size_t i = 0; i < n; i++) {
+    const double *e = E + 9 * i;
+    double tr = (e[0] + e[4] + e[8]) / 3;
+    for (int k = 0; k < 9; k++) {
+      double v = e[k] - (k % 4 == 0 ? tr : 0);
+      acc += v * v;
+    }
+  }
+  return sqrt(acc);
+}
+
 #ifndef MS_SPECTRAL_SLOW
+
+static double max_abs_diff(const double *a, const double *b, size_t len) {
+  double m = 0;
+  for (size_t k = 0; k < len; k++) m = fmax(m, fabs(a[k] - b[k]));
+  return m;
+}
+
 
 /* One particle in cubic boxes: the exact periodic FCM translation mobility.
  * Terms kept: -c a/L (the images' Stokeslets, Hasimoto) and +4 (a/L)^3 (the
@@ -356,16 +382,6 @@ static void test_against_lattice_sums(void **state) {
     check_vec(S, Sr, 27, amp * b.s, "S");
     ms__spectral_destroy(s);
   }
-}
-
-/* MODEL.md 5a: unbounded translation-from-force pair mobility. */
-static void unbounded_tt(const double r[3], double s2, double eta, double M[9]) {
-  double d = ms__norm3(r), s = sqrt(s2), E = erf(d / (sqrt(2.0) * s)),
-         G = exp(-d * d / (2 * s2)), q = sqrt(2 / M_PI);
-  double A = ((1 + s2 / (d * d)) * E - q * (s / d) * G) / (8 * M_PI * eta * d);
-  double B = ((1 - 3 * s2 / (d * d)) * E + 3 * q * (s / d) * G) / (8 * M_PI * eta * d);
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) M[3 * i + j] = (i == j ? A : 0) + B * r[i] * r[j] / (d * d);
 }
 
 /* As the box grows the periodic pair mobility approaches the unbounded one
@@ -530,19 +546,6 @@ static void test_zero_mode(void **state) {
  * pass, is stresslet_tol of the strain without them (plus round-off of the
  * recursion, ~1e-15 per iteration). Warm start: restarting from the answer
  * needs no iteration; from a perturbed answer it returns the same S. */
-static double dev_norm(const double *E, size_t n) {
-  double acc = 0;
-  for (size_t i = 0; i < n; i++) {
-    const double *e = E + 9 * i;
-    double tr = (e[0] + e[4] + e[8]) / 3;
-    for (int k = 0; k < 9; k++) {
-      double v = e[k] - (k % 4 == 0 ? tr : 0);
-      acc += v * v;
-    }
-  }
-  return sqrt(acc);
-}
-
 static void test_full_level_strain_vanishes(void **state) {
   (void)state;
   const double rad[2] = {1.0, 1.4}, L = 9.0;
@@ -939,6 +942,73 @@ static void test_refusals(void **state) {
   ms__spectral_destroy(s);
 }
 
+/* Through the public handle (lib/fluid.c): the periodic backend reports the
+ * grid it chose, gives the backend's own results (the same computation, so
+ * equal to round-off), keeps the stresslets, refuses velocity_at, and passes
+ * the box and grid refusals on. The full-level effective mobility
+ * M_UU - M_US M_SS^-1 M_SU is symmetric to the CG tolerance (the stresslet
+ * solve is exact for an exactly symmetric discrete operator up to its
+ * residual 1e-10, amplified by the condition of M_SS, ~10) and positive
+ * semi-definite. */
+static void test_public_api(void **state) {
+  (void)state;
+  const double rad[2] = {1.0, 1.3};
+  ms_fluid_params p;
+  assert_status(ms_fluid_params_default(&p), MS_OK);
+  p.backend = MS_FLUID_PERIODIC;
+  p.box[0] = 9.0;
+  p.box[1] = 9.5;
+  p.box[2] = 10.0;
+  p.grid_tol = 1e-5;
+  p.level = MS_FCM_FULL;
+  ms_fluid *f = NULL;
+  assert_status(ms_fluid_create(&p, 2, rad, &f), MS_OK);
+  ms__spectral *s = sp_make(&p, 2, rad);
+  ms_fluid_params q;
+  assert_status(ms_fluid_get_params(f, &q), MS_OK);
+  int g[3], sup;
+  ms__spectral_grid(s, g, &sup, NULL);
+  for (int d = 0; d < 3; d++) assert_int_equal(q.grid[d], g[d]);
+  assert_int_equal(q.support, sup);
+  double Y[6] = {1.5, 2.0, 3.0, 4.2, 3.1, 1.7}, F[6] = {0.2, -0.4, 0.9, 0.5, 0.1, -0.3};
+  double T[6] = {0.3, 0.8, -0.2, -0.6, 0.4, 0.7};
+  double V[6], O[6], Vs[6], Os[6], S[18], Ss[18] = {0};
+  assert_status(ms_fluid_solve(f, Y, F, T, V, O), MS_OK);
+  assert_status(ms__spectral_solve(s, Y, F, T, Vs, Os, Ss, NULL), MS_OK);
+  assert_status(ms_fluid_stresslets(f, S, 18), MS_OK);
+  bounds b = tol_bounds(2, rad, 1, F, T, NULL, 1e-13);
+  check_vec(V, Vs, 6, b.v, "V public");
+  check_vec(O, Os, 6, b.o, "Omega public");
+  check_vec(S, Ss, 18, b.s, "S public");
+  double u[3];
+  assert_status(ms_fluid_velocity_at(f, 1, Y, u), MS_ERR_STATE);
+
+  enum { NM = 12 };
+  double M[NM * NM];
+  assert_status(ms__fluid_mobility_matrix(f, Y, M), MS_OK);
+  double mx = 0;
+  for (int k = 0; k < NM * NM; k++) mx = fmax(mx, fabs(M[k]));
+  for (int r = 0; r < NM; r++)
+    for (int c = 0; c < r; c++) assert_close(M[r * NM + c], M[c * NM + r], 0, 1e-9 * mx);
+  double w[NM], work[10 * NM];
+  int nn = NM, lw = 10 * NM, info = 0;
+  dsyev_("N", "U", &nn, M, &nn, w, work, &lw, &info);
+  assert_int_equal(info, 0);
+  assert_true(w[0] > -1e-9 * mx);
+  ms_fluid_destroy(f);
+  ms__spectral_destroy(s);
+
+  /* refusals pass through */
+  p.box[2] = 4.0;
+  f = (ms_fluid *)&p;
+  assert_status(ms_fluid_create(&p, 2, rad, &f), MS_ERR_BOX);
+  assert_null(f);
+  p.box[2] = 10.0;
+  p.grid[0] = p.grid[1] = p.grid[2] = 12;
+  assert_status(ms_fluid_create(&p, 2, rad, &f), MS_ERR_GRID);
+  assert_null(f);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_self_translation_hasimoto),
@@ -955,6 +1025,7 @@ int main(void) {
       cmocka_unit_test(test_forces_level),
       cmocka_unit_test(test_grid_choice),
       cmocka_unit_test(test_refusals),
+      cmocka_unit_test(test_public_api),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
