@@ -44,6 +44,17 @@ int ex_parse_int(const char *s, int *out) {
   return 1;
 }
 
+/* OpenBLAS (which the library is built on) spins its worker threads on
+ * every call; on matrices of a hundred rows that costs far more than it
+ * saves (a period of the default swimmer took 23 s instead of 2.7 s on two
+ * busy cores). The examples are single-threaded by design (sweeps run points
+ * in separate processes), so unless the user chose a thread count they use
+ * one BLAS thread. */
+void openblas_set_num_threads(int num_threads);
+static void one_blas_thread(void) {
+  if (!getenv("OPENBLAS_NUM_THREADS") && !getenv("OMP_NUM_THREADS")) openblas_set_num_threads(1);
+}
+
 static ms_status fail(const char *what, ms_status st, const char *detail) {
   fprintf(stderr, "%s: %s%s%s\n", what, ms_strerror(st), detail[0] ? ": " : "", detail);
   return st;
@@ -51,6 +62,7 @@ static ms_status fail(const char *what, ms_status st, const char *detail) {
 
 ms_status ex_sim_create(const ex_config *c, ex_sim *s) {
   *s = (ex_sim){0};
+  one_blas_thread();
   ms_dimensionless d;
   ms_dimensionless_default(&d);
   d.Mn = c->Mn;

@@ -300,18 +300,33 @@ ms_status ms__stepper_forces(ms_stepper *s, const double *pos, const double *axe
     ms_field_get_params(s->field, &fp);
     mu0 = fp.mu0;
   }
+  double c0 = ms__clock();
   st = ms__mag_forces(s->mag, pos, H, mu0, s->force);
+  double c1 = ms__clock();
+  s->prof[MS__P_MAG] += c1 - c0;
   if (st != MS_OK)
     return ms__fail(s->msg, st, "magnetic solve at t = %.17g: %s", t, ms__mag_error(s->mag));
   memset(s->torque, 0, 3 * s->np * sizeof(double));
   ms__elastica_forces(s->scene.nlinks, s->scene.links, s->penalty, pos, axes, s->scene.radius,
                       s->force, s->torque, len_err);
+  s->prof[MS__P_LINKS] += ms__clock() - c1;
   s->rhs_evals++;
   return MS_OK;
 }
 
+static ms_status check_state(ms_stepper *s, const double *pos, const double *axes,
+                             double len_err);
+
 ms_status ms__stepper_check_state(ms_stepper *s, const double *pos, const double *axes,
                                   double len_err) {
+  double c0 = ms__clock();
+  ms_status st = check_state(s, pos, axes, len_err);
+  s->prof[MS__P_CHECKS] += ms__clock() - c0;
+  return st;
+}
+
+static ms_status check_state(ms_stepper *s, const double *pos, const double *axes,
+                             double len_err) {
   for (size_t i = 0; i < 3 * s->np; i++)
     if (!isfinite(pos[i]))
       return ms__fail(s->msg, MS_ERR_UNSTABLE, "non-finite position of particle %zu at t = %.17g",
@@ -381,8 +396,11 @@ void ms__rotate_frame(const double phi[3], const double in[9], double out[9]) {
 ms_status ms_stepper_step(ms_stepper *s) {
   if (!s) return MS_ERR_NULL;
   s->msg[0] = '\0';
-  return s->p.method == MS_METHOD_EXPLICIT ? ms__step_explicit(s, s->dt)
-                                           : ms__step_implicit(s, s->dt);
+  double c0 = ms__clock();
+  ms_status st = s->p.method == MS_METHOD_EXPLICIT ? ms__step_explicit(s, s->dt)
+                                                   : ms__step_implicit(s, s->dt);
+  s->prof[MS__P_TOTAL] += ms__clock() - c0;
+  return st;
 }
 
 ms_status ms_stepper_advance(ms_stepper *s, double t_end) {
@@ -406,8 +424,10 @@ ms_status ms_stepper_advance(ms_stepper *s, double t_end) {
     } else if (rem < 2 * s->dt) {
       h = 0.5 * rem;
     }
+    double c0 = ms__clock();
     ms_status st = s->p.method == MS_METHOD_EXPLICIT ? ms__step_explicit(s, h)
                                                      : ms__step_implicit(s, h);
+    s->prof[MS__P_TOTAL] += ms__clock() - c0;
     if (st != MS_OK) return st;
     if (last) s->t = t_end; /* land exactly */
     if (s->progress) {
@@ -436,6 +456,18 @@ double ms_stepper_max_length_error(const ms_stepper *s) { return s ? s->max_len_
 size_t ms_stepper_n_particles(const ms_stepper *s) { return s ? s->np : 0; }
 double ms_stepper_dt(const ms_stepper *s) { return s ? s->dt : 0.0; }
 const char *ms_stepper_last_error(const ms_stepper *s) { return s ? s->msg : "NULL stepper"; }
+
+ms_status ms_stepper_get_profile(const ms_stepper *s, ms_profile *out) {
+  if (!s || !out) return MS_ERR_NULL;
+  out->magnetics = s->prof[MS__P_MAG];
+  out->links = s->prof[MS__P_LINKS];
+  out->mobility = s->prof[MS__P_MOBILITY];
+  out->jacobian = s->prof[MS__P_JACOBIAN];
+  out->linear_algebra = s->prof[MS__P_LINALG];
+  out->checks = s->prof[MS__P_CHECKS];
+  out->total = s->prof[MS__P_TOTAL];
+  return MS_OK;
+}
 
 ms_status ms_stepper_last_velocities(const ms_stepper *s, double *vel, double *rot, size_t len) {
   if (!s) return MS_ERR_NULL;

@@ -18,7 +18,9 @@ ms_status ms__step_explicit(ms_stepper *s, double h) {
   /* V^k, Omega^k into the trial buffers first: s->vel keeps the last
    * reported velocities until the step is accepted */
   double *v = s->xpos, *w = s->w; /* 3np each (w has 6np) */
+  double c0 = ms__clock();
   st = ms_fluid_solve(s->fluid, s->pos, s->force, s->torque, v, w);
+  s->prof[MS__P_MOBILITY] += ms__clock() - c0;
   if (st != MS_OK) return ms__fail(s->msg, st, "fluid solve: %s", ms_fluid_last_error(s->fluid));
 
   /* as in the implicit method, a step more than twice the last restarts */

@@ -70,16 +70,19 @@ static ms_status residual(ms_stepper *s, double tn, double ch, const double *u, 
   ms__implicit_trial_state(s, u, 1.0, s->tpos, s->taxes);
   ms_status st = ms__stepper_forces(s, s->tpos, s->taxes, tn, &len_err);
   if (st != MS_OK) return st;
+  double c0 = ms__clock();
   pack(s->np, s->force, s->torque, s->gen);
   int n = (int)s->ndof, one = 1;
   double alpha = 1.0, beta = 0.0;
   dgemv_("N", &n, &n, &alpha, s->M, &n, s->gen, &one, &beta, s->w, &one);
   for (size_t i = 0; i < s->ndof; i++) res[i] = u[i] - s->u_hist[i] - ch * s->w[i];
+  s->prof[MS__P_LINALG] += ms__clock() - c0;
   return MS_OK;
 }
 
 /* The link part of K at the trial state in s->tpos / s->taxes, into s->K. */
 static void link_jacobian(ms_stepper *s) {
+  double c0 = ms__clock();
   size_t nd = s->ndof;
   memset(s->K, 0, nd * nd * sizeof(double));
   for (size_t l = 0; l < s->scene.nlinks; l++) {
@@ -92,12 +95,14 @@ static void link_jacobian(ms_stepper *s) {
       for (int c = 0; c < 12; c++)
         s->K[(base[c / 6] + c % 6) * nd + base[r / 6] + r % 6] += B[12 * r + c];
   }
+  s->prof[MS__P_JACOBIAN] += ms__clock() - c0;
 }
 
 /* The magnetic part of K at positions s->tpos and time tn, into s->Kmag.
  * Magnetic forces depend on bead positions only: central differences with a
  * step of 1e-6 radii (truncation ~ 1e-12 relative, round-off ~ 1e-10). */
 static ms_status magnetic_jacobian(ms_stepper *s, double tn) {
+  double c0 = ms__clock();
   size_t nd = s->ndof, np = s->np;
   double H[3];
   ms_status st = ms_field_eval(s->field, tn, H);
@@ -127,6 +132,7 @@ static ms_status magnetic_jacobian(ms_stepper *s, double tn) {
   }
   s->have_kmag = 1;
   s->kmag_age = 0;
+  s->prof[MS__P_JACOBIAN] += ms__clock() - c0;
   return MS_OK;
 }
 
@@ -151,6 +157,7 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
     if (st != MS_OK) return st;
   }
   link_jacobian(s);
+  double c0 = ms__clock();
   size_t nn = nd * nd;
   for (size_t i = 0; i < nn; i++) s->K[i] += s->Kmag[i];
   int n = (int)nd, info = 0;
@@ -158,6 +165,7 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
   dgemm_("N", "N", &n, &n, &n, &alpha, s->M, &n, s->K, &n, &beta, s->J, &n);
   for (size_t i = 0; i < nd; i++) s->J[i * nd + i] += 1.0;
   dgetrf_(&n, &n, s->J, &n, s->ipiv, &info);
+  s->prof[MS__P_LINALG] += ms__clock() - c0;
   s->jac_builds++;
   if (info != 0)
     return ms__fail(s->msg, MS_ERR_LINALG, "Newton matrix is singular (dgetrf info %d)", info);
@@ -194,8 +202,10 @@ static ms_status newton(ms_stepper *s, double tn, double ch) {
   double rnorm = norm2(nd, s->res), prev = INFINITY;
   int n = (int)nd, one = 1, info = 0, rebuilds = 0, since = 0;
   for (int it = 0; it < s->p.newton_max_iter * (1 + MS_NEWTON_REBUILDS); it++) {
+    double c0 = ms__clock();
     memcpy(s->du, s->res, nd * sizeof(double));
     dgetrs_("N", &n, &one, s->J, &n, s->ipiv, s->du, &n, &info);
+    s->prof[MS__P_LINALG] += ms__clock() - c0;
     double lambda = 1.0, tnorm = INFINITY;
     int accepted = 0;
     for (int ls = 0; ls < 8; ls++, lambda *= 0.5) {
@@ -254,7 +264,9 @@ static ms_status attempt(ms_stepper *s, double h) {
   }
   /* mobility frozen at the state extrapolated to tn (the current one at the start) */
   ms__implicit_trial_state(s, s->inc, first ? 0.0 : r, s->xpos, s->xaxes);
+  double c0 = ms__clock();
   ms_status st = ms__fluid_mobility_matrix(s->fluid, s->xpos, s->M);
+  s->prof[MS__P_MOBILITY] += ms__clock() - c0;
   if (st != MS_OK)
     return ms__fail(s->msg, st, "mobility at t = %.17g: %s", tn, ms_fluid_last_error(s->fluid));
   st = newton(s, tn, ch);

@@ -10,6 +10,17 @@
 #include <magswim/stepper.h>
 
 #include <stdint.h>
+#include <time.h>
+
+/* Profile phases (ms_profile's fields, in order). */
+enum { MS__P_MAG, MS__P_LINKS, MS__P_MOBILITY, MS__P_JACOBIAN, MS__P_LINALG, MS__P_CHECKS,
+       MS__P_TOTAL, MS__P_N };
+
+static inline double ms__clock(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 struct ms_stepper {
   ms_stepper_params p;
@@ -32,6 +43,7 @@ struct ms_stepper {
   double t, dt;
   uint64_t steps, rhs_evals, jac_builds, rejected;
   double max_len_err;
+  double prof[MS__P_N]; /* seconds per phase */
   double *pos, *axes; /* 3np, 9np */
   double last_h;      /* size of the last accepted step (0 before the first) */
   /* explicit history: state and velocities of the previous step */

@@ -180,6 +180,20 @@ typedef struct ms_evaluation {
 /** @brief See ms_evaluation. @param len the particle count n the buffers are sized for. */
 MS_API ms_status ms_stepper_evaluate(ms_stepper *s, const ms_evaluation *out, size_t len);
 
+/** Where a stepper's time went, in seconds of wall time since creation. */
+typedef struct ms_profile {
+  double magnetics;      /**< dipole solves and magnetic forces of right-hand sides. */
+  double links;          /**< link forces and torques of right-hand sides. */
+  double mobility;       /**< mobility matrices (implicit) or fluid solves (explicit). */
+  double jacobian;       /**< force Jacobians: links (analytic), magnetic (differences). */
+  double linear_algebra; /**< Newton matrix products and factorisations, solves, residuals. */
+  double checks;         /**< state checks (finite, length error, contact). */
+  double total;          /**< all of ms_stepper_step() and ms_stepper_advance(). */
+} ms_profile;
+
+/** @brief Copies the stepper's time profile into out (see ms_profile). */
+MS_API ms_status ms_stepper_get_profile(const ms_stepper *s, ms_profile *out);
+
 /** @brief Bytes needed by ms_stepper_save(). */
 MS_API size_t ms_stepper_state_size(const ms_stepper *s);
 
