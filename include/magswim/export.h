@@ -19,7 +19,9 @@
 /** Closes a C-linkage block in C++ translation units. */
 #define MS_END_DECLS }
 #else
+/** Opens a C-linkage block in C++; nothing in C. */
 #define MS_BEGIN_DECLS
+/** Closes a C-linkage block in C++; nothing in C. */
 #define MS_END_DECLS
 #endif
 

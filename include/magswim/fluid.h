@@ -76,7 +76,9 @@ MS_API ms_status ms_fluid_params_default(ms_fluid_params *p);
 
 /**
  * @brief Checks parameters as ms_fluid_create() does and says what is wrong.
- * @param msg out, may be NULL: one line ("" when valid); msglen its size.
+ * @param p      parameters to check.
+ * @param msg    out, may be NULL: one line ("" when valid).
+ * @param msglen size of msg in bytes (the text is truncated to fit).
  * @return MS_OK, MS_ERR_NULL, MS_ERR_NONFINITE or MS_ERR_INVALID.
  */
 MS_API ms_status ms_fluid_params_check(const ms_fluid_params *p, char *msg, size_t msglen);
@@ -93,6 +95,7 @@ MS_API ms_status ms_fluid_params_check(const ms_fluid_params *p, char *msg, size
  * Without the periodic backend compiled in (lib/fcm_spectral.c), a periodic
  * request returns MS_ERR_INVALID. There is no handle to hold a message on
  * failure: ms_fluid_params_check() says which parameter is wrong.
+ * @param p     parameters, validated as by ms_fluid_params_check(); copied.
  * @param n     number of particles, 1 <= n <= INT_MAX / 11 (LAPACK indices).
  * @param radii n radii, > 0; copied.
  * @param out   receives the handle; NULL on failure.
@@ -121,6 +124,7 @@ MS_API ms_status ms_fluid_get_params(const ms_fluid *f, ms_fluid_params *out);
 
 /**
  * @brief Solves the mobility problem.
+ * @param f      the solver.
  * @param pos    3n centres (periodic: any real values, wrapped into the box).
  * @param force  3n forces on the particles (the F_ext of eq. 12).
  * @param torque 3n torques, or NULL for none.
@@ -138,13 +142,19 @@ MS_API ms_status ms_fluid_solve(ms_fluid *f, const double *pos, const double *fo
  * @brief The stresslets S^n (symmetric, traceless) of the last solve.
  * The particle's FCM dipole of eq. (12) is G^n = S^n + (1/2) eps . tau^n.
  * Zero below MS_FCM_FULL.
- * @param len must be 9n.
+ * @param f   the solver.
+ * @param S   out: 9n doubles, row-major per particle.
+ * @param len must be 9n (MS_ERR_SIZE).
+ * @return MS_OK; MS_ERR_NULL; MS_ERR_SIZE.
  */
 MS_API ms_status ms_fluid_stresslets(const ms_fluid *f, double *S, size_t len);
 
 /**
  * @brief The fluid velocity u(x) of the last solve at m points (unbounded only).
- * @param points 3m coordinates; u out: 3m.
+ * @param f      the solver.
+ * @param m      number of points (0: nothing to do).
+ * @param points 3m coordinates.
+ * @param u      out: 3m velocity components.
  * @return MS_OK; MS_ERR_STATE before the first solve or for the periodic backend.
  */
 MS_API ms_status ms_fluid_velocity_at(const ms_fluid *f, size_t m, const double *points,

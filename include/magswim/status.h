@@ -37,6 +37,7 @@ MS_BEGIN_DECLS
   X(MS_ERR_GRID, 16, "the periodic grid cannot meet the requested tolerance")     \
   X(MS_ERR_BOX, 17, "the periodic box is too small for the scene")
 
+/** Helper of the table: one enum entry per row (undefined after use). */
 #define MS_STATUS_ENUM_ENTRY_(name, value, text) name = value,
 
 /** Result of a libmagswim call; MS_OK is zero, every failure is positive. */

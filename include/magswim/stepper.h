@@ -93,6 +93,7 @@ MS_API ms_status ms_stepper_params_check(const ms_stepper_params *p, char *msg, 
  * @param p        parameters (copied).
  * @param swimmers nswim >= 1 distinct swimmers, borrowed. Their particles are
  *                 numbered swimmer after swimmer (beads, then the sphere).
+ * @param nswim    number of swimmers, >= 1 (MS_ERR_INVALID for 0).
  * @param field    the applied field, borrowed.
  * @param fluid    the fluid solver, borrowed; created for exactly these
  *                 particles (see ms_fluid_create_for_swimmers(); MS_ERR_SIZE
@@ -177,7 +178,14 @@ typedef struct ms_evaluation {
   double *stresslet; /**< 9n: S_n (zero below MS_FCM_FULL). */
 } ms_evaluation;
 
-/** @brief See ms_evaluation. @param len the particle count n the buffers are sized for. */
+/**
+ * @brief Evaluates forces, moments and velocities at the current state; see ms_evaluation.
+ * @param s   the stepper.
+ * @param out the buffers to fill (NULL members are skipped).
+ * @param len the particle count n the buffers are sized for (MS_ERR_SIZE otherwise).
+ * @return MS_OK; MS_ERR_NULL; MS_ERR_SIZE; a force or fluid failure (message in
+ *         ms_stepper_last_error()).
+ */
 MS_API ms_status ms_stepper_evaluate(ms_stepper *s, const ms_evaluation *out, size_t len);
 
 /** Where a stepper's time went, in seconds of wall time since creation. */
@@ -201,6 +209,8 @@ MS_API size_t ms_stepper_state_size(const ms_stepper *s);
  * @brief Saves the complete integrator state (time, steps, positions, axes,
  *        history, warm starts and Jacobian) into buf, so that a stepper of the
  *        same scene restored from it continues bit-for-bit as this one would.
+ * @param s   the stepper.
+ * @param buf out: receives the state.
  * @param len at least ms_stepper_state_size() (MS_ERR_SIZE).
  */
 MS_API ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len);

@@ -73,7 +73,9 @@ MS_API ms_status ms_dimensionless_default(ms_dimensionless *d);
 
 /**
  * @brief Checks swimmer parameters as ms_swimmer_create() does, and says what is wrong.
- * @param msg out: one line ("" when valid), may be NULL; msglen its size in bytes.
+ * @param p      parameters to check.
+ * @param msg    out: one line ("" when valid), may be NULL.
+ * @param msglen size of msg in bytes (the text is truncated to fit).
  * @return the status ms_swimmer_create() would return: MS_OK, MS_ERR_NULL,
  *         MS_ERR_NONFINITE or MS_ERR_INVALID.
  */
@@ -105,6 +107,7 @@ MS_API ms_status ms_dimensionless_from_params(const ms_swimmer_params *sw,
 
 /**
  * @brief Derived lengths and moduli of a swimmer.
+ * @param p   swimmer parameters (validated).
  * @param L   out, may be NULL: filament length N(2a + l) - l.
  * @param K_b out, may be NULL: effective bending modulus (2a + l) kappa / l.
  * @return MS_OK or the status of ms_swimmer_params_check().
@@ -136,6 +139,8 @@ MS_API size_t ms_swimmer_n_particles(const ms_swimmer *s);
  * it along -e1, where (e1, e2, e3) are the rows of `frame`, and every
  * particle gets the axes (t, p, q) = (e1, e2, e3). With the identity frame
  * the free end points to -x, the direction the paper's swimmer swims in.
+ * @param s     the swimmer.
+ * @param sphere_centre 3 doubles, finite.
  * @param frame 9 doubles, orthonormal and right-handed to 1e-9 (MS_ERR_FRAME).
  * @return MS_OK, MS_ERR_NULL, MS_ERR_NONFINITE or MS_ERR_FRAME; unchanged on failure.
  */
@@ -144,12 +149,16 @@ MS_API ms_status ms_swimmer_place(ms_swimmer *s, const double sphere_centre[3],
 
 /**
  * @brief Copies the particle centres into buf.
+ * @param s   the swimmer.
+ * @param buf out: 3 (N + 1) doubles.
  * @param len length of buf in doubles; must be 3 (N + 1) (MS_ERR_SIZE).
  */
 MS_API ms_status ms_swimmer_get_positions(const ms_swimmer *s, double *buf, size_t len);
 
 /**
  * @brief Replaces the particle centres.
+ * @param s   the swimmer.
+ * @param buf 3 (N + 1) doubles, copied.
  * @param len must be 3 (N + 1).
  * @return MS_OK; MS_ERR_NULL, MS_ERR_SIZE, MS_ERR_NONFINITE, or MS_ERR_OVERLAP
  *         when two particles of the swimmer touch or overlap (centre distance
@@ -162,6 +171,8 @@ MS_API ms_status ms_swimmer_get_axes(const ms_swimmer *s, double *buf, size_t le
 
 /**
  * @brief Replaces the body axes.
+ * @param s   the swimmer.
+ * @param buf 9 (N + 1) doubles, copied.
  * @param len must be 9 (N + 1).
  * @return MS_OK; MS_ERR_NULL, MS_ERR_SIZE, MS_ERR_NONFINITE, or MS_ERR_FRAME
  *         when a frame departs from orthonormal right-handed by more than 1e-9.
