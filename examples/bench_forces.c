@@ -9,6 +9,7 @@
  * follow one another in main; each prints its own keys. */
 #include <magswim/magswim.h>
 
+#include "elastica.h"
 #include "magnetics.h"
 
 #include <math.h>
@@ -183,6 +184,64 @@ static double max_rel_diff(const double *a, const double *b, size_t n) {
   return s > 0 ? d / s : d;
 }
 
+/* ---------- link forces (lib/elastica.h) ---------- */
+
+typedef struct links_run {
+  size_t nlinks;
+  ms__link *links;
+  double *penalty, *pos, *force, *torque;
+  const bench_scene *s;
+} links_run;
+
+static void links_free(links_run *r) {
+  free(r->links);
+  free(r->penalty);
+  free(r->pos);
+  free(r->force);
+  free(r->torque);
+}
+
+/* Links between consecutive particles of each group, as the stepper builds
+ * them, on positions bent by 0.01 a per link so every term is exercised. */
+static int links_setup(links_run *r, const bench_scene *s, const ms_swimmer_params *sp) {
+  memset(r, 0, sizeof *r);
+  r->s = s;
+  r->links = malloc(s->np * sizeof(ms__link));
+  r->penalty = malloc(s->np * sizeof(double));
+  r->pos = malloc(3 * s->np * sizeof(double));
+  r->force = malloc(3 * s->np * sizeof(double));
+  r->torque = malloc(3 * s->np * sizeof(double));
+  if (!r->links || !r->penalty || !r->pos || !r->force || !r->torque) return 0;
+  memcpy(r->pos, s->pos, 3 * s->np * sizeof(double));
+  for (size_t i = 0; i + 1 < s->np; i++) {
+    r->pos[3 * i + 1] += 0.01 * (double)(i % 7);
+    if (s->group[i] != s->group[i + 1]) continue;
+    ms__link *L = &r->links[r->nlinks];
+    *L = (ms__link){.i = i, .j = i + 1, .length = sp->link_length, .kappa = sp->kappa,
+                    .twist = sp->twist_modulus};
+    r->penalty[r->nlinks++] = ms__elastica_default_penalty(L);
+  }
+  return 1;
+}
+
+static ms_status links_call(void *ctx) {
+  links_run *r = ctx;
+  memset(r->force, 0, 3 * r->s->np * sizeof(double));
+  memset(r->torque, 0, 3 * r->s->np * sizeof(double));
+  double err;
+  ms__elastica_forces(r->nlinks, r->links, r->penalty, r->pos, r->s->axes, r->s->radius,
+                      r->force, r->torque, &err);
+  return MS_OK;
+}
+
+static ms_status links_jac_call(void *ctx) {
+  links_run *r = ctx;
+  double J[144];
+  for (size_t k = 0; k < r->nlinks; k++)
+    ms__elastica_link_jacobian(&r->links[k], r->penalty[k], r->pos, r->s->axes, r->s->radius, J);
+  return MS_OK;
+}
+
 int main(void) {
   int failed = 0;
   const char *thr = getenv("OPENBLAS_NUM_THREADS");
@@ -259,9 +318,28 @@ int main(void) {
     printf("mag_cg_10pct_faster_from_M = %zu\n", from);
   }
 
-  /* ==== Further sections go here, before the cleanup. Available: `one`
-   * (16 particles) and `two` (32 particles) with pos, axes, radius, chi,
-   * group; `sp`, `fp`, `field`; bench_time_us(). Print `key = value`. ==== */
+  /* ==== Section: link forces and torques (eqs. 6-11) and their Jacobian ==== */
+  {
+    bench_scene chain = {0};
+    /* 1000 beads: one long straight chain, every link bent a little so that
+     * no term vanishes */
+    if (!scene_swimmers(&chain, 1, 999, a, l, a, sp.chi, 0.0)) return 1;
+    const bench_scene *scenes[3] = {&one, &two, &chain};
+    const char *tags[3] = {"links16", "links32", "links1000"};
+    for (int c = 0; c < 3; c++) {
+      links_run run;
+      if (!links_setup(&run, scenes[c], &sp)) return 1;
+      printf("%s_links = %zu\n", tags[c], run.nlinks);
+      char key[64];
+      snprintf(key, sizeof key, "%s_forces_us", tags[c]);
+      long reps;
+      printf("%s = %.4g\n", key, bench_time_us(links_call, &run, &reps));
+      snprintf(key, sizeof key, "%s_jacobian_us", tags[c]);
+      printf("%s = %.4g\n", key, bench_time_us(links_jac_call, &run, &reps));
+      links_free(&run);
+    }
+    scene_free(&chain);
+  }
 
   scene_free(&one);
   scene_free(&two);

@@ -1,14 +1,15 @@
 # Example programs link the shared library exactly as a user's program
 # would; benchmarks link the static one to reach internal timers.
 if get_option('examples')
-  ex_support = static_library('ex_support', 'support.c', dependencies : magswim_dep)
+  ex_support = static_library('ex_support', ['support.c', 'sweep.c'], dependencies : magswim_dep)
   ex_support_dep = declare_dependency(link_with : ex_support, dependencies : magswim_dep)
-  foreach e : ['swim', 'fig1_speed_vs_sp', 'fig9_planar_dipole', 'fig10_rotating_dipole']
+  foreach e : ['swim', 'fig1_speed_vs_sp', 'fig9_planar_dipole', 'fig10_rotating_dipole',
+               'bench_stepper']
     if fs.is_file(e + '.c')
       executable(e, e + '.c', dependencies : ex_support_dep, install : false)
     endif
   endforeach
-  foreach e : ['bench_forces', 'bench_fcm', 'bench_spectral', 'bench_stepper']
+  foreach e : ['bench_forces', 'bench_fcm', 'bench_spectral']
     if fs.is_file(e + '.c')
       executable(e, e + '.c', dependencies : magswim_static_dep, install : false)
     endif

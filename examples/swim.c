@@ -251,7 +251,11 @@ int main(int argc, char **argv) {
          (unsigned long long)ms_stepper_rejected_steps(s.st),
          (unsigned long long)ms_stepper_rhs_evals(s.st),
          (unsigned long long)ms_stepper_jacobian_builds(s.st));
-  printf("max_length_error = %.3g\nwall_s = %.3f\n", ms_stepper_max_length_error(s.st), wall);
+  double rot, ten;
+  ms_stepper_link_extremes(s.st, &rot, &ten);
+  printf("max_length_error = %.3g\nmax_link_rotation = %.3g\nmax_tension_number = %.3g\n",
+         ms_stepper_max_length_error(s.st), rot, ten);
+  printf("wall_s = %.3f\n", wall);
   if (converged) {
     rc = 0;
   } else {

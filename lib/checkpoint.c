@@ -74,6 +74,8 @@ static size_t state_pieces(ms_stepper *s, piece *out) {
       {&s->jac_builds, sizeof s->jac_builds},
       {&s->rejected, sizeof s->rejected},
       {&s->max_len_err, sizeof s->max_len_err},
+      {&s->max_rotation, sizeof s->max_rotation},
+      {&s->max_tension, sizeof s->max_tension},
       {s->pos, 3 * np * sizeof(double)},
       {s->axes, 9 * np * sizeof(double)},
       {s->prev_pos, 3 * np * sizeof(double)},

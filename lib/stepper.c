@@ -359,6 +359,11 @@ void ms__stepper_accept(ms_stepper *s, const double *pos, const double *axes, do
   s->last_h = h;
   s->steps++;
   if (len_err > s->max_len_err) s->max_len_err = len_err;
+  ms__elastica_diag d;
+  ms__elastica_diagnostics(s->scene.nlinks, s->scene.links, s->penalty, s->pos, s->axes,
+                           s->scene.radius, &d);
+  if (d.max_rotation > s->max_rotation) s->max_rotation = d.max_rotation;
+  if (d.max_tension > s->max_tension) s->max_tension = d.max_tension;
   ms__stepper_scatter(s);
 }
 
@@ -453,6 +458,14 @@ uint64_t ms_stepper_rhs_evals(const ms_stepper *s) { return s ? s->rhs_evals : 0
 uint64_t ms_stepper_jacobian_builds(const ms_stepper *s) { return s ? s->jac_builds : 0; }
 uint64_t ms_stepper_rejected_steps(const ms_stepper *s) { return s ? s->rejected : 0; }
 double ms_stepper_max_length_error(const ms_stepper *s) { return s ? s->max_len_err : 0.0; }
+
+ms_status ms_stepper_link_extremes(const ms_stepper *s, double *max_rotation,
+                                   double *max_tension) {
+  if (!s) return MS_ERR_NULL;
+  if (max_rotation) *max_rotation = s->max_rotation;
+  if (max_tension) *max_tension = s->max_tension;
+  return MS_OK;
+}
 size_t ms_stepper_n_particles(const ms_stepper *s) { return s ? s->np : 0; }
 double ms_stepper_dt(const ms_stepper *s) { return s ? s->dt : 0.0; }
 const char *ms_stepper_last_error(const ms_stepper *s) { return s ? s->msg : "NULL stepper"; }

@@ -43,6 +43,7 @@ struct ms_stepper {
   double t, dt;
   uint64_t steps, rhs_evals, jac_builds, rejected;
   double max_len_err;
+  double max_rotation, max_tension; /* link diagnostics over accepted states */
   double prof[MS__P_N]; /* seconds per phase */
   double *pos, *axes; /* 3np, 9np */
   double last_h;      /* size of the last accepted step (0 before the first) */

@@ -147,6 +147,19 @@ MS_API uint64_t ms_stepper_jacobian_builds(const ms_stepper *s);
 MS_API uint64_t ms_stepper_rejected_steps(const ms_stepper *s);
 /** @brief Largest relative link length error seen on accepted states. */
 MS_API double ms_stepper_max_length_error(const ms_stepper *s);
+/**
+ * @brief Largest link rotation and tension number seen on accepted states,
+ *        the two small quantities the linearised links (eqs. 6-11) assume.
+ * @param max_rotation out, may be NULL: largest |theta| = sin of the relative
+ *        rotation angle of a link's two frames (the linearisation errs by
+ *        about its square over 6).
+ * @param max_tension out, may be NULL: largest |lambda1| l^2 / kappa (the
+ *        dropped lambda1 terms of (7)-(8) change shear and moments by at most
+ *        about a tenth of it).
+ */
+MS_API ms_status ms_stepper_link_extremes(const ms_stepper *s, double *max_rotation,
+                                          double *max_tension);
+
 /** @brief Number of particles of the scene. */
 MS_API size_t ms_stepper_n_particles(const ms_stepper *s);
 /** @brief The step size in use. */

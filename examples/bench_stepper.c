@@ -1,0 +1,185 @@
+/* Benchmark of the time integration (not a test): prints `key = value`
+ * lines with the figures and the speed targets as ratios from one run.
+ *
+ *  1. the implicit method at the forces+torques and full levels on the
+ *     paper's planar swimmer: converged U, wall time per period and where it
+ *     goes (ms_profile over the last period);
+ *  2. the explicit reference from the converged state at dt = 3e-7 (just
+ *     inside its stability limit), timed over --explicit-steps steps and
+ *     scaled to a period; with --explicit-period=P it runs P whole periods
+ *     instead and reports its own U (hours of CPU);
+ *  3. two swimmers side by side against one, full level. */
+#include "support.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static double profile_sum(const ms_profile *p) { return p->total; }
+
+/* Runs the default swimmer at `level` to convergence; reports U, the wall
+ * time of the last period and its profile. Leaves the simulation open. */
+static int implicit_run(ms_fcm_level level, ex_sim *s, double *U, double *per_period,
+                        ms_profile *last) {
+  ex_config c;
+  ex_config_default(&c);
+  c.level = level;
+  if (ex_sim_create(&c, s) != MS_OK) return 1;
+  s->quiet = 1;
+  double Up;
+  int periods, conv;
+  if (ex_sim_converge(s, 3, 12, 1e-4, U, &Up, &periods, &conv) != MS_OK || !conv) return 1;
+  ms_profile a, b;
+  ms_stepper_get_profile(s->st, &a);
+  double w0 = ex_now(), u;
+  if (ex_sim_period(s, &u) != MS_OK) return 1;
+  *per_period = ex_now() - w0;
+  ms_stepper_get_profile(s->st, &b);
+  last->magnetics = b.magnetics - a.magnetics;
+  last->links = b.links - a.links;
+  last->mobility = b.mobility - a.mobility;
+  last->jacobian = b.jacobian - a.jacobian;
+  last->linear_algebra = b.linear_algebra - a.linear_algebra;
+  last->checks = b.checks - a.checks;
+  last->total = b.total - a.total;
+  *U = u;
+  return 0;
+}
+
+static void print_profile(const char *tag, const ms_profile *p) {
+  double t = profile_sum(p);
+  printf("profile_%s_magnetics = %.3f\n", tag, p->magnetics / t);
+  printf("profile_%s_links = %.3f\n", tag, p->links / t);
+  printf("profile_%s_mobility = %.3f\n", tag, p->mobility / t);
+  printf("profile_%s_jacobian = %.3f\n", tag, p->jacobian / t);
+  printf("profile_%s_linear_algebra = %.3f\n", tag, p->linear_algebra / t);
+  printf("profile_%s_checks = %.3f\n", tag, p->checks / t);
+  printf("profile_%s_other = %.3f\n", tag,
+         1 - (p->magnetics + p->links + p->mobility + p->jacobian + p->linear_algebra +
+              p->checks) / t);
+}
+
+/* An explicit stepper on the swimmer's current state at time t0. */
+static ms_status explicit_stepper(ex_sim *s, ms_fcm_level level, double dt, ms_fluid **fluid,
+                                  ms_stepper **st) {
+  ms_fluid_params qp;
+  ms_fluid_params_default(&qp);
+  qp.level = level;
+  ms_status e = ms_fluid_create_for_swimmers(&qp, &s->sw, 1, fluid);
+  if (e != MS_OK) return e;
+  ms_stepper_params tp;
+  ms_stepper_params_default(&tp);
+  tp.method = MS_METHOD_EXPLICIT;
+  tp.dt = dt;
+  tp.t0 = ms_stepper_time(s->st);
+  return ms_stepper_create(&tp, &s->sw, 1, s->field, *fluid, st);
+}
+
+/* Wall time per period of two side-by-side swimmers h apart, full level,
+ * measured over the second period. */
+static double pair_per_period(double h) {
+  ex_config c;
+  ex_config_default(&c);
+  ex_sim a;
+  if (ex_sim_create(&c, &a) != MS_OK) return NAN;
+  ms_swimmer *sw[2] = {a.sw, NULL};
+  ms_swimmer_create(&a.sp, &sw[1]);
+  const double centre[3] = {0, 0, h}, id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  ms_swimmer_place(sw[1], centre, id);
+  ms_fluid_params qp;
+  ms_fluid_params_default(&qp);
+  ms_fluid *fl = NULL;
+  ms_stepper *st = NULL;
+  ms_stepper_params tp;
+  ms_stepper_params_default(&tp);
+  double per = NAN;
+  if (ms_fluid_create_for_swimmers(&qp, sw, 2, &fl) == MS_OK &&
+      ms_stepper_create(&tp, sw, 2, a.field, fl, &st) == MS_OK &&
+      ms_stepper_advance(st, a.T) == MS_OK) {
+    double w0 = ex_now();
+    if (ms_stepper_advance(st, 2 * a.T) == MS_OK) per = ex_now() - w0;
+  }
+  ms_stepper_destroy(st);
+  ms_fluid_destroy(fl);
+  ms_swimmer_destroy(sw[1]);
+  ex_sim_destroy(&a);
+  return per;
+}
+
+int main(int argc, char **argv) {
+  long explicit_steps = 20000;
+  int explicit_periods = 0;
+  static const struct option opts[] = {{"explicit-steps", required_argument, 0, 'e'},
+                                       {"explicit-periods", required_argument, 0, 'P'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
+  int ch, v;
+  while ((ch = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+    if (ch == 'e' && ex_parse_int(optarg, &v) && v > 0) {
+      explicit_steps = v;
+    } else if (ch == 'P' && ex_parse_int(optarg, &v) && v > 0) {
+      explicit_periods = v;
+    } else {
+      fprintf(stderr, "usage: bench_stepper [--explicit-steps=K] [--explicit-periods=P]\n");
+      return ch == 'h' ? 0 : 2;
+    }
+  }
+  ex_sim tq, fu;
+  double U_tq, U_fu, per_tq, per_fu;
+  ms_profile prof_tq, prof_fu;
+  if (implicit_run(MS_FCM_TORQUES, &tq, &U_tq, &per_tq, &prof_tq)) return 1;
+  if (implicit_run(MS_FCM_FULL, &fu, &U_fu, &per_fu, &prof_fu)) return 1;
+  double spp = tq.T / ms_stepper_dt(tq.st);
+  printf("implicit_steps_per_period = %.0f\n", spp);
+  printf("U_implicit_torques = %.7f\nU_implicit_full = %.7f\n", U_tq, U_fu);
+  printf("implicit_s_per_period_torques = %.3f\nimplicit_s_per_period_full = %.3f\n", per_tq,
+         per_fu);
+  printf("rhs_per_step_torques = %.2f\n",
+         (double)ms_stepper_rhs_evals(tq.st) / (double)ms_stepper_steps(tq.st));
+  print_profile("full", &prof_fu);
+  print_profile("torques", &prof_tq);
+
+  /* the explicit reference from the converged torques-level state */
+  const double dt_exp = 3e-7;
+  ms_fluid *efl = NULL;
+  ms_stepper *est = NULL;
+  if (explicit_stepper(&tq, MS_FCM_TORQUES, dt_exp, &efl, &est) != MS_OK) return 1;
+  double x0[3], x1[3];
+  ms_swimmer_sphere_centre(tq.sw, x0);
+  double w0 = ex_now(), t0 = ms_stepper_time(est);
+  ms_status e = MS_OK;
+  if (explicit_periods > 0) {
+    e = ms_stepper_advance(est, t0 + explicit_periods * tq.T);
+  } else {
+    for (long k = 0; k < explicit_steps && e == MS_OK; k++) e = ms_stepper_step(est);
+  }
+  double w_exp = ex_now() - w0;
+  if (e != MS_OK) {
+    fprintf(stderr, "explicit run failed: %s: %s\n", ms_strerror(e), ms_stepper_last_error(est));
+    return 1;
+  }
+  double steps = (double)ms_stepper_steps(est);
+  double exp_per_period = w_exp / steps * (tq.T / dt_exp);
+  printf("explicit_dt = %g\nexplicit_steps_timed = %.0f\n", dt_exp, steps);
+  printf("explicit_s_per_step = %.3e\nexplicit_s_per_period_torques = %.1f\n", w_exp / steps,
+         exp_per_period);
+  printf("explicit_max_length_error = %.3g\n", ms_stepper_max_length_error(est));
+  if (explicit_periods > 0) {
+    ms_swimmer_sphere_centre(tq.sw, x1);
+    double U_exp = -(x1[0] - x0[0]) / (explicit_periods * tq.T * tq.L * tq.fp.omega);
+    printf("U_explicit_torques = %.7f\nU_relative_difference = %.2e\n", U_exp,
+           (U_exp - U_tq) / U_exp);
+  }
+  double pair = pair_per_period(20.0);
+  printf("implicit_s_per_period_two_swimmers_full = %.3f\n", pair);
+  printf("ratio_implicit_over_explicit_torques = %.2e   (target <= 1e-3)\n",
+         per_tq / exp_per_period);
+  printf("ratio_full_over_torques = %.2f   (target <= 5)\n", per_fu / per_tq);
+  printf("ratio_two_over_one_swimmer_full = %.2f   (target <= 4)\n", pair / per_fu);
+  ms_stepper_destroy(est);
+  ms_fluid_destroy(efl);
+  ex_sim_destroy(&tq);
+  ex_sim_destroy(&fu);
+  return 0;
+}
