@@ -1,5 +1,7 @@
 /* Benchmark of the time integration (not a test): prints `key = value`
  * lines with the figures and the speed targets as ratios from one run.
+ * Times are CPU seconds of the process (one thread), steadier than wall time
+ * on a shared machine.
  *
  *  1. the implicit method at the forces+torques and full levels on the
  *     paper's planar swimmer: converged U, wall time per period and where it
@@ -32,9 +34,9 @@ static int implicit_run(ms_fcm_level level, ex_sim *s, double *U, double *per_pe
   if (ex_sim_converge(s, 3, 12, 1e-4, U, &Up, &periods, &conv) != MS_OK || !conv) return 1;
   ms_profile a, b;
   ms_stepper_get_profile(s->st, &a);
-  double w0 = ex_now(), u;
+  double w0 = ex_cpu(), u;
   if (ex_sim_period(s, &u) != MS_OK) return 1;
-  *per_period = ex_now() - w0;
+  *per_period = ex_cpu() - w0;
   ms_stepper_get_profile(s->st, &b);
   last->magnetics = b.magnetics - a.magnetics;
   last->links = b.links - a.links;
@@ -97,8 +99,8 @@ static double pair_per_period(double h) {
   if (ms_fluid_create_for_swimmers(&qp, sw, 2, &fl) == MS_OK &&
       ms_stepper_create(&tp, sw, 2, a.field, fl, &st) == MS_OK &&
       ms_stepper_advance(st, a.T) == MS_OK) {
-    double w0 = ex_now();
-    if (ms_stepper_advance(st, 2 * a.T) == MS_OK) per = ex_now() - w0;
+    double w0 = ex_cpu();
+    if (ms_stepper_advance(st, 2 * a.T) == MS_OK) per = ex_cpu() - w0;
   }
   ms_stepper_destroy(st);
   ms_fluid_destroy(fl);
@@ -137,6 +139,7 @@ int main(int argc, char **argv) {
          per_fu);
   printf("rhs_per_step_torques = %.2f\n",
          (double)ms_stepper_rhs_evals(tq.st) / (double)ms_stepper_steps(tq.st));
+  printf("times = cpu_seconds\n");
   print_profile("full", &prof_fu);
   print_profile("torques", &prof_tq);
 
@@ -147,14 +150,14 @@ int main(int argc, char **argv) {
   if (explicit_stepper(&tq, MS_FCM_TORQUES, dt_exp, &efl, &est) != MS_OK) return 1;
   double x0[3], x1[3];
   ms_swimmer_sphere_centre(tq.sw, x0);
-  double w0 = ex_now(), t0 = ms_stepper_time(est);
+  double w0 = ex_cpu(), t0 = ms_stepper_time(est);
   ms_status e = MS_OK;
   if (explicit_periods > 0) {
     e = ms_stepper_advance(est, t0 + explicit_periods * tq.T);
   } else {
     for (long k = 0; k < explicit_steps && e == MS_OK; k++) e = ms_stepper_step(est);
   }
-  double w_exp = ex_now() - w0;
+  double w_exp = ex_cpu() - w0;
   if (e != MS_OK) {
     fprintf(stderr, "explicit run failed: %s: %s\n", ms_strerror(e), ms_stepper_last_error(est));
     return 1;

@@ -62,6 +62,10 @@ ms_status ex_sim_converge(ex_sim *s, int min_periods, int max_periods, double to
 /* Wall-clock seconds (monotonic). */
 double ex_now(void);
 
+/* CPU seconds of this process: steadier than wall time on a shared machine,
+ * so the benchmarks compare variants with it. */
+double ex_cpu(void);
+
 /* Parsers for option values: 1 on success. */
 int ex_parse_double(const char *s, double *out);
 int ex_parse_int(const char *s, int *out);

@@ -124,8 +124,12 @@ static ms_status magnetic_jacobian(ms_stepper *s, double tn) {
       s->tpos[3 * i + k] = keep;
       if (st != MS_OK)
         return ms__fail(s->msg, st, "magnetic Jacobian: %s", ms__mag_error(s->mag));
+      /* rows of bead i's own swimmer only: forces between swimmers fall off as
+       * r^-4 from at least two sphere radii apart, a thousandth of the
+       * neighbour coupling, and leaving them out keeps K sparse */
       double *col = s->Kmag + (6 * i + k) * nd;
-      for (size_t m = 0; m < np; m++)
+      int g = s->scene.group[i];
+      for (size_t m = s->scene.first[g]; m < s->scene.first[g + 1]; m++)
         for (int c = 0; c < 3; c++)
           col[6 * m + c] = (s->fd_plus[3 * m + c] - s->fd_minus[3 * m + c]) / (2 * eps);
     }
@@ -160,10 +164,22 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
   double c0 = ms__clock();
   size_t nn = nd * nd;
   for (size_t i = 0; i < nn; i++) s->K[i] += s->Kmag[i];
-  int n = (int)nd, info = 0;
-  double alpha = -ch, beta = 0.0;
-  dgemm_("N", "N", &n, &n, &n, &alpha, s->M, &n, s->K, &n, &beta, s->J, &n);
-  for (size_t i = 0; i < nd; i++) s->J[i * nd + i] += 1.0;
+  /* J = I - ch M K, column by column over the nonzeros of K: the links
+   * couple neighbours only and the magnetic part acts on bead positions
+   * within a swimmer, so K has a few dozen nonzeros per column where a
+   * dense product would spend nd */
+  int n = (int)nd, info = 0, one = 1;
+  for (size_t c = 0; c < nd; c++) {
+    double *jc = s->J + c * nd;
+    const double *kc = s->K + c * nd;
+    memset(jc, 0, nd * sizeof(double));
+    for (size_t r = 0; r < nd; r++) {
+      if (kc[r] == 0.0) continue;
+      double a = -ch * kc[r];
+      daxpy_(&n, &a, s->M + r * nd, &one, jc, &one);
+    }
+    jc[c] += 1.0;
+  }
   dgetrf_(&n, &n, s->J, &n, s->ipiv, &info);
   s->prof[MS__P_LINALG] += ms__clock() - c0;
   s->jac_builds++;
