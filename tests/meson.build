@@ -2,9 +2,9 @@ cmocka_dep = dependency('cmocka')
 test_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP', 'OPENBLAS_NUM_THREADS' : '1'})
 
 # Unit test programs (default suite). A unit's test is built once its file exists.
-foreach t : ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels',
+foreach t : ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',
              'fcm_unbounded', 'fcm_levels', 'fcm_spectral', 'farfield', 'stepper',
-             'checkpoint', 'swim_short', 'farfield_swimmer']
+             'checkpoint', 'swim_short', 'farfield_swimmer', 'sweep']
   src = 'test_' + t + '.c'
   if fs.is_file(src)
     exe = executable('test_' + t, src, dependencies : [magswim_static_dep, cmocka_dep])
@@ -22,3 +22,10 @@ foreach t : ['fcm_spectral_slow', 'stepper_slow', 'swim_slow']
 endforeach
 
 add_test_setup('default', exclude_suites : ['slow'], is_default : true)
+
+# Threads: concurrent scenes against sequential ones (needs pthreads).
+if fs.is_file('test_threads.c')
+  exe = executable('test_threads', 'test_threads.c',
+    dependencies : [magswim_static_dep, cmocka_dep, dependency('threads')])
+  test('threads', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
+endif
