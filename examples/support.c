@@ -112,6 +112,7 @@ ms_status ex_sim_create(const ex_config *c, ex_sim *s) {
   tp.method = c->method;
   tp.dt = c->dt;
   tp.penalty_scale = c->penalty_scale;
+  tp.tol = c->tol;
   st = ms_stepper_create(&tp, &s->sw, 1, s->field, s->fluid, &s->st);
   if (st != MS_OK) {
     ms_stepper_params_check(&tp, msg, sizeof msg);

@@ -21,6 +21,7 @@ typedef struct ex_config {
   double box;               /* periodic box side in bead radii; 0: 8 L */
   double grid_tol;          /* periodic grid tolerance */
   double penalty_scale;     /* link tension penalty multiplier */
+  double tol;               /* adaptive step tolerance (implicit); 0: fixed steps of dt */
 } ex_config;
 
 /* The paper's interaction-study swimmer: planar, full, unbounded, implicit,

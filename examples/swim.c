@@ -75,6 +75,7 @@ static int parse(int argc, char **argv, options *o) {
                                            {"R", required_argument, 0, 'R'},
                                            {"dt", required_argument, 0, 'd'},
                                            {"penalty", required_argument, 0, 'k'},
+      {"tol", required_argument, 0, 't'},
                                            {"periods", required_argument, 0, 'p'},
                                            {"min-periods", required_argument, 0, 'm'},
                                            {"converge", required_argument, 0, 'c'},
@@ -90,6 +91,7 @@ static int parse(int argc, char **argv, options *o) {
   static const char *const backends[] = {"unbounded", "periodic"};
   static const char *const steppers[] = {"implicit", "explicit"};
   ex_config *c = &o->c;
+  int tol_given = 0;
   optind = 1;
   opterr = 0;
   int ch, k;
@@ -131,7 +133,11 @@ static int parse(int argc, char **argv, options *o) {
         if (!ex_parse_double(a, &c->penalty_scale) || !(c->penalty_scale > 0))
           return bad("penalty", a);
         break;
-      case 'B':
+      case 't':
+      if (!ex_parse_double(a, &c->tol) || !(c->tol >= 0)) return bad("tol", a);
+      tol_given = 1;
+      break;
+    case 'B':
         if (!ex_parse_double(a, &c->box) || !(c->box > 0)) return bad("box", a);
         break;
       case 'g':
@@ -170,6 +176,13 @@ static int parse(int argc, char **argv, options *o) {
   }
   if (optind < argc) {
     fprintf(stderr, "swim: unexpected argument '%s' (see --help)\n", argv[optind]);
+    return 2;
+  }
+  /* adaptive by default: 3e-5 keeps U within 0.04 % of its converged value at
+   * every level and field (docs/swim.md), with about 350 steps per period */
+  if (!tol_given) c->tol = (c->method == MS_METHOD_IMPLICIT && c->dt == 0) ? 3e-5 : 0.0;
+  if (c->method == MS_METHOD_EXPLICIT && c->tol > 0) {
+    fprintf(stderr, "swim: --tol needs the implicit stepper\n");
     return 2;
   }
   if (c->method == MS_METHOD_EXPLICIT && c->dt == 0) {
@@ -243,7 +256,8 @@ int main(int argc, char **argv) {
          o.c.method == MS_METHOD_IMPLICIT ? "implicit" : "explicit");
   printf("Mn = %g\nSp = %g\nh0 = %g\nN = %d\nR = %.6g\nL = %.10g\n", o.c.Mn, o.c.Sp, o.c.h0, o.c.N,
          s.sp.sphere_radius, s.L);
-  printf("dt = %.6g\nsteps_per_period = %.6g\n", ms_stepper_dt(s.st), s.T / ms_stepper_dt(s.st));
+  printf("tol = %.3g\ndt = %.6g\nsteps_per_period = %.6g\n", o.c.tol, ms_stepper_dt(s.st),
+         (double)ms_stepper_steps(s.st) / periods);
   printf("U = %.7f\nU_previous_period = %.7f\nconverged = %s\nperiods = %d\n", U, U_prev,
          converged ? "yes" : "no", periods);
   printf("steps = %llu\nrejected_steps = %llu\nrhs_evals = %llu\njacobian_builds = %llu\n",

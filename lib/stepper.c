@@ -21,6 +21,7 @@ ms_status ms_stepper_params_default(ms_stepper_params *p) {
   p->magnetic_cross_coupling = 1;
   p->newton_tol = 1e-10;
   p->newton_max_iter = 10;
+  p->tol = 0.0;
   return MS_OK;
 }
 
@@ -28,9 +29,9 @@ static ms_status check_params(const ms_stepper_params *p, char *msg) {
   if (p->method != MS_METHOD_IMPLICIT && p->method != MS_METHOD_EXPLICIT)
     return ms__fail(msg, MS_ERR_INVALID, "method %d is neither implicit nor explicit",
                     (int)p->method);
-  const double v[5] = {p->dt, p->t0, p->length_tol, p->penalty_scale, p->newton_tol};
-  const char *names[5] = {"dt", "t0", "length_tol", "penalty_scale", "newton_tol"};
-  for (int i = 0; i < 5; i++)
+  const double v[6] = {p->dt, p->t0, p->length_tol, p->penalty_scale, p->newton_tol, p->tol};
+  const char *names[6] = {"dt", "t0", "length_tol", "penalty_scale", "newton_tol", "tol"};
+  for (int i = 0; i < 6; i++)
     if (!isfinite(v[i])) return ms__fail(msg, MS_ERR_NONFINITE, "stepper %s is not finite", names[i]);
   if (p->method == MS_METHOD_EXPLICIT ? !(p->dt > 0) : !(p->dt >= 0))
     return ms__fail(msg, MS_ERR_INVALID, "dt = %g must be > 0%s", p->dt,
@@ -44,6 +45,15 @@ static ms_status check_params(const ms_stepper_params *p, char *msg) {
                     p->magnetic_cross_coupling);
   if (!(p->newton_tol > 0 && p->newton_tol < 1e-2))
     return ms__fail(msg, MS_ERR_INVALID, "newton_tol = %g must be in (0, 1e-2)", p->newton_tol);
+  if (!(p->tol >= 0 && p->tol < 1e-2))
+    return ms__fail(msg, MS_ERR_INVALID, "tol = %g must be in [0, 1e-2) (0: fixed steps)", p->tol);
+  if (p->tol > 0 && p->method == MS_METHOD_EXPLICIT)
+    return ms__fail(msg, MS_ERR_INVALID, "adaptive steps (tol > 0) need the implicit method");
+  if (p->tol > 0 && !(p->newton_tol < 0.1 * p->tol))
+    return ms__fail(msg, MS_ERR_INVALID,
+                    "newton_tol = %g must be below a tenth of tol = %g, or the error estimate "
+                    "measures the Newton iteration",
+                    p->newton_tol, p->tol);
   if (p->newton_max_iter < 2 || p->newton_max_iter > 200)
     return ms__fail(msg, MS_ERR_INVALID, "newton_max_iter = %d must be in [2, 200]",
                     p->newton_max_iter);
@@ -61,7 +71,7 @@ void ms_stepper_destroy(ms_stepper *s) {
   if (!s) return;
   ms__mag_destroy(s->mag);
   double *bufs[] = {s->scene.radius, s->scene.chi, s->penalty, s->pos, s->axes, s->prev_pos,
-                    s->prev_axes, s->prev_vel, s->prev_rot, s->inc, s->vel, s->rot, s->force,
+                    s->prev_axes, s->prev_vel, s->prev_rot, s->inc, s->inc2, s->vel, s->rot, s->force,
                     s->torque, s->gen, s->w, s->tpos, s->taxes, s->xpos, s->xaxes, s->M, s->K,
                     s->Kmag, s->J, s->u, s->du, s->res, s->u_hist, s->pred, s->u_try, s->res_try, s->fd_plus, s->fd_minus};
   for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++) free(bufs[i]);
@@ -227,6 +237,7 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
   s->prev_vel = alloc_doubles(3 * np, &fail);
   s->prev_rot = alloc_doubles(3 * np, &fail);
   s->inc = alloc_doubles(nd, &fail);
+  s->inc2 = alloc_doubles(nd, &fail);
   s->vel = alloc_doubles(3 * np, &fail);
   s->rot = alloc_doubles(3 * np, &fail);
   s->force = alloc_doubles(3 * np, &fail);
@@ -275,6 +286,7 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
   s->period = ms_field_period(field);
   s->t = p->t0;
   s->dt = p->dt > 0 ? p->dt : s->period / 1000.0;
+  s->h_next = s->dt;
   /* the start must already be a valid state */
   double len_err = ms__elastica_length_error(s->scene.nlinks, s->scene.links, s->pos, s->axes,
                                              s->scene.radius);
@@ -403,6 +415,7 @@ ms_status ms_stepper_step(ms_stepper *s) {
   s->msg[0] = '\0';
   double c0 = ms__clock();
   ms_status st = s->p.method == MS_METHOD_EXPLICIT ? ms__step_explicit(s, s->dt)
+                  : s->p.tol > 0                   ? ms__step_adaptive(s, INFINITY)
                                                    : ms__step_implicit(s, s->dt);
   s->prof[MS__P_TOTAL] += ms__clock() - c0;
   return st;
@@ -421,6 +434,23 @@ ms_status ms_stepper_advance(ms_stepper *s, double t_end) {
    * below 1e-9 dt is round-off of the time sum, not a step. */
   const double slack = 1e-9 * s->dt;
   while (t_end - s->t > slack) {
+    if (s->p.tol > 0) {
+      /* adaptive: never overshoot; a remainder below twice the next step is
+       * split in two so the landing step stays within the ratio limit */
+      double rem = t_end - s->t, lim = rem < 2 * s->h_next ? (rem <= s->h_next ? rem : rem / 2) : INFINITY;
+      double c0 = ms__clock();
+      ms_status st = ms__step_adaptive(s, lim);
+      s->prof[MS__P_TOTAL] += ms__clock() - c0;
+      if (st != MS_OK) return st;
+      if (t_end - s->t <= 1e-9 * s->h_next) s->t = t_end;
+      if (s->progress) {
+        ms_status ps = s->progress(s->t, t_end, s->steps, s->progress_user);
+        if (ps != MS_OK)
+          return ms__fail(s->msg, MS_ERR_CALLBACK,
+                          "progress callback stopped the run at t = %.17g", s->t);
+      }
+      continue;
+    }
     double rem = t_end - s->t, h = s->dt;
     int last = 0;
     if (rem <= s->dt + slack) {
@@ -467,7 +497,7 @@ ms_status ms_stepper_link_extremes(const ms_stepper *s, double *max_rotation,
   return MS_OK;
 }
 size_t ms_stepper_n_particles(const ms_stepper *s) { return s ? s->np : 0; }
-double ms_stepper_dt(const ms_stepper *s) { return s ? s->dt : 0.0; }
+double ms_stepper_dt(const ms_stepper *s) { return s ? (s->p.tol > 0 ? s->h_next : s->dt) : 0.0; }
 const char *ms_stepper_last_error(const ms_stepper *s) { return s ? s->msg : "NULL stepper"; }
 
 ms_status ms_stepper_get_profile(const ms_stepper *s, ms_profile *out) {

@@ -265,19 +265,49 @@ static ms_status newton(ms_stepper *s, double tn, double ch) {
                   s->t, ch);
 }
 
-static ms_status attempt(ms_stepper *s, double h) {
+/* Milne's estimate of BDF2's local error, -(2/9) h^3 x''', from the distance
+ * to the quadratic extrapolation of the last three states, whose own error
+ * is -h^3 x''': (2/7) |u - pred| (constant-step constants; the controller's
+ * safety factor covers varying steps). */
+#define MS_MILNE (2.0 / 7.0)
+
+/* The predictor for a step h from the history: quadratic extrapolation
+ * through the last three states when there are three, linear through two,
+ * none at a (re)start. Returns 1 when it is quadratic. */
+static int predictor(ms_stepper *s, double h, int first) {
+  size_t nd = s->ndof;
+  if (first) {
+    memset(s->pred, 0, nd * sizeof(double));
+    return 0;
+  }
+  double h1 = s->last_h, h2 = s->last_h2;
+  if (s->hist < 2 || !(h2 > 0)) {
+    for (size_t i = 0; i < nd; i++) s->pred[i] = h / h1 * s->inc[i];
+    return 0;
+  }
+  /* Newton form at t_k: p(t_k + h) - x_k = h d1 + h (h + h1) dd */
+  for (size_t i = 0; i < nd; i++) {
+    double d1 = s->inc[i] / h1, d0 = s->inc2[i] / h2, dd = (d1 - d0) / (h1 + h2);
+    s->pred[i] = h * d1 + h * (h + h1) * dd;
+  }
+  return 1;
+}
+
+/* One BDF2 (or restarting backward-Euler) step of size h. With tol > 0 the
+ * step is checked against the local error estimate and, when it exceeds
+ * tol, not taken: *err says by how much (err < 0: no estimate). */
+static ms_status attempt(ms_stepper *s, double h, double tol, double *err) {
   size_t nd = s->ndof;
   double tn = s->t + h;
+  *err = -1.0;
   /* a step more than twice the last restarts the history (BDF2's variable
    * step formula loses zero-stability above a ratio of 1 + sqrt 2) */
   int first = s->last_h == 0.0 || h > 2.0 * s->last_h;
   double r = first ? 0.0 : h / s->last_h;
   double c_hist = first ? 0.0 : r * r / (1 + 2 * r);
   double ch = (first ? 1.0 : (1 + r) / (1 + 2 * r)) * h;
-  for (size_t i = 0; i < nd; i++) {
-    s->u_hist[i] = c_hist * s->inc[i];
-    s->pred[i] = first ? 0.0 : r * s->inc[i]; /* the last increment scaled */
-  }
+  for (size_t i = 0; i < nd; i++) s->u_hist[i] = c_hist * s->inc[i];
+  int quadratic = predictor(s, h, first);
   /* mobility frozen at the state extrapolated to tn (the current one at the start) */
   ms__implicit_trial_state(s, s->inc, first ? 0.0 : r, s->xpos, s->xaxes);
   double c0 = ms__clock();
@@ -287,6 +317,11 @@ static ms_status attempt(ms_stepper *s, double h) {
     return ms__fail(s->msg, st, "mobility at t = %.17g: %s", tn, ms_fluid_last_error(s->fluid));
   st = newton(s, tn, ch);
   if (st != MS_OK) return st;
+  if (quadratic) {
+    for (size_t i = 0; i < nd; i++) s->du[i] = s->u[i] - s->pred[i];
+    *err = MS_MILNE * update_norm(s, s->du);
+    if (tol > 0 && *err > tol) return MS_OK; /* not taken */
+  }
   /* the converged state and its own length error */
   ms__implicit_trial_state(s, s->u, 1.0, s->tpos, s->taxes);
   double len_err = ms__elastica_length_error(s->scene.nlinks, s->scene.links, s->tpos, s->taxes,
@@ -296,10 +331,29 @@ static ms_status attempt(ms_stepper *s, double h) {
   /* the generalised velocity the step used: W = (u - u_hist) / (c h) */
   for (size_t i = 0; i < nd; i++) s->w[i] = (s->u[i] - s->u_hist[i]) / ch;
   unpack(s->np, s->w, s->vel, s->rot);
+  memcpy(s->inc2, s->inc, nd * sizeof(double));
   memcpy(s->inc, s->u, nd * sizeof(double));
+  s->hist = first ? 1 : (s->hist < 2 ? s->hist + 1 : 2);
+  s->last_h2 = first ? 0.0 : s->last_h;
   s->kmag_age++;
   ms__stepper_accept(s, s->tpos, s->taxes, h, len_err);
   return MS_OK;
+}
+
+/* Puts the stepper back at the snapshot taken when the step began, keeping
+ * the work counters. */
+static void roll_back(ms_stepper *s) {
+  uint64_t rhs = s->rhs_evals, jac = s->jac_builds, rej = s->rejected;
+  ms__stepper_snapshot(s, s->snapshot, 1);
+  s->rhs_evals = rhs;
+  s->jac_builds = jac;
+  s->rejected = rej;
+  ms__stepper_scatter(s);
+}
+
+static int retryable(ms_status st) {
+  return st == MS_ERR_NOCONV || st == MS_ERR_UNSTABLE || st == MS_ERR_LENGTH ||
+         st == MS_ERR_OVERLAP;
 }
 
 /* One step of size h, split when an attempt fails: a failed attempt is
@@ -309,7 +363,7 @@ static ms_status attempt(ms_stepper *s, double h) {
  * faster than the beat that no step of a beat-resolving size can follow. */
 #define MS_MAX_HALVINGS 12
 ms_status ms__step_implicit(ms_stepper *s, double h) {
-  double t_end = s->t + h, cur = h;
+  double t_end = s->t + h, cur = h, err;
   ms__stepper_snapshot(s, s->snapshot, 0);
   while (1) {
     /* t_end - t may differ from the intended piece by an ulp: a remainder
@@ -318,7 +372,7 @@ ms_status ms__step_implicit(ms_stepper *s, double h) {
     int last = cur >= rem - 1e-9 * h;
     double piece = last ? rem : cur;
     if (!last && s->last_h > 0 && piece > 2 * s->last_h) piece = 2 * s->last_h;
-    ms_status st = attempt(s, piece);
+    ms_status st = attempt(s, piece, 0.0, &err);
     if (st == MS_OK) {
       if (last) {
         s->t = t_end; /* land exactly on t + h */
@@ -327,25 +381,55 @@ ms_status ms__step_implicit(ms_stepper *s, double h) {
       cur = 2 * piece;
       continue;
     }
-    int retry = st == MS_ERR_NOCONV || st == MS_ERR_UNSTABLE || st == MS_ERR_LENGTH ||
-                st == MS_ERR_OVERLAP;
     s->rejected++;
     cur = 0.5 * piece;
-    if (!retry || cur < h / (double)(1 << MS_MAX_HALVINGS)) {
-      /* the whole step fails: back to the state it started from, keeping
-       * the work counters */
-      uint64_t rhs = s->rhs_evals, jac = s->jac_builds, rej = s->rejected;
-      ms__stepper_snapshot(s, s->snapshot, 1);
-      s->rhs_evals = rhs;
-      s->jac_builds = jac;
-      s->rejected = rej;
-      ms__stepper_scatter(s);
-      if (retry) {
+    if (!retryable(st) || cur < h / (double)(1 << MS_MAX_HALVINGS)) {
+      roll_back(s);
+      if (retryable(st)) {
         char why[MS_MSG_LEN];
         snprintf(why, sizeof why, "%s", s->msg);
         ms__fail(s->msg, st, "%s; still failing at h / %d", why, 1 << MS_MAX_HALVINGS);
       }
       return st;
+    }
+  }
+}
+
+/* The step size controller: the factor for the next step from this step's
+ * error, 0.9 (tol / err)^(1/3), within [0.2, 2] (the upper bound is BDF2's
+ * ratio limit, the lower one keeps a single bad estimate from collapsing the
+ * step). */
+static double step_factor(double err, double tol) {
+  if (!(err > 0)) return 2.0;
+  double f = 0.9 * cbrt(tol / err);
+  return f < 0.2 ? 0.2 : f > 2.0 ? 2.0 : f;
+}
+
+ms_status ms__step_adaptive(ms_stepper *s, double h_limit) {
+  double tol = s->p.tol, err;
+  double h = s->h_next < h_limit ? s->h_next : h_limit;
+  const double h_min = 1e-12 * s->period;
+  ms__stepper_snapshot(s, s->snapshot, 0);
+  while (1) {
+    ms_status st = attempt(s, h, tol, &err);
+    if (st == MS_OK && !(err > tol)) {
+      /* taken: steps without an estimate (a start) keep their size */
+      s->h_next = err < 0 ? h : h * step_factor(err, tol);
+      return MS_OK;
+    }
+    s->rejected++;
+    if (st != MS_OK && !retryable(st)) {
+      roll_back(s);
+      return st;
+    }
+    /* too large an error: shrink by the controller (at least by 0.9); a
+     * failed Newton iteration: by 4 */
+    double f = step_factor(err, tol);
+    h *= st == MS_OK ? (f < 0.9 ? f : 0.9) : 0.25;
+    if (h < h_min) {
+      roll_back(s);
+      return ms__fail(s->msg, st == MS_OK ? MS_ERR_NOCONV : st,
+                      "adaptive step fell below %.3g at t = %.17g (tol = %.3g)", h_min, s->t, tol);
     }
   }
 }

@@ -49,8 +49,12 @@ struct ms_stepper {
   double last_h;      /* size of the last accepted step (0 before the first) */
   /* explicit history: state and velocities of the previous step */
   double *prev_pos, *prev_axes, *prev_vel, *prev_rot;
-  /* implicit history: last increments (dY_i, psi_i) per particle, 6np */
-  double *inc;
+  /* implicit history: the last two increments (dY_i, psi_i) per particle
+   * (6np each), the step before the last, how many increments are valid
+   * since the last (re)start, and the adaptive controller's next step */
+  double *inc, *inc2;
+  double last_h2, h_next;
+  int hist;
   /* last velocities (what ms_stepper_last_velocities reports) */
   double *vel, *rot;
   /* scratch, sized at create */
@@ -108,5 +112,7 @@ ms_status ms__implicit_force_jacobian(ms_stepper *s, double t, const double *u);
 
 ms_status ms__step_explicit(ms_stepper *s, double h);
 ms_status ms__step_implicit(ms_stepper *s, double h);
+/* One accepted adaptive step (implicit, p.tol > 0) of at most h_limit. */
+ms_status ms__step_adaptive(ms_stepper *s, double h_limit);
 
 #endif

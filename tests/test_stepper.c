@@ -316,6 +316,53 @@ static void test_absurd_step_reported(void **state) {
   }
 }
 
+/* Adaptive steps: the local error is held near tol, so over a fixed stretch
+ * a second-order method takes steps ~ tol^(-1/3) and its global error, the
+ * sum of ~1/h local errors of size tol, goes as tol^(2/3): a tenfold
+ * tighter tol gives 10^(1/3) = 2.15 times the steps and 10^(2/3) = 4.64
+ * times less error. The windows below ([1.6, 2.9] and [2.5, 9]) allow for
+ * the controller's discreteness and the start, and exclude first order
+ * (10 and 10) and a controller that ignores tol (1 and 1). */
+static void test_adaptive_tolerance(void **state) {
+  (void)state;
+  const double t_pre = 0.5, t_end = 0.5 + 2 * M_PI / 4;
+  scene ref;
+  scene_make(&ref, 3, MS_FIELD_PLANAR, MS_FCM_TORQUES, MS_METHOD_IMPLICIT, 2 * M_PI / 6400, t_pre);
+  assert_status(ms_stepper_advance(ref.st, t_end), MS_OK);
+  double *pr = positions(&ref);
+  double err[2];
+  uint64_t steps[2];
+  const double tols[2] = {1e-6, 1e-7};
+  for (int k = 0; k < 2; k++) {
+    /* the reference's pre-run state, then an adaptive stepper from it */
+    scene s;
+    scene_make(&s, 3, MS_FIELD_PLANAR, MS_FCM_TORQUES, MS_METHOD_IMPLICIT, 2 * M_PI / 6400, t_pre);
+    ms_stepper_params tp;
+    ms_stepper_params_default(&tp);
+    tp.t0 = t_pre;
+    tp.tol = tols[k];
+    tp.newton_tol = 1e-3 * tols[k];
+    tp.dt = 2 * M_PI / 1000;
+    ms_stepper_destroy(s.st);
+    assert_status(ms_stepper_create(&tp, &s.sw, 1, s.field, s.fluid, &s.st), MS_OK);
+    uint64_t s0 = ms_stepper_steps(s.st);
+    assert_status(ms_stepper_advance(s.st, t_end), MS_OK);
+    assert_true(ms_stepper_time(s.st) == t_end);
+    steps[k] = ms_stepper_steps(s.st) - s0;
+    double *p = positions(&s);
+    err[k] = max_diff(p, pr, 3 * s.np);
+    free(p);
+    scene_free(&s);
+  }
+  double rs = (double)steps[1] / (double)steps[0], re = err[0] / err[1];
+  test_note("adaptive: steps %llu %llu (ratio %.2f), errors %.3g %.3g (ratio %.2f)\n",
+            (unsigned long long)steps[0], (unsigned long long)steps[1], rs, err[0], err[1], re);
+  assert_true(rs > 1.6 && rs < 2.9);
+  assert_true(re > 2.5 && re < 9.0);
+  free(pr);
+  scene_free(&ref);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_swims_free_end_first),
@@ -324,6 +371,7 @@ int main(void) {
       cmocka_unit_test(test_explicit_agrees_with_implicit),
       cmocka_unit_test(test_checkpoint_bit_for_bit),
       cmocka_unit_test(test_absurd_step_reported),
+      cmocka_unit_test(test_adaptive_tolerance),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -68,6 +68,12 @@ typedef struct ms_stepper_params {
   int newton_max_iter;     /**< implicit: iterations before the Jacobian is
                                 rebuilt and, failing again, the step is refused
                                 with MS_ERR_NOCONV; in [2, 200]. Default 10. */
+  double tol;              /**< implicit: 0 (default) for steps of dt; > 0 for
+                                adaptive steps whose estimated local error
+                                (largest over positions in bead radii and
+                                rotations in radians) stays below tol, dt then
+                                being the first step; in [0, 1e-2), and
+                                newton_tol must be below tol / 10. */
 } ms_stepper_params;
 
 /** Opaque stepper handle. */
@@ -162,7 +168,7 @@ MS_API ms_status ms_stepper_link_extremes(const ms_stepper *s, double *max_rotat
 
 /** @brief Number of particles of the scene. */
 MS_API size_t ms_stepper_n_particles(const ms_stepper *s);
-/** @brief The step size in use. */
+/** @brief The step size in use: dt, or with adaptive steps the next step the controller will try. */
 MS_API double ms_stepper_dt(const ms_stepper *s);
 /** @brief The message of the last failure ("" if none); never NULL. */
 MS_API const char *ms_stepper_last_error(const ms_stepper *s);
