@@ -76,6 +76,18 @@ static const comp zeros[] = {{"GS13", 0, 2}, {"GS23", 0, 5}, {"GA13", 1, 2}, {"G
 #endif
 #define NCOL (sizeof cols / sizeof cols[0])
 
+/* The far-field check on this swimmer: the period mean of the FCM flow at
+ * points that move with the sphere, Y_{N+1}(t) + h e, against (A4) of the
+ * period-mean G^S and G^A, for the directions (27)-(30) use: +z (side by
+ * side), +x (behind the sphere: the partner in front, for (30)) and -x
+ * (beyond the free end: the partner behind), at h in units of L. The mean
+ * flow at the partner's place is what moves it on average when the two beat
+ * in step, as the synchronised pairs of the paper do. */
+#define NPROBE_H 6
+static const double probe_h[NPROBE_H] = {1.5, 2, 3, 5, 10, 30};
+static const double probe_dir[3][3] = {{0, 0, 1}, {1, 0, 0}, {-1, 0, 0}};
+static const char *const probe_name[3] = {"pz", "px", "mx"};
+
 typedef struct options {
   ms_fcm_level level;
   const char *out_dir, *script;
@@ -366,7 +378,9 @@ int main(int argc, char **argv) {
   const double t_start = ms_stepper_time(s.st), h = T / K;
   double c0[3];
   ms_swimmer_sphere_centre(s.sw, c0);
-  ms_farfield_mean mG = {0}, mT = {0};
+  ms_farfield_mean mG = {0}, mT = {0}, mflow[NPROBE_H];
+  memset(mflow, 0, sizeof mflow);
+  double probe_pts[NPROBE_H * 9], probe_u[NPROBE_H * 9];
   double cmin[NCOL], cmax[NCOL], zmax[NZERO + 1], gmax = 0, ftot_rel = 0;
   double tq_worst = 0, tq_scale = 0;
   for (size_t j = 0; j < NCOL; j++) {
@@ -403,6 +417,14 @@ int main(int argc, char **argv) {
       fsum += fabs(force[3 * n]) + fabs(force[3 * n + 1]) + fabs(force[3 * n + 2]);
     }
     if (st == MS_OK) st = ms_farfield_mean_add_trapezoid(&mT, t, Tf);
+    /* the flow of this state's solve (ms_stepper_evaluate has just solved) */
+    for (int a = 0; a < NPROBE_H; a++)
+      for (int d = 0; d < 3; d++)
+        for (int i = 0; i < 3; i++)
+          probe_pts[9 * a + 3 * d + i] = pos[3 * (np - 1) + i] + probe_h[a] * L * probe_dir[d][i];
+    if (st == MS_OK) st = ms_fluid_velocity_at(s.fluid, 3 * NPROBE_H, probe_pts, probe_u);
+    for (int a = 0; a < NPROBE_H && st == MS_OK; a++)
+      st = ms_farfield_mean_add_trapezoid(&mflow[a], t, probe_u + 9 * a);
     if (st != MS_OK) {
       fprintf(stderr, "\n" FIG_PROG ": sample %d: %s: %s\n", k, ms_strerror(st),
               ms_stepper_last_error(s.st));
@@ -507,6 +529,32 @@ int main(int argc, char **argv) {
   printf("pred_repulsion_27_28_at_h_L_over_L_omega = %.6e\n", v27 / (L * omega));
   printf("pred_precession_29_at_h_L_over_L_omega = %.6e\n", v29 / (L * omega));
   printf("pred_consecutive_30_at_d_L_over_L_omega = %.6e\n", v30 / (L * omega));
+  /* the far-field check: mean flow against (A4) of the mean dipole, in L omega */
+  for (int a = 0; a < NPROBE_H; a++) {
+    double um[9];
+    if (ms_farfield_mean_get(&mflow[a], um, NULL) != MS_OK) {
+      fprintf(stderr, FIG_PROG ": mean flow failed\n");
+      goto done;
+    }
+    for (int d = 0; d < 3; d++) {
+      double x[3], v[3], du = 0, nv = 0;
+      for (int i = 0; i < 3; i++) x[i] = probe_h[a] * L * probe_dir[d][i];
+      if (ms_farfield_flow(GSb, GAb, eta, x, v) != MS_OK) {
+        fprintf(stderr, FIG_PROG ": (A4) failed\n");
+        goto done;
+      }
+      for (int i = 0; i < 3; i++) {
+        du += (um[3 * d + i] - v[i]) * (um[3 * d + i] - v[i]);
+        nv += v[i] * v[i];
+      }
+      const double sc = 1.0 / (L * omega);
+      printf("meanflow_%s_%gL = %.6e %.6e %.6e\n", probe_name[d], probe_h[a], sc * um[3 * d],
+             sc * um[3 * d + 1], sc * um[3 * d + 2]);
+      printf("a4_%s_%gL = %.6e %.6e %.6e\n", probe_name[d], probe_h[a], sc * v[0], sc * v[1],
+             sc * v[2]);
+      printf("reldiff_%s_%gL = %.4f\n", probe_name[d], probe_h[a], sqrt(du / nv));
+    }
+  }
   printf("csv = %s\n", csv);
   printf("wall_converge_s = %.2f\nwall_sample_s = %.2f\n", w1 - w0, w2 - w1);
   fflush(stdout);
