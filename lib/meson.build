@@ -3,7 +3,7 @@
 ms_sources = files('status.c', 'internal.c', 'field.c', 'swimmer.c')
 foreach u : ['magnetics', 'elastica', 'fcm_kernels', 'fcm_unbounded', 'fcm_spectral',
              'fluid', 'farfield', 'stepper', 'stepper_explicit', 'stepper_implicit',
-             'checkpoint']
+             'checkpoint', 'stiffness']
   if fs.is_file(u + '.c')
     ms_sources += files(u + '.c')
   endif

@@ -248,6 +248,10 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
   s->taxes = alloc_doubles(9 * np, &fail);
   s->xpos = alloc_doubles(3 * np, &fail);
   s->xaxes = alloc_doubles(9 * np, &fail);
+  /* also used by ms_stepper_stiffness() with either method */
+  s->pred = alloc_doubles(nd, &fail);
+  s->fd_plus = alloc_doubles(3 * np, &fail);
+  s->fd_minus = alloc_doubles(3 * np, &fail);
   if (p->method == MS_METHOD_IMPLICIT) {
     s->M = alloc_doubles(nd * nd, &fail);
     s->K = alloc_doubles(nd * nd, &fail);
@@ -259,11 +263,8 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
     s->du = alloc_doubles(nd, &fail);
     s->res = alloc_doubles(nd, &fail);
     s->u_hist = alloc_doubles(nd, &fail);
-    s->pred = alloc_doubles(nd, &fail);
     s->u_try = alloc_doubles(nd, &fail);
     s->res_try = alloc_doubles(nd, &fail);
-    s->fd_plus = alloc_doubles(3 * np, &fail);
-    s->fd_minus = alloc_doubles(3 * np, &fail);
   }
   if (fail) {
     ms_stepper_destroy(s);

@@ -221,6 +221,22 @@ typedef struct ms_profile {
 /** @brief Copies the stepper's time profile into out (see ms_profile). */
 MS_API ms_status ms_stepper_get_profile(const ms_stepper *s, ms_profile *out);
 
+/**
+ * @brief The stiffest rate of the scene at its current state: the largest
+ *        |lambda| over the eigenvalues of the linearised dynamics
+ *        d(V, Omega)/d(Y, phi) = M K (M the effective FCM mobility, K the
+ *        Jacobian of the link and magnetic forces and torques).
+ * The explicit method is stable for dt |lambda| below 4/3 when the stiffest
+ * eigenvalue is real and negative (it is, for the link modes).
+ * Allocates its own workspace (a few matrices of 6n x 6n): a diagnostic, not
+ * for the stepping loop.
+ * @param rate       out: largest |lambda| (1/time).
+ * @param imag_ratio out, may be NULL: |Im lambda| / |lambda| of that eigenvalue.
+ * @return MS_OK, MS_ERR_NULL, MS_ERR_NOMEM, MS_ERR_LINALG, or the status of
+ *         the force or mobility evaluation.
+ */
+MS_API ms_status ms_stepper_stiffness(ms_stepper *s, double *rate, double *imag_ratio);
+
 /** @brief Bytes needed by ms_stepper_save(). */
 MS_API size_t ms_stepper_state_size(const ms_stepper *s);
 
