@@ -363,6 +363,37 @@ static void test_adaptive_tolerance(void **state) {
   scene_free(&ref);
 }
 
+/* The explicit scheme is stable for h lambda in (-4/3, 0): 10 % inside the
+ * limit (4/3) / lambda from ms_stepper_stiffness it runs 3000 steps, 10 %
+ * outside it fails within them. A mode amplified by |rho| = 1.17 per step
+ * at 10 % beyond the limit (from the characteristic polynomial) passes the
+ * 1e-3 length tolerance within ~150 steps even from round-off (the straight
+ * start excites the stiff modes far above it); inside, they decay. */
+static void test_explicit_limit_from_stiffness(void **state) {
+  (void)state;
+  scene s;
+  scene_make(&s, 3, MS_FIELD_PLANAR, MS_FCM_TORQUES, MS_METHOD_EXPLICIT, 1e-7, 0);
+  double rate, im;
+  assert_status(ms_stepper_stiffness(s.st, &rate, &im), MS_OK);
+  assert_true(rate > 0);
+  assert_true(im < 1e-6); /* the stiffest mode is a real decay */
+  double limit = 4.0 / 3.0 / rate;
+  scene_free(&s);
+  const double factors[2] = {0.9, 1.1};
+  for (int k = 0; k < 2; k++) {
+    scene_make(&s, 3, MS_FIELD_PLANAR, MS_FCM_TORQUES, MS_METHOD_EXPLICIT, factors[k] * limit, 0);
+    ms_status e = MS_OK;
+    int i;
+    for (i = 0; i < 3000 && e == MS_OK; i++) e = ms_stepper_step(s.st);
+    test_note("dt = %.2f limit: %s after %d steps\n", factors[k], ms_status_name(e), i);
+    if (k == 0)
+      assert_status(e, MS_OK);
+    else
+      assert_true(e == MS_ERR_LENGTH || e == MS_ERR_UNSTABLE || e == MS_ERR_OVERLAP);
+    scene_free(&s);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_swims_free_end_first),
@@ -372,6 +403,7 @@ int main(void) {
       cmocka_unit_test(test_checkpoint_bit_for_bit),
       cmocka_unit_test(test_absurd_step_reported),
       cmocka_unit_test(test_adaptive_tolerance),
+      cmocka_unit_test(test_explicit_limit_from_stiffness),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
