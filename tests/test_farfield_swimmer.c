@@ -155,9 +155,10 @@ static void test_force_free_and_field_torque(void **state) {
       /* The field torque equals the total torque only as well as m_n is
        * parallel to H_tot(Y_n), i.e. to the residual of the dipole solve
        * (backward stable: a few EPS times the system's condition number,
-       * below 10 for chi = 1 and beads 2.2a apart, magnetics.md), on top of
-       * the summation rounding of the moments: 8 np EPS of both scales, times
-       * 10 for the condition number. */
+       * about 1.5 for chi = 1 chains, whose rcond is about 0.7,
+       * docs/magnetics.md), on top of the summation rounding of the
+       * moments: 8 np EPS of both scales, times 10 to cover the condition
+       * number with room to spare. */
       for (int i = 0; i < 3; i++)
         assert_close(tdirect[i], tfield[i], 0, 80.0 * s.np * EPS * (mom + mscale));
       double dt = 0, dm = 0;
