@@ -29,3 +29,4 @@ if fs.is_file('test_threads.c')
     dependencies : [magswim_static_dep, cmocka_dep, dependency('threads')])
   test('threads', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
 endif
+subdir('fuzz')

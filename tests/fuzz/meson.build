@@ -1,0 +1,35 @@
+# Fuzz targets (see tests/fuzz/run.sh).
+# - replay_<target>: every committed input (corpus/<target>, regressions/<target>)
+#   fed to the target by replay.c; ordinary executables and unit tests, so the
+#   corpus is a regression suite in every build, sanitizers and valgrind too.
+# - fuzz_<target>: the libFuzzer binaries, only with clang and never built by
+#   default; run.sh builds and runs them for a bounded time.
+fuzz_targets = {
+  'checkpoint' : files('fuzz_checkpoint.c'),
+  'params' : files('fuzz_params.c'),
+  'options' : files('fuzz_options.c', '../../examples/support.c'),
+}
+fuzz_env = environment({'OPENBLAS_NUM_THREADS' : '1'})
+libfuzzer_ok = cc.get_id() == 'clang' and cc.links('''
+    #include <stddef.h>
+    #include <stdint.h>
+    int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n) { (void)d; (void)n; return 0; }''',
+  args : ['-fsanitize=fuzzer'], name : 'libFuzzer')
+foreach t, src : fuzz_targets
+  inputs = []
+  foreach d : ['corpus', 'regressions']
+    if fs.is_dir(d / t)
+      inputs += meson.current_source_dir() / d / t
+    endif
+  endforeach
+  exe = executable('replay_' + t, src, 'replay.c', dependencies : magswim_static_dep)
+  if inputs.length() > 0
+    test('fuzz_replay_' + t, exe, args : inputs, suite : ['unit', 'fuzz-replay'],
+         env : fuzz_env, timeout : 300)
+  endif
+  if libfuzzer_ok
+    executable('fuzz_' + t, src, dependencies : magswim_static_dep,
+               c_args : ['-fsanitize=fuzzer'], link_args : ['-fsanitize=fuzzer'],
+               build_by_default : false)
+  endif
+endforeach
