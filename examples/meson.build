@@ -14,4 +14,9 @@ if get_option('examples')
       executable(e, e + '.c', dependencies : magswim_static_dep, install : false)
     endif
   endforeach
+  # C++ use of the C API (RAII wrappers), built when a C++ compiler is available.
+  if fs.is_file('cxx_scene.cpp') and add_languages('cpp', required : false)
+    executable('cxx_scene', 'cxx_scene.cpp', dependencies : magswim_dep,
+               override_options : ['cpp_std=c++17'], install : false)
+  endif
 endif

@@ -24,7 +24,7 @@ done
 bdir=${FUZZ_BUILD_DIR:-build-fuzz}
 if [ ! -f "$bdir/build.ninja" ]; then
   CC=clang meson setup "$bdir" -Dwerror=true -Db_sanitize=address,undefined -Db_lundef=false \
-    -Dbuildtype=debugoptimized -Dc_args=-fsanitize=fuzzer-no-link -Dexamples=false >/dev/null
+    -Dbuildtype=debugoptimized -Dc_args=-fsanitize=fuzzer-no-link >/dev/null
 fi
 targets=(checkpoint params options)
 ninja -C "$bdir" -j2 "${targets[@]/#/tests/fuzz/fuzz_}" >/dev/null
