@@ -8,6 +8,10 @@
 
 #include <stdio.h>
 
+#ifndef M_PI /* not in strict C11 */
+#define M_PI 3.14159265358979323846
+#endif
+
 typedef struct ex_config {
   ms_field_kind field;      /* planar (23) or rotating (26) */
   ms_fcm_level level;       /* FCM multipoles */

@@ -1,0 +1,162 @@
+/* The speed-accuracy chart: the error in the isolated planar swimmer's
+ * speed U against the CPU time per simulated period, one point per
+ * configuration (level x method x step control), measured against one
+ * converged reference (the full level at fixed steps of T/4000, whose own
+ * convergence in the step is printed: the reference and the run at T/2000
+ * must agree far below the smallest error charted).
+ *
+ * The explicit scheme cannot run the five periods a converged U needs in a
+ * chart's time (2e7 steps a period): its point takes the CPU time per step
+ * measured over --explicit-steps steps at 90 % of its stability limit and
+ * scaled to a period, and its error is that of its level's model, since at
+ * such steps its time error is far below (the implicit runs converge to the
+ * explicit trajectory in tests/test_stepper.c); the tightest implicit U of
+ * the level stands for its U.
+ *
+ * Writes accuracy_chart.csv and, with gnuplot, accuracy_chart.png into
+ * --out-dir (default docs/figures). */
+#include "support.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct run {
+  ms_fcm_level level;
+  double tol; /* adaptive tolerance; 0: fixed steps */
+  double dt;  /* fixed step (tol = 0) */
+  const char *label;
+} run;
+
+/* Converged U and CPU seconds per period (total over the periods run). */
+static int measure(const run *r, double *U, double *cpu_per_period, double *steps_per_period) {
+  ex_config c;
+  ex_config_default(&c);
+  c.level = r->level;
+  c.tol = r->tol;
+  c.dt = r->dt;
+  ex_sim s;
+  if (ex_sim_create(&c, &s) != MS_OK) return 1;
+  s.quiet = 1;
+  double Up, c0 = ex_cpu();
+  int periods, conv;
+  ms_status st = ex_sim_converge(&s, 4, 14, 1e-5, U, &Up, &periods, &conv);
+  *cpu_per_period = (ex_cpu() - c0) / periods;
+  *steps_per_period = (double)ms_stepper_steps(s.st) / periods;
+  ex_sim_destroy(&s);
+  return st != MS_OK || !conv;
+}
+
+static const char *level_name(ms_fcm_level l) {
+  return l == MS_FCM_FORCES ? "forces" : l == MS_FCM_TORQUES ? "torques" : "full";
+}
+
+int main(int argc, char **argv) {
+  const char *out_dir = "docs/figures";
+  int plot = 1, explicit_steps = 5000;
+  static const struct option opts[] = {{"out-dir", required_argument, 0, 'o'},
+                                       {"explicit-steps", required_argument, 0, 'e'},
+                                       {"no-plot", no_argument, 0, 'n'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
+  int ch;
+  while ((ch = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+    if (ch == 'o') {
+      out_dir = optarg;
+    } else if (ch == 'e' && ex_parse_int(optarg, &explicit_steps) && explicit_steps > 0) {
+    } else if (ch == 'n') {
+      plot = 0;
+    } else {
+      fprintf(stderr, "usage: accuracy_chart [--out-dir=DIR] [--explicit-steps=K] [--no-plot]\n");
+      return ch == 'h' ? 0 : 2;
+    }
+  }
+  const double T = 2 * M_PI;
+  /* the reference and its check */
+  run ref = {MS_FCM_FULL, 0, T / 4000, "reference"}, chk = {MS_FCM_FULL, 0, T / 2000, "check"};
+  double U_ref, U_chk, cpu, spp;
+  if (measure(&ref, &U_ref, &cpu, &spp) || measure(&chk, &U_chk, &cpu, &spp)) {
+    fprintf(stderr, "accuracy_chart: the reference did not converge\n");
+    return 1;
+  }
+  printf("U_reference = %.8f\nU_reference_at_half_the_steps = %.8f\n", U_ref, U_chk);
+  printf("reference_relative_change = %.2e\n", fabs(U_chk - U_ref) / U_ref);
+
+  char path[1024];
+  snprintf(path, sizeof path, "%s/accuracy_chart.csv", out_dir);
+  FILE *csv = fopen(path, "w");
+  if (!csv) {
+    fprintf(stderr, "accuracy_chart: cannot write %s\n", path);
+    return 1;
+  }
+  fprintf(csv, "level,method,control,steps_per_period,cpu_s_per_period,U,rel_error\n");
+  const ms_fcm_level levels[3] = {MS_FCM_FORCES, MS_FCM_TORQUES, MS_FCM_FULL};
+  const double tols[4] = {1e-4, 3e-5, 1e-5, 3e-6};
+  const double fixed[2] = {T / 500, T / 1000};
+  double U_level[3] = {0, 0, 0};
+  for (int l = 0; l < 3; l++) {
+    for (int k = 0; k < 6; k++) {
+      run r = {levels[l], k < 4 ? tols[k] : 0, k < 4 ? 0 : fixed[k - 4], ""};
+      double U;
+      if (measure(&r, &U, &cpu, &spp)) {
+        fprintf(stderr, "accuracy_chart: %s run %d did not converge\n", level_name(levels[l]), k);
+        continue;
+      }
+      if (k == 5) U_level[l] = U; /* the finest fixed step of the level */
+      char control[64];
+      if (k < 4)
+        snprintf(control, sizeof control, "tol=%g", tols[k]);
+      else
+        snprintf(control, sizeof control, "dt=T/%.0f", T / fixed[k - 4]);
+      fprintf(csv, "%s,implicit,%s,%.1f,%.4f,%.8f,%.3e\n", level_name(levels[l]), control, spp, cpu,
+              U, fabs(U - U_ref) / U_ref);
+      fflush(csv);
+      fprintf(stderr, "  %-7s implicit %-10s %7.1f steps/T  %.3f s/T  U = %.7f  error %.2e\n",
+              level_name(levels[l]), control, spp, cpu, U, fabs(U - U_ref) / U_ref);
+    }
+  }
+  /* the explicit scheme at each level, at 90 % of its stability limit
+   * (4/3) / lambda_max (the stiffest rate differs between levels): CPU per
+   * step from a short stretch */
+  for (int l = 0; l < 3; l++) {
+    ex_config c;
+    ex_config_default(&c);
+    c.level = levels[l];
+    c.method = MS_METHOD_EXPLICIT;
+    c.dt = 1e-8;
+    ex_sim s;
+    double rate;
+    if (ex_sim_create(&c, &s) != MS_OK || ms_stepper_stiffness(s.st, &rate, NULL) != MS_OK) return 1;
+    ex_sim_destroy(&s);
+    c.dt = 0.9 * (4.0 / 3.0) / rate;
+    if (ex_sim_create(&c, &s) != MS_OK) return 1;
+    double c0 = ex_cpu();
+    ms_status e = MS_OK;
+    for (int k = 0; k < explicit_steps && e == MS_OK; k++) e = ms_stepper_step(s.st);
+    double per_step = (ex_cpu() - c0) / explicit_steps;
+    ex_sim_destroy(&s);
+    if (e != MS_OK) {
+      fprintf(stderr, "accuracy_chart: explicit %s at dt = %.3g failed: %s\n", level_name(levels[l]),
+              c.dt, ms_strerror(e));
+      continue;
+    }
+    double per_period = per_step * T / c.dt;
+    /* its time error is negligible: the error is its level's model error,
+     * the finest implicit value at that level standing for its U, and never
+     * below the reference's own uncertainty (its change at half the steps) */
+    double U = U_level[l], ref_unc = fabs(U_chk - U_ref) / U_ref;
+    double err = levels[l] == MS_FCM_FULL ? ref_unc : fabs(U - U_ref) / U_ref;
+    fprintf(csv, "%s,explicit,dt=%.3g,%.0f,%.1f,%.8f,%.3e\n", level_name(levels[l]), c.dt,
+            T / c.dt, per_period, levels[l] == MS_FCM_FULL ? U_ref : U, err);
+    fprintf(stderr, "  %-7s explicit dt=%.3g  %.0f steps/T  %.0f s/T (scaled)\n",
+            level_name(levels[l]), c.dt, T / c.dt, per_period);
+  }
+  fclose(csv);
+  if (plot) {
+    char cmd[2200];
+    snprintf(cmd, sizeof cmd, "gnuplot -e \"dir='%s'\" %s/accuracy_chart.gp", out_dir, out_dir);
+    if (system(cmd) != 0) fprintf(stderr, "accuracy_chart: gnuplot failed (CSV is written)\n");
+  }
+  return 0;
+}
