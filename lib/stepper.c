@@ -70,6 +70,9 @@ ms_status ms_stepper_params_check(const ms_stepper_params *p, char *msg, size_t 
 void ms_stepper_destroy(ms_stepper *s) {
   if (!s) return;
   ms__mag_destroy(s->mag);
+  if (s->mag_solo)
+    for (size_t k = 0; k < s->nswim; k++) ms__mag_destroy(s->mag_solo[k]);
+  free(s->mag_solo);
   double *bufs[] = {s->scene.radius, s->scene.chi, s->penalty, s->pos, s->axes, s->prev_pos,
                     s->prev_axes, s->prev_vel, s->prev_rot, s->inc, s->inc2, s->vel, s->rot, s->force,
                     s->torque, s->gen, s->w, s->tpos, s->taxes, s->xpos, s->xaxes, s->M, s->K,
@@ -274,6 +277,15 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
   ms__mag_params_default(&mp);
   mp.cross_coupling = p->magnetic_cross_coupling;
   st = ms__mag_create(np, s->scene.radius, s->scene.chi, s->scene.group, &mp, &s->mag);
+  if (st == MS_OK && nswim > 1 && p->method == MS_METHOD_IMPLICIT) {
+    s->mag_solo = calloc(nswim, sizeof *s->mag_solo);
+    if (!s->mag_solo) st = MS_ERR_NOMEM;
+    for (size_t k = 0; k < nswim && st == MS_OK; k++) {
+      size_t i0 = s->scene.first[k], nk = s->scene.first[k + 1] - i0;
+      st = ms__mag_create(nk, s->scene.radius + i0, s->scene.chi + i0, s->scene.group + i0, &mp,
+                          &s->mag_solo[k]);
+    }
+  }
   if (st != MS_OK) {
     ms_stepper_destroy(s);
     return st;

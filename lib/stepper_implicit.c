@@ -100,10 +100,15 @@ static void link_jacobian(ms_stepper *s) {
 
 /* The magnetic part of K at positions s->tpos and time tn, into s->Kmag.
  * Magnetic forces depend on bead positions only: central differences with a
- * step of 1e-6 radii (truncation ~ 1e-12 relative, round-off ~ 1e-10). */
+ * step of 1e-6 radii (truncation ~ 1e-12 relative, round-off ~ 1e-10). Only
+ * the rows of a bead's own swimmer are kept: forces between swimmers fall
+ * off as r^-4 from at least two sphere radii apart, a thousandth of the
+ * neighbour coupling, and leaving them out keeps K sparse and lets each
+ * swimmer's differences be taken on its dipoles alone (s->mag_solo), whose
+ * solves are far smaller than the scene's. */
 static ms_status magnetic_jacobian(ms_stepper *s, double tn) {
   double c0 = ms__clock();
-  size_t nd = s->ndof, np = s->np;
+  size_t nd = s->ndof;
   double H[3];
   ms_status st = ms_field_eval(s->field, tn, H);
   if (st != MS_OK) return ms__fail(s->msg, st, "field evaluation at t = %.17g failed", tn);
@@ -111,27 +116,27 @@ static ms_status magnetic_jacobian(ms_stepper *s, double tn) {
   ms_field_get_params(s->field, &fp);
   memset(s->Kmag, 0, nd * nd * sizeof(double));
   double eps = 1e-6 * s->min_radius;
-  for (size_t i = 0; i < np; i++) {
-    if (s->scene.chi[i] == 0.0) continue;
-    for (int k = 0; k < 3; k++) {
-      double keep = s->tpos[3 * i + k];
-      s->tpos[3 * i + k] = keep + eps;
-      st = ms__mag_forces(s->mag, s->tpos, H, fp.mu0, s->fd_plus);
-      if (st == MS_OK) {
-        s->tpos[3 * i + k] = keep - eps;
-        st = ms__mag_forces(s->mag, s->tpos, H, fp.mu0, s->fd_minus);
+  for (size_t g = 0; g < s->nswim; g++) {
+    size_t i0 = s->scene.first[g], i1 = s->scene.first[g + 1];
+    ms__mag *m = s->mag_solo ? s->mag_solo[g] : s->mag;
+    size_t off = s->mag_solo ? 3 * i0 : 0; /* the solo solves see their swimmer only */
+    for (size_t i = i0; i < i1; i++) {
+      if (s->scene.chi[i] == 0.0) continue;
+      for (int k = 0; k < 3; k++) {
+        double keep = s->tpos[3 * i + k];
+        s->tpos[3 * i + k] = keep + eps;
+        st = ms__mag_forces(m, s->tpos + off, H, fp.mu0, s->fd_plus + off);
+        if (st == MS_OK) {
+          s->tpos[3 * i + k] = keep - eps;
+          st = ms__mag_forces(m, s->tpos + off, H, fp.mu0, s->fd_minus + off);
+        }
+        s->tpos[3 * i + k] = keep;
+        if (st != MS_OK) return ms__fail(s->msg, st, "magnetic Jacobian: %s", ms__mag_error(m));
+        double *col = s->Kmag + (6 * i + k) * nd;
+        for (size_t q = i0; q < i1; q++)
+          for (int c = 0; c < 3; c++)
+            col[6 * q + c] = (s->fd_plus[3 * q + c] - s->fd_minus[3 * q + c]) / (2 * eps);
       }
-      s->tpos[3 * i + k] = keep;
-      if (st != MS_OK)
-        return ms__fail(s->msg, st, "magnetic Jacobian: %s", ms__mag_error(s->mag));
-      /* rows of bead i's own swimmer only: forces between swimmers fall off as
-       * r^-4 from at least two sphere radii apart, a thousandth of the
-       * neighbour coupling, and leaving them out keeps K sparse */
-      double *col = s->Kmag + (6 * i + k) * nd;
-      int g = s->scene.group[i];
-      for (size_t m = s->scene.first[g]; m < s->scene.first[g + 1]; m++)
-        for (int c = 0; c < 3; c++)
-          col[6 * m + c] = (s->fd_plus[3 * m + c] - s->fd_minus[3 * m + c]) / (2 * eps);
     }
   }
   s->have_kmag = 1;

@@ -36,6 +36,7 @@ struct ms_stepper {
   ms__scene scene;
   double *penalty; /* nlinks tension stiffnesses */
   ms__mag *mag;
+  ms__mag **mag_solo; /* nswim > 1: each swimmer's dipoles alone (Jacobian) */
   size_t np;
   double min_radius;
   double period;
