@@ -1,7 +1,7 @@
 /* Benchmark and calibration of the periodic spectral FCM backend
  * (lib/fcm_spectral.c, docs/fcm_periodic.md).
  *
- *   bench_spectral [--quick] [--nmax N] [--measure] [out.csv]
+ *   bench_spectral [--quick] [--nmax N] [--measure] [--only SECTION] [out.csv]
  *
  * Sections (key = value lines on stdout; rows of out.csv for the chart
  * docs/figures/spectral_error_cost.gp):
@@ -34,6 +34,14 @@
 static double now(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* CPU time of the process: on a shared machine it ignores time spent
+ * preempted (everything here is single-threaded). */
+static double cpu_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -351,24 +359,26 @@ static void susp_free(susp *u) {
 
 /* Time per solve (after one warm-up solve): the fastest of reps (the
  * machine is shared; the minimum is the least disturbed), with the split of
- * that same solve. */
-static int time_solves(ms__spectral *s, susp *u, int reps, double t[4], int *iters) {
+ * that same solve (wall clock, the library's timers), and in t[4] the
+ * fastest CPU time. */
+static int time_solves(ms__spectral *s, susp *u, int reps, double t[5], int *iters) {
   char msg[MS_MSG_LEN];
   if (ms__spectral_solve(s, u->Y, u->F, u->T, u->V, u->O, u->S, msg) != MS_OK) {
     printf("# solve failed: %s\n", msg);
     return 0;
   }
-  t[0] = INFINITY;
+  t[0] = t[4] = INFINITY;
   for (int r = 0; r < reps; r++) {
     double a0, b0, c0, a1, b1, c1;
     ms__spectral_timings(s, &a0, &b0, &c0);
     memset(u->S, 0, 9 * u->n * sizeof(double)); /* cold CG start, every solve alike */
-    double t0 = now();
+    double t0 = now(), c0t = cpu_now();
     if (ms__spectral_solve(s, u->Y, u->F, u->T, u->V, u->O, u->S, msg) != MS_OK) {
       printf("# solve failed: %s\n", msg);
       return 0;
     }
     double dt = now() - t0;
+    t[4] = fmin(t[4], cpu_now() - c0t);
     ms__spectral_timings(s, &a1, &b1, &c1);
     if (dt < t[0]) {
       t[0] = dt;
@@ -420,15 +430,15 @@ static void rule(int quick) {
         continue;
       }
       int g[3], sup, it;
-      double sdx, t[4];
+      double sdx, t[5];
       ms__spectral_grid(s, g, &sup, &sdx);
       if (!time_solves(s, &u, quick ? 1 : 5, t, &it)) exit(3);
       printf("rule.%s tol = %.0e sigma_dx = %.3f support = %d grid = %d err = %.3g "
-             "err_over_tol = %.3g t_solve_n%zu = %.4g\n",
-             lname[lev], tol, sdx, sup, g[0], worst, worst / tol, u.n, t[0]);
+             "err_over_tol = %.3g t_solve_n%zu = %.4g cpu_solve = %.4g\n",
+             lname[lev], tol, sdx, sup, g[0], worst, worst / tol, u.n, t[0], t[4]);
       if (csv)
-        fprintf(csv, "rule,%s,%.0e,%.4f,%d,%d,%.4g,%.4g,%zu,%.5g,%.5g,%.5g,%.5g\n", lname[lev], tol,
-                sdx, sup, g[0], worst, worst / tol, u.n, t[0], t[1], t[2], t[3]);
+        fprintf(csv, "rule,%s,%.0e,%.4f,%d,%d,%.4g,%.4g,%zu,%.5g,%.5g,%.5g,%.5g,%.5g\n", lname[lev],
+                tol, sdx, sup, g[0], worst, worst / tol, u.n, t[0], t[1], t[2], t[3], t[4]);
       ms__spectral_destroy(s);
     }
   }
@@ -497,7 +507,7 @@ static void scale(size_t nmax, unsigned flags) {
         return;
       }
       int g[3], sup, it = 0;
-      double sdx, t[4];
+      double sdx, t[5];
       ms__spectral_grid(s, g, &sup, &sdx);
       double mb = 3.0 * g[0] * g[1] * 2.0 * (g[2] / 2 + 1) * 8 / 1e6;
       int reps = n <= 1000 ? 5 : n <= 10000 && lev < MS_FCM_FULL ? 3 : 1;
@@ -558,16 +568,19 @@ int main(int argc, char **argv) {
   int quick = 0;
   size_t nmax = 100000;
   unsigned flags = FFTW_ESTIMATE;
-  const char *path = NULL;
+  const char *path = NULL, *only = NULL;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick"))
       quick = 1;
+    else if (!strcmp(argv[i], "--only") && i + 1 < argc)
+      only = argv[++i];
     else if (!strcmp(argv[i], "--measure"))
       flags = FFTW_MEASURE;
     else if (!strcmp(argv[i], "--nmax") && i + 1 < argc)
       nmax = (size_t)strtoul(argv[++i], NULL, 10);
     else if (argv[i][0] == '-') {
-      fprintf(stderr, "usage: %s [--quick] [--nmax N] [--measure] [out.csv]\n", argv[0]);
+      fprintf(stderr, "usage: %s [--quick] [--nmax N] [--measure] [--only calib|rule|closed|scale|cross] [out.csv]\n",
+              argv[0]);
       return 1;
     } else
       path = argv[i];
@@ -583,11 +596,11 @@ int main(int argc, char **argv) {
   }
   printf("bench_spectral quick = %d nmax = %zu fftw = %s\n", quick, nmax,
          flags == FFTW_ESTIMATE ? "estimate" : "measure");
-  calibrate(quick);
-  rule(quick);
-  closed_form(quick);
-  scale(nmax, flags);
-  cross(nmax);
+  if (!only || !strcmp(only, "calib")) calibrate(quick);
+  if (!only || !strcmp(only, "rule")) rule(quick);
+  if (!only || !strcmp(only, "closed")) closed_form(quick);
+  if (!only || !strcmp(only, "scale")) scale(nmax, flags);
+  if (!only || !strcmp(only, "cross")) cross(nmax);
   if (csv) fclose(csv);
   return 0;
 }

@@ -285,9 +285,9 @@ ms_status ms__spectral_create_ex(const ms_fluid_params *p, size_t n, const doubl
   }
 
   size_t nzc = (size_t)ng[2] / 2 + 1;
+  if ((double)ng[0] * (double)ng[1] * 2.0 * (double)nzc > (double)(SIZE_MAX / 8) / sizeof(double))
+    return ms__fail(msg, MS_ERR_NOMEM, "spectral: grid %d x %d x %d too large", ng[0], ng[1], ng[2]);
   size_t m = (size_t)ng[0] * (size_t)ng[1] * 2 * nzc;
-  if (m > (SIZE_MAX / 4) / sizeof(double))
-    return ms__fail(msg, MS_ERR_NOMEM, "spectral: grid too large");
 
   ms__spectral *s = calloc(1, sizeof *s);
   if (!s) return ms__fail(msg, MS_ERR_NOMEM, "spectral: out of memory");
@@ -467,8 +467,10 @@ static void weights(ms__spectral *s, const double *pos) {
     for (int d = 0; d < 3; d++) {
       double L = s->box[d], h = s->dx[d];
       long ng = s->ng[d];
-      double x = pos[3 * i + d];
-      x -= L * floor(x / L); /* wrap into [0, L] */
+      /* wrap into [0, L]: fmod is exact, so positions anywhere (even 1e300)
+       * land in the box and the index arithmetic below cannot overflow */
+      double x = fmod(pos[3 * i + d], L);
+      if (x < 0) x += L;
       int P = s->np[3 * i + d];
       double t = x / h;
       long base = P % 2 == 0 ? (long)floor(t) - P / 2 + 1 : (long)floor(t + 0.5) - (P - 1) / 2;

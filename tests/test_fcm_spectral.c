@@ -454,6 +454,10 @@ static void test_shift_invariance(void **state) {
   double vs = b.v / tol, os = b.o / tol;
   check_vec(V1, V0, 9, 1e-12 * vs, "V periodic image");
   check_vec(O1, O0, 9, 1e-12 * os, "Omega periodic image");
+  /* absurdly far away is still in the box (the wrap is exact), and finite */
+  for (int k = 0; k < 9; k++) Y1[k] = Y[k] + (k % 2 ? 1e300 : -3e299);
+  assert_status(ms__spectral_solve(s, Y1, F, T, V1, O1, NULL, NULL), MS_OK);
+  for (int k = 0; k < 9; k++) assert_true(isfinite(V1[k]) && isfinite(O1[k]));
   ms__spectral_destroy(s);
 }
 
@@ -888,6 +892,10 @@ static void test_refusals(void **state) {
   assert_status(ms__spectral_create(NULL, 2, rad, &s, msg), MS_ERR_NULL);
   assert_status(ms__spectral_create(&p, 2, NULL, &s, msg), MS_ERR_NULL);
   assert_status(ms__spectral_create(&p, 2, rad, NULL, msg), MS_ERR_NULL);
+  p.grid[0] = p.grid[1] = p.grid[2] = 2000000000; /* 8e27 points: refused, no overflow */
+  assert_status(ms__spectral_create(&p, 2, rad1, &s, msg), MS_ERR_NOMEM);
+  assert_null(s);
+  p.grid[0] = p.grid[1] = p.grid[2] = 0;
   ms__spectral_opts o;
   ms__spectral_opts_default(&o);
   o.fftw_flags = 12345;
