@@ -35,9 +35,10 @@ struct ms__spectral {
   int ng[3];
   size_t nzc; /* complex points along z, ng[2]/2 + 1 */
   size_t m;   /* doubles per padded real component, ng0 ng1 2 nzc */
-  size_t md;  /* distance between components: m plus a few cache lines, so
-                 the three streams do not alias in L1 (m is often a
-                 multiple of 4 kB) */
+  size_t md;  /* distance between components: m plus 3 cache lines. m is
+                 often a multiple of 4 kB, and the offset keeps the three
+                 streams out of the same L1 sets (no gain measured on the
+                 development machine, no cost) */
   double *grid; /* 3 md: force density, then velocity, in place */
   double *scr;  /* m: one derivative field (FOURIER mode only) */
   fftw_plan fwd, inv, inv1;
