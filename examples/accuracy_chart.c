@@ -153,10 +153,6 @@ int main(int argc, char **argv) {
             level_name(levels[l]), c.dt, T / c.dt, per_period);
   }
   fclose(csv);
-  if (plot) {
-    char cmd[2200];
-    snprintf(cmd, sizeof cmd, "gnuplot -e \"dir='%s'\" %s/accuracy_chart.gp", out_dir, out_dir);
-    if (system(cmd) != 0) fprintf(stderr, "accuracy_chart: gnuplot failed (CSV is written)\n");
-  }
+  if (plot) ex_plot(out_dir, "accuracy_chart.gp");
   return 0;
 }

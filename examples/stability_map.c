@@ -119,10 +119,6 @@ int main(int argc, char **argv) {
             pt->sweep, pt->Sp, pt->N, pt->penalty, rate, pred, lo, hi, i + 1, npts, ex_now() - t0);
   }
   fclose(csv);
-  if (plot) {
-    char cmd[2200];
-    snprintf(cmd, sizeof cmd, "gnuplot -e \"dir='%s'\" %s/stability_map.gp", out_dir, out_dir);
-    if (system(cmd) != 0) fprintf(stderr, "stability_map: gnuplot failed (CSV is written)\n");
-  }
+  if (plot) ex_plot(out_dir, "stability_map.gp");
   return 0;
 }

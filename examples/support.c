@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 void ex_config_default(ex_config *c) {
@@ -32,6 +33,20 @@ double ex_cpu(void) {
   struct timespec ts;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int ex_plot(const char *dir, const char *script) {
+  char cmd[4200];
+  if (strchr(dir, '\'') || strchr(dir, '"')) {
+    fprintf(stderr, "plot: directory name with quotes: not plotted\n");
+    return 1;
+  }
+  snprintf(cmd, sizeof cmd, "gnuplot -e \"dir='%s'\" '%s/%s'", dir, dir, script);
+  if (system(cmd) != 0) {
+    fprintf(stderr, "plot: gnuplot failed for %s/%s (the CSV is written)\n", dir, script);
+    return 1;
+  }
+  return 0;
 }
 
 int ex_parse_double(const char *s, double *out) {

@@ -71,6 +71,11 @@ double ex_now(void);
  * so the benchmarks compare variants with it. */
 double ex_cpu(void);
 
+/* Runs gnuplot on dir/script with the variable dir set (scripts read their
+ * CSVs from and write their PNGs into dir). 0 on success; on failure says so
+ * on stderr (the CSV is there to plot later). */
+int ex_plot(const char *dir, const char *script);
+
 /* Parsers for option values: 1 on success. */
 int ex_parse_double(const char *s, double *out);
 int ex_parse_int(const char *s, int *out);
