@@ -156,6 +156,7 @@ MS_API double ms_stepper_max_length_error(const ms_stepper *s);
 /**
  * @brief Largest link rotation and tension number seen on accepted states,
  *        the two small quantities the linearised links (eqs. 6-11) assume.
+ * @param s the stepper.
  * @param max_rotation out, may be NULL: largest |theta| = sin of the relative
  *        rotation angle of a link's two frames (the linearisation errs by
  *        about its square over 6).
@@ -230,6 +231,7 @@ MS_API ms_status ms_stepper_get_profile(const ms_stepper *s, ms_profile *out);
  * eigenvalue is real and negative (it is, for the link modes).
  * Allocates its own workspace (a few matrices of 6n x 6n): a diagnostic, not
  * for the stepping loop.
+ * @param s          the stepper.
  * @param rate       out: largest |lambda| (1/time).
  * @param imag_ratio out, may be NULL: |Im lambda| / |lambda| of that eigenvalue.
  * @return MS_OK, MS_ERR_NULL, MS_ERR_NOMEM, MS_ERR_LINALG, or the status of
