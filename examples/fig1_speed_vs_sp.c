@@ -122,12 +122,13 @@ static int bad(const char *opt, const char *val) {
 
 static int parse_levels(const char *a, fig1 *f) {
   char buf[64];
-  if (strlen(a) >= sizeof buf) return 0;
-  strcpy(buf, a);
+  size_t len = strlen(a);
+  if (len >= sizeof buf) return 0;
+  memcpy(buf, a, len + 1);
   f->n_levels = 0;
   for (char *save = NULL, *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
     int k = 1;
-    while (k <= 3 && strcmp(t, level_names[k])) k++;
+    while (k <= 3 && strcmp(t, level_names[k]) != 0) k++;
     if (k > 3 || f->n_levels == 3) return 0;
     for (size_t j = 0; j < f->n_levels; j++)
       if (f->levels[j] == (ms_fcm_level)k) return 0;
@@ -138,8 +139,9 @@ static int parse_levels(const char *a, fig1 *f) {
 
 static int parse_sp(const char *a, fig1 *f) {
   char buf[1024];
-  if (strlen(a) >= sizeof buf) return 0;
-  strcpy(buf, a);
+  size_t len = strlen(a);
+  if (len >= sizeof buf) return 0;
+  memcpy(buf, a, len + 1);
   f->n_sp = 0;
   for (char *save = NULL, *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
     double x;

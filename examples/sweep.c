@@ -94,10 +94,10 @@ static int store_add(store *st, const shape *sh, const char *line, size_t len, s
   memcpy(r->line, line, len);
   r->line[len] = '\0';
   r->klen = klen;
-  r->ok = (size_t)(end - p) == 2 && !memcmp(p, "ok", 2);
+  r->ok = (size_t)(end - p) == 2 && memcmp(p, "ok", 2) == 0;
   r->point = -1;
   for (size_t i = 0; i < sh->s->n_points; i++)
-    if (strlen(sh->keys[i]) == klen && !memcmp(sh->keys[i], line, klen)) {
+    if (strlen(sh->keys[i]) == klen && memcmp(sh->keys[i], line, klen) == 0) {
       r->point = (int)i;
       break;
     }
@@ -124,7 +124,7 @@ static int store_read(store *st, const shape *sh, const char *path, int want_hea
     if (complete) len--;
     if (first && want_header) {
       first = 0;
-      if (!complete || strlen(sh->s->header) != len || memcmp(buf, sh->s->header, len)) {
+      if (!complete || strlen(sh->s->header) != len || memcmp(buf, sh->s->header, len) != 0) {
         fprintf(stderr, "sweep: %s has another header than \"%s\"; move it away first\n", path,
                 sh->s->header);
         rc = -1;
@@ -202,9 +202,9 @@ enum { WORKER_OK = 0, WORKER_FAILED = 1, WORKER_NOWRITE = 3 };
 
 /* The body of a worker: compute, append one line, fsync, exit. */
 static void worker(const ex_sweep *s, const shape *sh, size_t i, int fd, double *values,
-                   const sigset_t *mask) {
-  signal(SIGCHLD, SIG_DFL);
-  sigprocmask(SIG_SETMASK, mask, NULL); /* a Ctrl-C pending since fork kills us here */
+                   const sigset_t *mask, const struct sigaction *chld) {
+  sigaction(SIGCHLD, chld, NULL);       /* the caller's signal state, */
+  sigprocmask(SIG_SETMASK, mask, NULL); /* so a Ctrl-C pending since fork kills us here */
   for (size_t k = 0; k < s->n_values; k++) values[k] = NAN;
   int code = s->run(i, values, s->user);
   char line[EX_SWEEP_LINE_MAX], nb[32];
@@ -294,7 +294,7 @@ static int prepare(const ex_sweep *s, run_state *r) {
       return -1;
     }
     for (size_t j = 0; j < i; j++)
-      if (!strcmp(r->sh.keys[j], k)) {
+      if (strcmp(r->sh.keys[j], k) == 0) {
         fprintf(stderr, "sweep: points %zu and %zu share the key \"%s\"\n", j, i, k);
         return -1;
       }
@@ -371,7 +371,7 @@ static int merge(run_state *r) {
     int keep = 1;
     for (size_t k = 0; k < r->st.n && keep; k++) {
       const record *b = &r->st.r[k];
-      if (k == j || b->point >= 0 || b->klen != a->klen || memcmp(a->line, b->line, a->klen))
+      if (k == j || b->point >= 0 || b->klen != a->klen || memcmp(a->line, b->line, a->klen) != 0)
         continue;
       /* another line of the same key wins if it is ok and a is not, or,
        * with the same ok-ness, if it comes later */
@@ -455,7 +455,7 @@ int ex_sweep_execute(const ex_sweep *s, ex_sweep_summary *summary) {
         stop = 1;
         break;
       }
-      if (pid == 0) worker(s, &r.sh, i, r.fd, r.values, &old_mask);
+      if (pid == 0) worker(s, &r.sh, i, r.fd, r.values, &old_mask, &old_chld);
       r.slots[w] = (slot){pid, i, now_s()};
       running++;
       next++;
@@ -575,7 +575,7 @@ int ex_sweep_load(const ex_sweep *s, double *values, int *status) {
     double *v = values + i * s->n_values;
     for (size_t k = 0; k < s->n_values; k++) v[k] = NAN;
     status[i] = -1;
-    if (r.best[i] < 0) continue;
+    if (r.best[i] < 0 || !r.st.r) continue;
     const record *a = &r.st.r[r.best[i]];
     const char *p = a->line + a->klen + 1;
     for (size_t k = 0; k < s->n_values; k++) {

@@ -146,8 +146,8 @@ static void test_records_every_point_failures_included(void **state) {
   assert_false(exists(c->part));
   assert_int_equal(calls(c, -1), (int)n);
 
-  double v[24 * 2];
-  int st[24];
+  double v[24 * 2] = {0};
+  int st[24] = {0};
   assert_int_equal(ex_sweep_load(&s, v, st), 0);
   for (size_t i = 0; i < n; i++) {
     int failed = i == 5 || i % 7 == 3;
@@ -202,8 +202,8 @@ static void test_resumes_from_journal(void **state) {
   assert_int_equal(sum.failed, 1);
   for (long i = 0; i < (long)n; i++)
     assert_int_equal(calls(c, i), i == 0 || i == 1 || i == 2 || i == 4 || i == 8 ? 0 : 1);
-  double v[10 * 2];
-  int st[10];
+  double v[10 * 2] = {0};
+  int st[10] = {0};
   assert_int_equal(ex_sweep_load(&s, v, st), 0);
   assert_close(v[0], 1000, 0, 0); /* small integers and .5 are exact in decimal */
   assert_close(v[2 * 2], 1002.5, 0, 0);
@@ -258,8 +258,8 @@ static void test_interrupt_keeps_finished_points(void **state) {
   assert_int_equal(sum.ran, n - done_before);
   assert_int_equal(calls(c, -1), (int)(n - done_before));
   assert_int_equal(calls(c, 3), 1);
-  double v[8 * 2];
-  int st[8];
+  double v[8 * 2] = {0};
+  int st[8] = {0};
   assert_int_equal(ex_sweep_load(&s, v, st), 0);
   for (size_t i = 0; i < n; i++) {
     assert_int_equal(st[i], 0);
