@@ -117,11 +117,14 @@ ms_status ex_sim_create(const ex_config *c, ex_sim *s) {
     qp.box[0] = qp.box[1] = qp.box[2] = side;
     qp.grid_tol = c->grid_tol;
   }
-  st = ms_fluid_create_for_swimmers(&qp, &s->sw, 1, &s->fluid);
-  if (st != MS_OK) {
-    ms_fluid_params_check(&qp, msg, sizeof msg);
-    return fail("fluid", st, msg);
-  }
+  /* the swimmer's radii, beads then sphere, so that a refusal says why */
+  double *radii = malloc(s->np * sizeof(double));
+  if (!radii) return fail("fluid", MS_ERR_NOMEM, "");
+  for (size_t i = 0; i < s->np; i++)
+    radii[i] = i + 1 == s->np ? s->sp.sphere_radius : s->sp.bead_radius;
+  st = ms_fluid_create_ex(&qp, s->np, radii, &s->fluid, msg, sizeof msg);
+  free(radii);
+  if (st != MS_OK) return fail("fluid", st, msg);
   ms_stepper_params tp;
   ms_stepper_params_default(&tp);
   tp.method = c->method;

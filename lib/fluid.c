@@ -119,26 +119,45 @@ void ms_fluid_destroy(ms_fluid *f) {
   free(f);
 }
 
-/* The reason of a failed create is only returned: there is no handle to
- * keep a message in (ms_fluid_params_check() says what is wrong). */
+/* There is no handle to keep the reason of a failed create in: it goes
+ * to the caller's buffer (ms_fluid_create_ex), or is dropped. */
 ms_status ms_fluid_create(const ms_fluid_params *p, size_t n, const double *radii,
                           ms_fluid **out) {
-  if (!out) return MS_ERR_NULL;
+  return ms_fluid_create_ex(p, n, radii, out, NULL, 0);
+}
+
+static ms_status create(const ms_fluid_params *p, size_t n, const double *radii, ms_fluid **out,
+                        char *msg);
+
+ms_status ms_fluid_create_ex(const ms_fluid_params *p, size_t n, const double *radii,
+                             ms_fluid **out, char *msg, size_t msglen) {
+  char buf[MS_MSG_LEN] = "";
+  ms_status st = create(p, n, radii, out, buf);
+  ms__copy_msg(msg, msglen, st == MS_OK ? "" : buf[0] ? buf : ms_strerror(st));
+  return st;
+}
+
+static ms_status create(const ms_fluid_params *p, size_t n, const double *radii, ms_fluid **out,
+                        char *msg) {
+  if (!out) return ms__fail(msg, MS_ERR_NULL, "out is NULL");
   *out = NULL;
-  if (!p || !radii) return MS_ERR_NULL;
-  char msg[MS_MSG_LEN] = "";
+  if (!p || !radii) return ms__fail(msg, MS_ERR_NULL, "%s is NULL", p ? "radii" : "params");
   ms_status st = check_params(p, msg);
   if (st != MS_OK) return st;
-  if (n == 0 || n > MS_FLUID_N_MAX) return MS_ERR_INVALID;
+  if (n == 0 || n > MS_FLUID_N_MAX)
+    return ms__fail(msg, MS_ERR_INVALID, "n = %zu particles must be in [1, %zu]", n,
+                    (size_t)MS_FLUID_N_MAX);
   for (size_t i = 0; i < n; i++) {
-    if (!isfinite(radii[i])) return MS_ERR_NONFINITE;
-    if (!(radii[i] > 0)) return MS_ERR_INVALID;
+    if (!isfinite(radii[i])) return ms__fail(msg, MS_ERR_NONFINITE, "radius %zu is not finite", i);
+    if (!(radii[i] > 0))
+      return ms__fail(msg, MS_ERR_INVALID, "radius %zu = %g must be > 0", i, radii[i]);
   }
 #ifndef MS_HAVE_SPECTRAL
-  if (p->backend == MS_FLUID_PERIODIC) return MS_ERR_INVALID; /* not built in */
+  if (p->backend == MS_FLUID_PERIODIC)
+    return ms__fail(msg, MS_ERR_INVALID, "the periodic backend is not built in");
 #endif
   ms_fluid *f = calloc(1, sizeof *f);
-  if (!f) return MS_ERR_NOMEM;
+  if (!f) return ms__fail(msg, MS_ERR_NOMEM, "out of memory");
   f->p = *p;
   f->n = n;
   f->radii = malloc(n * sizeof(double));
@@ -170,6 +189,7 @@ ms_status ms_fluid_create(const ms_fluid_params *p, size_t n, const double *radi
 #endif
   }
   if (st != MS_OK) {
+    ms__copy_msg(msg, MS_MSG_LEN, f->msg);
     ms_fluid_destroy(f);
     return st;
   }

@@ -106,6 +106,16 @@ MS_API ms_status ms_fluid_create(const ms_fluid_params *p, size_t n, const doubl
                                  ms_fluid **out);
 
 /**
+ * @brief ms_fluid_create() that also says why it failed.
+ * @param msg    out, may be NULL: one line ("" on success), e.g. which box side
+ *               is shorter than which particle's Gaussian support, or which
+ *               grid is too coarse for grid_tol; msglen its size in bytes.
+ * @return as ms_fluid_create().
+ */
+MS_API ms_status ms_fluid_create_ex(const ms_fluid_params *p, size_t n, const double *radii,
+                                    ms_fluid **out, char *msg, size_t msglen);
+
+/**
  * @brief Creates a solver for the particles of a list of swimmers, in order
  *        (each swimmer's beads, then its sphere), as a stepper expects.
  */
