@@ -258,6 +258,15 @@ static void test_null_everywhere(void **state) {
   assert_status(ms_stepper_restore(NULL, v9, sizeof v9), MS_ERR_NULL);
   assert_status(ms_stepper_checkpoint_write(NULL, "x"), MS_ERR_NULL);
   assert_status(ms_stepper_checkpoint_read(NULL, "x"), MS_ERR_NULL);
+  double d1, d2;
+  ms_profile prof;
+  assert_status(ms_stepper_link_extremes(NULL, &d1, &d2), MS_ERR_NULL);
+  assert_status(ms_stepper_get_profile(NULL, &prof), MS_ERR_NULL);
+  assert_status(ms_stepper_stiffness(NULL, &d1, &d2), MS_ERR_NULL);
+  q = (ms_fluid *)&dummy;
+  assert_status(ms_fluid_create_ex(NULL, 2, r, &q, msg, sizeof msg), MS_ERR_NULL);
+  assert_null(q);
+  assert_true(strlen(msg) > 0);
 }
 
 /* A message buffer of any size is filled within its bounds (ASan checks the
@@ -684,6 +693,9 @@ static void test_fluid_misuse(void **state) {
   qp.backend = MS_FLUID_PERIODIC;
   qp.box[0] = qp.box[1] = qp.box[2] = 2.0;
   assert_status(ms_fluid_create(&qp, 4, radii, &q), MS_ERR_BOX);
+  assert_status(ms_fluid_create_ex(&qp, 4, radii, &q, msg, sizeof msg), MS_ERR_BOX);
+  assert_true(strlen(msg) > 0); /* says which side is too short */
+  assert_status(ms_fluid_create_ex(&qp, 4, radii, &q, NULL, 0), MS_ERR_BOX);
   qp.box[0] = qp.box[1] = qp.box[2] = 1e9;
   assert_true(ms_fluid_create(&qp, 4, radii, &q) != MS_OK);
   assert_null(q);
@@ -928,7 +940,16 @@ static void test_stepper_runtime_misuse(void **state) {
   assert_status(ms_stepper_save(s.st, small, sizeof small), MS_ERR_SIZE);
   assert_status(ms_stepper_save(s.st, NULL, len), MS_ERR_NULL);
   assert_status(ms_stepper_save(s.st, small, 0), MS_ERR_SIZE);
+  /* diagnostics: required outputs, optional ones NULL */
+  double rate = 2.385;
+  assert_status(ms_stepper_get_profile(s.st, NULL), MS_ERR_NULL);
+  assert_status(ms_stepper_stiffness(s.st, NULL, NULL), MS_ERR_NULL);
+  assert_status(ms_stepper_link_extremes(s.st, NULL, NULL), MS_OK);
   assert_state_is(s.st, keep, len);
+  /* the stiffness diagnostic evaluates the state but must not change it */
+  assert_status(ms_stepper_stiffness(s.st, &rate, NULL), MS_OK);
+  assert_true(isfinite(rate) && rate > 0);
+  assert_swimmer_is(s.sw, wkeep);
   assert_swimmer_is(s.sw, wkeep);
   /* a progress callback that stops the run keeps the state it reports */
   double stop[2] = {0.1 * T + 2.5 * dt, 0};
