@@ -107,9 +107,14 @@ MS_API ms_status ms_fluid_create(const ms_fluid_params *p, size_t n, const doubl
 
 /**
  * @brief ms_fluid_create() that also says why it failed.
+ * @param p      parameters, as for ms_fluid_create().
+ * @param n      number of particles, as for ms_fluid_create().
+ * @param radii  n radii, as for ms_fluid_create().
+ * @param out    receives the handle; NULL on failure.
  * @param msg    out, may be NULL: one line ("" on success), e.g. which box side
  *               is shorter than which particle's Gaussian support, or which
- *               grid is too coarse for grid_tol; msglen its size in bytes.
+ *               grid is too coarse for grid_tol.
+ * @param msglen size of msg in bytes (the text is truncated to fit).
  * @return as ms_fluid_create().
  */
 MS_API ms_status ms_fluid_create_ex(const ms_fluid_params *p, size_t n, const double *radii,
