@@ -9,7 +9,9 @@
  *  2. the explicit reference from the converged state at dt = 3e-7 (just
  *     inside its stability limit), timed over --explicit-steps steps and
  *     scaled to a period; with --explicit-period=P it runs P whole periods
- *     instead and reports its own U (hours of CPU);
+ *     instead and reports its own U (hours of CPU); with --compare=F it runs
+ *     F periods and compares the displacement of every particle with that of
+ *     a fine implicit run (T/4000) over the same stretch from the same state;
  *  3. two swimmers side by side against one, full level. */
 #include "support.h"
 
@@ -112,8 +114,10 @@ static double pair_per_period(double h) {
 int main(int argc, char **argv) {
   long explicit_steps = 20000;
   int explicit_periods = 0;
+  double compare = 0;
   static const struct option opts[] = {{"explicit-steps", required_argument, 0, 'e'},
                                        {"explicit-periods", required_argument, 0, 'P'},
+                                       {"compare", required_argument, 0, 'C'},
                                        {"help", no_argument, 0, 'h'},
                                        {0, 0, 0, 0}};
   int ch, v;
@@ -122,8 +126,10 @@ int main(int argc, char **argv) {
       explicit_steps = v;
     } else if (ch == 'P' && ex_parse_int(optarg, &v) && v > 0) {
       explicit_periods = v;
+    } else if (ch == 'C' && ex_parse_double(optarg, &compare) && compare > 0) {
     } else {
-      fprintf(stderr, "usage: bench_stepper [--explicit-steps=K] [--explicit-periods=P]\n");
+      fprintf(stderr,
+              "usage: bench_stepper [--explicit-steps=K] [--explicit-periods=P] [--compare=F]\n");
       return ch == 'h' ? 0 : 2;
     }
   }
@@ -151,8 +157,16 @@ int main(int argc, char **argv) {
   double x0[3], x1[3];
   ms_swimmer_sphere_centre(tq.sw, x0);
   double w0 = ex_cpu(), t0 = ms_stepper_time(est);
+  size_t np = tq.np;
+  double *p_start = malloc(3 * np * sizeof(double)), *a_start = malloc(9 * np * sizeof(double));
+  double *p_exp = malloc(3 * np * sizeof(double));
+  if (!p_start || !a_start || !p_exp) return 1;
+  ms_swimmer_get_positions(tq.sw, p_start, 3 * np);
+  ms_swimmer_get_axes(tq.sw, a_start, 9 * np);
   ms_status e = MS_OK;
-  if (explicit_periods > 0) {
+  if (compare > 0) {
+    e = ms_stepper_advance(est, t0 + compare * tq.T);
+  } else if (explicit_periods > 0) {
     e = ms_stepper_advance(est, t0 + explicit_periods * tq.T);
   } else {
     for (long k = 0; k < explicit_steps && e == MS_OK; k++) e = ms_stepper_step(est);
@@ -168,6 +182,46 @@ int main(int argc, char **argv) {
   printf("explicit_s_per_step = %.3e\nexplicit_s_per_period_torques = %.1f\n", w_exp / steps,
          exp_per_period);
   printf("explicit_max_length_error = %.3g\n", ms_stepper_max_length_error(est));
+  if (compare > 0) {
+    /* the same stretch by the implicit method at T/4000 from the same state */
+    ms_swimmer_get_positions(tq.sw, p_exp, 3 * np);
+    ms_swimmer_set_positions(tq.sw, p_start, 3 * np);
+    ms_swimmer_set_axes(tq.sw, a_start, 9 * np);
+    ms_fluid *ifl = NULL;
+    ms_stepper *ist = NULL;
+    ms_fluid_params qp;
+    ms_fluid_params_default(&qp);
+    qp.level = MS_FCM_TORQUES;
+    ms_stepper_params tp;
+    ms_stepper_params_default(&tp);
+    tp.dt = tq.T / 4000;
+    tp.t0 = t0;
+    if (ms_fluid_create_for_swimmers(&qp, &tq.sw, 1, &ifl) != MS_OK ||
+        ms_stepper_create(&tp, &tq.sw, 1, tq.field, ifl, &ist) != MS_OK ||
+        ms_stepper_advance(ist, t0 + compare * tq.T) != MS_OK)
+      return 1;
+    double *p_imp = malloc(3 * np * sizeof(double));
+    if (!p_imp) return 1;
+    ms_swimmer_get_positions(tq.sw, p_imp, 3 * np);
+    double worst = 0, dmax = 0;
+    for (size_t i = 0; i < 3 * np; i++) {
+      double d = fabs(p_exp[i] - p_start[i]);
+      if (d > dmax) dmax = d;
+      if (fabs(p_exp[i] - p_imp[i]) > worst) worst = fabs(p_exp[i] - p_imp[i]);
+    }
+    double sx_e = p_exp[3 * (np - 1)] - p_start[3 * (np - 1)];
+    double sx_i = p_imp[3 * (np - 1)] - p_start[3 * (np - 1)];
+    printf("compare_periods = %g\ncompare_largest_displacement = %.6g\n", compare, dmax);
+    printf("compare_largest_position_difference = %.3e\n", worst);
+    printf("compare_sphere_dx_explicit = %.10f\ncompare_sphere_dx_implicit = %.10f\n", sx_e, sx_i);
+    printf("compare_sphere_dx_relative_difference = %.2e\n", fabs(sx_e - sx_i) / fabs(sx_e));
+    free(p_imp);
+    ms_stepper_destroy(ist);
+    ms_fluid_destroy(ifl);
+  }
+  free(p_start);
+  free(a_start);
+  free(p_exp);
   if (explicit_periods > 0) {
     ms_swimmer_sphere_centre(tq.sw, x1);
     double U_exp = -(x1[0] - x0[0]) / (explicit_periods * tq.T * tq.L * tq.fp.omega);
