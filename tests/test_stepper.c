@@ -394,6 +394,116 @@ static void test_explicit_limit_from_stiffness(void **state) {
   }
 }
 
+/* Steps until a failure (at most max_steps); checks that the failed call
+ * left the state exactly as the last accepted step did. Returns the status. */
+static ms_status step_to_failure(ms_stepper *st, ms_swimmer *const *sw, size_t nsw, int max_steps) {
+  size_t n = 0;
+  for (size_t k = 0; k < nsw; k++) n += ms_swimmer_n_particles(sw[k]);
+  double *before = malloc(3 * n * sizeof(double)), *after = malloc(3 * n * sizeof(double));
+  ms_status e = MS_OK;
+  double t_before = 0;
+  for (int i = 0; i < max_steps && e == MS_OK; i++) {
+    size_t off = 0;
+    for (size_t k = 0; k < nsw; k++) {
+      size_t m = ms_swimmer_n_particles(sw[k]);
+      ms_swimmer_get_positions(sw[k], before + off, 3 * m);
+      off += 3 * m;
+    }
+    t_before = ms_stepper_time(st);
+    e = ms_stepper_step(st);
+  }
+  size_t off = 0;
+  for (size_t k = 0; k < nsw; k++) {
+    size_t m = ms_swimmer_n_particles(sw[k]);
+    ms_swimmer_get_positions(sw[k], after + off, 3 * m);
+    off += 3 * m;
+  }
+  if (e != MS_OK) {
+    assert_true(memcmp(before, after, 3 * n * sizeof(double)) == 0);
+    assert_true(ms_stepper_time(st) == t_before);
+    assert_true(strlen(ms_stepper_last_error(st)) > 10);
+    test_note("%s: %s\n", ms_status_name(e), ms_stepper_last_error(st));
+  }
+  free(before);
+  free(after);
+  return e;
+}
+
+/* A tension penalty a thousand times too soft lets the magnetic attraction
+ * compress the links past the 1e-3 tolerance: the default penalty holds the
+ * static length error tension / (k l) at half the tolerance for this short
+ * filament, so a thousandth of it would allow half a link length. Both
+ * methods stop with MS_ERR_LENGTH and keep the last good state. */
+static void test_soft_penalty_reported(void **state) {
+  (void)state;
+  for (int m = 0; m < 2; m++) {
+    scene s;
+    scene_make(&s, 3, MS_FIELD_PLANAR, MS_FCM_TORQUES, m ? MS_METHOD_IMPLICIT : MS_METHOD_EXPLICIT,
+               m ? 2 * M_PI / 1000 : 1e-5, 0);
+    ms_stepper_params tp;
+    ms_stepper_params_default(&tp);
+    tp.method = m ? MS_METHOD_IMPLICIT : MS_METHOD_EXPLICIT;
+    tp.dt = m ? 2 * M_PI / 1000 : 1e-5;
+    tp.penalty_scale = 1e-3;
+    ms_stepper_destroy(s.st);
+    assert_status(ms_stepper_create(&tp, &s.sw, 1, s.field, s.fluid, &s.st), MS_OK);
+    assert_status(step_to_failure(s.st, &s.sw, 1, 5000), MS_ERR_LENGTH);
+    assert_true(ms_stepper_max_length_error(s.st) <= 1e-3);
+    scene_free(&s);
+  }
+}
+
+/* Two one-bead swimmers whose beads sit 2.6 radii apart on a line along the
+ * field attract (eq. 5: the dipoles along their line of centres pull with
+ * 6 mu0 m^2 / (4 pi r^4)) until the beads touch, where the point-dipole model
+ * stops: MS_ERR_OVERLAP, the last good state kept. */
+static void test_contact_reported(void **state) {
+  (void)state;
+  ms_swimmer_params sp;
+  ms_swimmer_params_default(&sp);
+  sp.n_beads = 1;
+  sp.sphere_radius = 1.0;
+  sp.kappa = 100.0;
+  sp.twist_modulus = 100.0;
+  ms_field_params fp;
+  ms_field_params_default(&fp);
+  fp.H0 = 20.0;
+  fp.h0 = 0.0; /* a steady field along -x */
+  ms_swimmer *sw[2];
+  ms_field *f;
+  assert_status(ms_field_create(&fp, &f), MS_OK);
+  /* swimmer 0's bead at x = 0, swimmer 1's at x = 2.6: spheres on the far sides */
+  const double flip[9] = {-1, 0, 0, 0, -1, 0, 0, 0, 1};
+  const double id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  double span = sp.bead_radius + sp.link_length + sp.sphere_radius;
+  const double c0[3] = {-span, 0, 0}, c1[3] = {2.6 + span, 0, 0};
+  for (int k = 0; k < 2; k++) assert_status(ms_swimmer_create(&sp, &sw[k]), MS_OK);
+  assert_status(ms_swimmer_place(sw[0], c0, flip), MS_OK);
+  assert_status(ms_swimmer_place(sw[1], c1, id), MS_OK);
+  for (int m = 0; m < 2; m++) {
+    ms_fluid_params qp;
+    ms_fluid_params_default(&qp);
+    qp.level = MS_FCM_TORQUES;
+    ms_fluid *fl;
+    assert_status(ms_fluid_create_for_swimmers(&qp, sw, 2, &fl), MS_OK);
+    ms_stepper_params tp;
+    ms_stepper_params_default(&tp);
+    tp.method = m ? MS_METHOD_IMPLICIT : MS_METHOD_EXPLICIT;
+    tp.dt = m ? 1e-3 : 1e-5;
+    ms_stepper *st;
+    assert_status(ms_stepper_create(&tp, sw, 2, f, fl, &st), MS_OK);
+    assert_status(step_to_failure(st, sw, 2, 200000), MS_ERR_OVERLAP);
+    ms_stepper_destroy(st);
+    ms_fluid_destroy(fl);
+    /* back to the start for the other method */
+    assert_status(ms_swimmer_place(sw[0], c0, flip), MS_OK);
+    assert_status(ms_swimmer_place(sw[1], c1, id), MS_OK);
+  }
+  ms_swimmer_destroy(sw[0]);
+  ms_swimmer_destroy(sw[1]);
+  ms_field_destroy(f);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_swims_free_end_first),
@@ -404,6 +514,8 @@ int main(void) {
       cmocka_unit_test(test_absurd_step_reported),
       cmocka_unit_test(test_adaptive_tolerance),
       cmocka_unit_test(test_explicit_limit_from_stiffness),
+      cmocka_unit_test(test_soft_penalty_reported),
+      cmocka_unit_test(test_contact_reported),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
