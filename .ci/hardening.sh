@@ -57,7 +57,7 @@ cppcheck_suppress=(
 
 install_tools() {
   bash .ci/deps.sh
-  local pkgs=(valgrind cppcheck clang clang-tidy libclang-rt-14-dev doxygen g++ python3)
+  local pkgs=(valgrind cppcheck clang clang-tidy libclang-rt-14-dev doxygen g++)
   local missing=()
   for p in "${pkgs[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

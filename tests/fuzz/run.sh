@@ -25,6 +25,8 @@ bdir=${FUZZ_BUILD_DIR:-build-fuzz}
 if [ ! -f "$bdir/build.ninja" ]; then
   CC=clang meson setup "$bdir" -Dwerror=true -Db_sanitize=address,undefined -Db_lundef=false \
     -Dbuildtype=debugoptimized -Dc_args=-fsanitize=fuzzer-no-link >/dev/null
+else
+  meson configure "$bdir" -Dexamples=true >/dev/null # the options target needs them
 fi
 targets=(checkpoint params options)
 ninja -C "$bdir" -j2 "${targets[@]/#/tests/fuzz/fuzz_}" >/dev/null
