@@ -73,6 +73,7 @@ void ms_stepper_destroy(ms_stepper *s) {
   if (s->mag_solo)
     for (size_t k = 0; k < s->nswim; k++) ms__mag_destroy(s->mag_solo[k]);
   free(s->mag_solo);
+  ms_fluid_destroy(s->jfluid);
   double *bufs[] = {s->scene.radius, s->scene.chi, s->penalty, s->pos, s->axes, s->prev_pos,
                     s->prev_axes, s->prev_vel, s->prev_rot, s->inc, s->inc2, s->vel, s->rot, s->force,
                     s->torque, s->gen, s->w, s->tpos, s->taxes, s->xpos, s->xaxes, s->M, s->K,
@@ -285,6 +286,14 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
       st = ms__mag_create(nk, s->scene.radius + i0, s->scene.chi + i0, s->scene.group + i0, &mp,
                           &s->mag_solo[k]);
     }
+  }
+  if (st == MS_OK && p->method == MS_METHOD_IMPLICIT &&
+      ms__fluid_backend(fluid) != MS_FLUID_UNBOUNDED) {
+    ms_fluid_params jp;
+    ms_fluid_params_default(&jp);
+    jp.viscosity = ms__fluid_viscosity(fluid);
+    jp.level = ms__fluid_level(fluid);
+    st = ms_fluid_create(&jp, np, ms__fluid_radii(fluid), &s->jfluid);
   }
   if (st != MS_OK) {
     ms_stepper_destroy(s);

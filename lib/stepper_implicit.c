@@ -64,13 +64,28 @@ static void unpack(size_t np, const double *g, double *a, double *b) {
     }
 }
 
-/* res = u - u_hist - ch W(u); W left in s->w. */
+/* res = u - u_hist - ch W(u); W left in s->w. W is the mobility of the
+ * frozen state s->xpos applied to the forces of the trial state: the dense
+ * matrix for the unbounded fluid, a fluid solve (matrix-free) otherwise. */
 static ms_status residual(ms_stepper *s, double tn, double ch, const double *u, double *res) {
   double len_err;
   ms__implicit_trial_state(s, u, 1.0, s->tpos, s->taxes);
   ms_status st = ms__stepper_forces(s, s->tpos, s->taxes, tn, &len_err);
   if (st != MS_OK) return st;
   double c0 = ms__clock();
+  if (s->jfluid) {
+    /* tpos/taxes hold the trial state, xaxes is free: velocities into
+     * fd_plus and rotation rates into fd_minus */
+    st = ms_fluid_solve(s->fluid, s->xpos, s->force, s->torque, s->fd_plus, s->fd_minus);
+    s->prof[MS__P_MOBILITY] += ms__clock() - c0;
+    if (st != MS_OK)
+      return ms__fail(s->msg, st, "fluid solve: %s", ms_fluid_last_error(s->fluid));
+    c0 = ms__clock();
+    pack(s->np, s->fd_plus, s->fd_minus, s->w);
+    for (size_t i = 0; i < s->ndof; i++) res[i] = u[i] - s->u_hist[i] - ch * s->w[i];
+    s->prof[MS__P_LINALG] += ms__clock() - c0;
+    return MS_OK;
+  }
   pack(s->np, s->force, s->torque, s->gen);
   int n = (int)s->ndof, one = 1;
   double alpha = 1.0, beta = 0.0;
@@ -315,11 +330,15 @@ static ms_status attempt(ms_stepper *s, double h, double tol, double *err) {
   int quadratic = predictor(s, h, first);
   /* mobility frozen at the state extrapolated to tn (the current one at the start) */
   ms__implicit_trial_state(s, s->inc, first ? 0.0 : r, s->xpos, s->xaxes);
+  /* the Newton matrix's mobility: exact for the unbounded fluid; for others
+   * the unbounded one, which differs from theirs by the smooth image flows
+   * and leaves the iteration a contraction (the residual is exact) */
+  ms_fluid *mf = s->jfluid ? s->jfluid : s->fluid;
   double c0 = ms__clock();
-  ms_status st = ms__fluid_mobility_matrix(s->fluid, s->xpos, s->M);
+  ms_status st = ms__fluid_mobility_matrix(mf, s->xpos, s->M);
   s->prof[MS__P_MOBILITY] += ms__clock() - c0;
   if (st != MS_OK)
-    return ms__fail(s->msg, st, "mobility at t = %.17g: %s", tn, ms_fluid_last_error(s->fluid));
+    return ms__fail(s->msg, st, "mobility at t = %.17g: %s", tn, ms_fluid_last_error(mf));
   st = newton(s, tn, ch);
   if (st != MS_OK) return st;
   if (quadratic) {

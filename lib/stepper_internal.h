@@ -37,6 +37,10 @@ struct ms_stepper {
   double *penalty; /* nlinks tension stiffnesses */
   ms__mag *mag;
   ms__mag **mag_solo; /* nswim > 1: each swimmer's dipoles alone (Jacobian) */
+  /* implicit with a periodic fluid: the residual solves the fluid at the
+   * frozen state (matrix-free), the Newton matrix uses the unbounded
+   * mobility of this auxiliary fluid instead */
+  ms_fluid *jfluid;
   size_t np;
   double min_radius;
   double period;
