@@ -165,17 +165,55 @@ static ms_status validate(ms_stepper *s, const unsigned char *b, size_t len) {
   return MS_OK;
 }
 
+static int all_finite(const double *v, size_t n) {
+  for (size_t i = 0; i < n; i++)
+    if (!isfinite(v[i])) return 0;
+  return 1;
+}
+
+/* The restored content: times and steps, the state, the history. */
+static ms_status plausible(ms_stepper *s) {
+  size_t np = s->np;
+  if (!isfinite(s->t) || !(s->dt > 0) || !isfinite(s->dt) || !(s->last_h >= 0) ||
+      !isfinite(s->last_h) || !(s->last_h2 >= 0) || !isfinite(s->last_h2) ||
+      !(s->h_next > 0) || !isfinite(s->h_next))
+    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds an impossible time or step size");
+  if (s->have_kmag != 0 && s->have_kmag != 1) return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint flag out of range");
+  if (s->hist < 0 || s->hist > 2) return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint history length out of range");
+  if (!(s->max_len_err >= 0) || !(s->max_rotation >= 0) || !(s->max_tension >= 0))
+    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint diagnostics out of range");
+  if (!all_finite(s->pos, 3 * np) || !all_finite(s->axes, 9 * np) ||
+      !all_finite(s->prev_pos, 3 * np) || !all_finite(s->prev_axes, 9 * np) ||
+      !all_finite(s->prev_vel, 3 * np) || !all_finite(s->prev_rot, 3 * np) ||
+      !all_finite(s->inc, s->ndof) || !all_finite(s->inc2, s->ndof) ||
+      !all_finite(s->vel, 3 * np) || !all_finite(s->rot, 3 * np))
+    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds a non-finite state");
+  for (size_t i = 0; i < np; i++)
+    if (!(ms__frame_defect(s->axes + 9 * i) <= 1e-9))
+      return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint frame of particle %zu is not orthonormal", i);
+  return MS_OK;
+}
+
 ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len) {
   if (!s || !buf) return MS_ERR_NULL;
   const unsigned char *b = buf;
   ms_status st = validate(s, b, len);
   if (st != MS_OK) return st;
+  /* a checksum only proves the bytes are those written: check that they
+   * describe a state this stepper can continue from, and put the old state
+   * back if not */
+  ms__stepper_snapshot(s, s->snapshot, 0);
   size_t off = CK_HEADER;
   piece pcs[MAX_PIECES];
   size_t n = state_pieces(s, pcs);
   for (size_t i = 0; i < n; i++) {
     memcpy(pcs[i].ptr, b + off, pcs[i].bytes);
     off += pcs[i].bytes;
+  }
+  st = plausible(s);
+  if (st != MS_OK) {
+    ms__stepper_snapshot(s, s->snapshot, 1);
+    return st;
   }
   ms__stepper_scatter(s); /* the swimmers follow the restored state */
   return MS_OK;

@@ -33,6 +33,9 @@ static ms_status field_check(const ms_field_params *p, char *msg) {
   if (!(p->mu0 > 0)) return ms__fail(msg, MS_ERR_INVALID, "field mu0 = %g must be > 0", p->mu0);
   if (!(p->omega > 0))
     return ms__fail(msg, MS_ERR_INVALID, "field omega = %g must be > 0", p->omega);
+  if (!isfinite(2.0 * M_PI / p->omega))
+    return ms__fail(msg, MS_ERR_INVALID, "field omega = %g is so small its period overflows",
+                    p->omega);
   if (p->kind == MS_FIELD_CALLBACK) {
     if (!p->callback) return ms__fail(msg, MS_ERR_NULL, "callback field without a callback");
     return MS_OK;
@@ -83,6 +86,8 @@ ms_status ms_field_eval(const ms_field *f, double t, double H[3]) {
     break;
   }
   }
+  /* extreme but finite H0, h0 or omega t can still overflow: never hand out Inf or NaN */
+  if (!ms__finite3(h)) return MS_ERR_NONFINITE;
   memcpy(H, h, sizeof h);
   return MS_OK;
 }

@@ -228,7 +228,12 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
     ms_stepper_destroy(s);
     return st;
   }
-  if (ms_fluid_n_particles(fluid) != s->np) {
+  /* the fluid must have been made for exactly these particles: same count,
+   * same radii in the same order (its envelopes and grid depend on them) */
+  const double *fr = ms__fluid_radii(fluid);
+  int same = ms_fluid_n_particles(fluid) == s->np && fr != NULL;
+  for (size_t i = 0; same && i < s->np; i++) same = fr[i] == s->scene.radius[i];
+  if (!same) {
     ms_stepper_destroy(s);
     return MS_ERR_SIZE;
   }

@@ -50,6 +50,17 @@ static ms_status check_swimmer(const ms_swimmer_params *p, char *msg) {
       return ms__fail(msg, MS_ERR_INVALID, "swimmer %s = %g must be %s", names[i], v[i],
                       may_be_zero ? ">= 0" : "> 0");
   }
+  /* the straight chain must fit in doubles with room to move: its span, and
+   * the link stiffness 12 kappa / l^3 the force units divide by */
+  double span = (p->n_beads - 1) * (2 * p->bead_radius + p->link_length) + p->bead_radius +
+                p->link_length + p->sphere_radius;
+  if (!(span < 1e150))
+    return ms__fail(msg, MS_ERR_INVALID, "swimmer of span %g is too large (sizes up to ~1e150)",
+                    span);
+  double shear = 12.0 * p->kappa / (p->link_length * p->link_length * p->link_length);
+  if (!isfinite(shear) || !(shear > 0))
+    return ms__fail(msg, MS_ERR_INVALID, "swimmer link stiffness 12 kappa / l^3 = %g is out of range",
+                    shear);
   return MS_OK;
 }
 
@@ -137,6 +148,11 @@ ms_status ms_dimensionless_from_params(const ms_swimmer_params *sw, const ms_fie
       .mu0 = field->mu0,
       .omega = field->omega,
   };
+  /* extreme but valid inputs can still overflow the groups */
+  const double out[5] = {r.Mn, r.Sp, r.h0, r.C_over_kappa, r.R_over_L};
+  for (int i = 0; i < 5; i++)
+    if (!isfinite(out[i]) || !(out[i] > 0 || (i == 2 || i == 3)))
+      return MS_ERR_NONFINITE;
   *d = r;
   return MS_OK;
 }

@@ -5,9 +5,9 @@
  * must return its documented status, leave its objects unchanged on failure
  * and never abort; CI runs this program under ASan + UBSan and valgrind.
  *
- * Where the library does not (yet) do what its header promises, the
- * assertion is kept, marked KNOWN ISSUE, and reported as a TAP comment
- * instead of failing, so the suite stays green while the lead fixes it. */
+ * The CONTRACT assertions are the cases the library once got wrong (a silent
+ * Inf from extreme finite parameters, a fluid of other radii, a forged
+ * checkpoint); each comment says what used to happen. */
 #include "ms_test.h"
 
 #include <magswim/magswim.h>
@@ -27,14 +27,16 @@
 const char *__asan_default_options(void);
 const char *__asan_default_options(void) { return "allocator_may_return_null=1"; }
 
-/* Reports a documented behaviour the library does not meet yet. */
-#define KNOWN_ISSUE(cond, ...)                   \
-  do {                                           \
-    if (!(cond)) {                               \
-      test_note("KNOWN ISSUE (%s:%d): ", __FILE__, __LINE__); \
-      printf(__VA_ARGS__);                       \
-      printf("\n");                              \
-    }                                            \
+/* A documented behaviour that the library once missed (found by this test
+ * and the fuzzers, fixed since): now a hard assertion that prints what it
+ * saw. */
+#define CONTRACT(cond, ...)                                  \
+  do {                                                       \
+    if (!(cond)) {                                           \
+      print_error(__VA_ARGS__);                              \
+      print_error("\n");                                    \
+      _fail(__FILE__, __LINE__);                             \
+    }                                                        \
   } while (0)
 
 static const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -377,8 +379,8 @@ static void test_field_misuse(void **state) {
   ms_status st = ms_field_create(&fp, &f);
   if (st == MS_OK) {
     st = ms_field_eval(f, 0.0, H);
-    /* KNOWN ISSUE: H0 h0 overflows to -Inf and is returned with MS_OK. */
-    KNOWN_ISSUE(st != MS_OK || (isfinite(H[0]) && isfinite(H[1]) && isfinite(H[2])),
+    /* Once failed: H0 h0 overflows to -Inf and is returned with MS_OK. */
+    CONTRACT(st != MS_OK || (isfinite(H[0]) && isfinite(H[1]) && isfinite(H[2])),
                 "ms_field_eval(H0 = 1e200, h0 = 1e200, t = 0) returns %s with H = (%g, %g, %g)",
                 ms_status_name(st), H[0], H[1], H[2]);
     ms_field_destroy(f);
@@ -387,8 +389,8 @@ static void test_field_misuse(void **state) {
   fp.omega = 1e300;
   assert_status(ms_field_create(&fp, &f), MS_OK);
   st = ms_field_eval(f, 1e300, H);
-  /* KNOWN ISSUE: omega t overflows, cos(Inf) is NaN, returned with MS_OK. */
-  KNOWN_ISSUE(st != MS_OK || (isfinite(H[0]) && isfinite(H[1]) && isfinite(H[2])),
+  /* Once failed: omega t overflows, cos(Inf) is NaN, returned with MS_OK. */
+  CONTRACT(st != MS_OK || (isfinite(H[0]) && isfinite(H[1]) && isfinite(H[2])),
               "ms_field_eval(omega = 1e300, t = 1e300) returns %s with H = (%g, %g, %g)",
               ms_status_name(st), H[0], H[1], H[2]);
   ms_field_destroy(f);
@@ -396,8 +398,8 @@ static void test_field_misuse(void **state) {
   fp.omega = 1e-320; /* subnormal: the period 2 pi / omega overflows */
   st = ms_field_create(&fp, &f);
   if (st == MS_OK) {
-    /* KNOWN ISSUE: the period is returned as Inf. */
-    KNOWN_ISSUE(isfinite(ms_field_period(f)), "ms_field_period(omega = 1e-320) = %g",
+    /* Once failed: the period is returned as Inf. */
+    CONTRACT(isfinite(ms_field_period(f)), "ms_field_period(omega = 1e-320) = %g",
                 ms_field_period(f));
     ms_field_destroy(f);
   }
@@ -457,8 +459,8 @@ static void test_swimmer_params_misuse(void **state) {
     assert_status(ms_swimmer_get_positions(w, pos, 3 * np), MS_OK);
     int finite = 1;
     for (size_t i = 0; i < 3 * np; i++) finite &= isfinite(pos[i]) != 0;
-    /* KNOWN ISSUE: the chain span N (2a + l) overflows and positions are Inf. */
-    KNOWN_ISSUE(finite, "ms_swimmer_create(a = R = 1e307, N = 15) gives non-finite positions");
+    /* Once failed: the chain span N (2a + l) overflows and positions are Inf. */
+    CONTRACT(finite, "ms_swimmer_create(a = R = 1e307, N = 15) gives non-finite positions");
     free(pos);
     ms_swimmer_destroy(w);
     w = NULL;
@@ -527,8 +529,8 @@ static void test_dimensionless_misuse(void **state) {
   sz = sp;
   sz.kappa = 1e-310; /* subnormal: L^4 / K_b overflows */
   st = ms_dimensionless_from_params(&sz, &fp, 1.0, &out);
-  /* KNOWN ISSUE: Sp and Mn come back as Inf with MS_OK. */
-  KNOWN_ISSUE(st != MS_OK || (isfinite(out.Sp) && isfinite(out.Mn)),
+  /* Once failed: Sp and Mn come back as Inf with MS_OK. */
+  CONTRACT(st != MS_OK || (isfinite(out.Sp) && isfinite(out.Mn)),
               "ms_dimensionless_from_params(kappa = 1e-310) returns %s with Sp = %g, Mn = %g",
               ms_status_name(st), out.Sp, out.Mn);
 }
@@ -834,8 +836,8 @@ static void test_stepper_create_misuse(void **state) {
   ms_fluid *other;
   assert_status(ms_fluid_create(&qp, 4, radii, &other), MS_OK);
   ms_status s1 = ms_stepper_create(&tp, &a.sw, 1, a.field, other, &st);
-  /* KNOWN ISSUE: only the particle count is compared; the radii are not. */
-  KNOWN_ISSUE(s1 != MS_OK, "ms_stepper_create accepts a fluid made for other radii (%s)",
+  /* Once failed: only the particle count is compared; the radii are not. */
+  CONTRACT(s1 != MS_OK, "ms_stepper_create accepts a fluid made for other radii (%s)",
               ms_status_name(s1));
   ms_stepper_destroy(st);
   st = NULL;
@@ -1108,10 +1110,10 @@ static void test_checkpoint_memory_misuse(void **state) {
   uint64_t sum = fnv1a(bad, len - 8);
   memcpy(bad + len - 8, &sum, 8);
   st = ms_stepper_restore(a.st, bad, len);
-  /* KNOWN ISSUE: the restored content is not validated (dt, t, finiteness,
+  /* Once failed: the restored content is not validated (dt, t, finiteness,
    * frames), so this is accepted and ms_stepper_advance() would then step
    * backwards without end. The test does not call advance. */
-  KNOWN_ISSUE(st != MS_OK || ms_stepper_dt(a.st) > 0,
+  CONTRACT(st != MS_OK || ms_stepper_dt(a.st) > 0,
               "ms_stepper_restore accepts a checkpoint with dt = %g (%s)", ms_stepper_dt(a.st),
               ms_status_name(st));
   /* whatever happened, the genuine checkpoint restores and the run goes on */

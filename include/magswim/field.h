@@ -80,9 +80,10 @@ MS_API void ms_field_destroy(ms_field *f);
  * @param f the field.
  * @param t time, finite.
  * @param H out: 3 components; untouched on failure.
- * @return MS_OK; MS_ERR_NULL; MS_ERR_NONFINITE for a non-finite t or a
- *         callback result that is not finite; MS_ERR_CALLBACK when the
- *         callback returns a failure.
+ * @return MS_OK; MS_ERR_NULL; MS_ERR_NONFINITE for a non-finite t, a
+ *         callback result that is not finite, or a field that overflows
+ *         (extreme H0 h0, or omega t beyond the range of doubles);
+ *         MS_ERR_CALLBACK when the callback returns a failure.
  * Thread-safe for a built-in field; for a callback field, as safe as the callback.
  */
 MS_API ms_status ms_field_eval(const ms_field *f, double t, double H[3]);

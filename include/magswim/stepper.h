@@ -255,9 +255,11 @@ MS_API ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len);
 /**
  * @brief Restores a state saved by ms_stepper_save() from a stepper of the
  *        same scene (same particle count, radii, parameters and method).
- * @return MS_OK; MS_ERR_FORMAT for a truncated, corrupt or foreign buffer
- *         (nothing changed); MS_ERR_SIZE for a wrong length. Writes the
- *         restored positions and axes into the swimmers.
+ * @return MS_OK; MS_ERR_FORMAT for a buffer of the wrong length
+ *         (truncated or longer), a corrupt or foreign one, or one whose
+ *         content is impossible (non-finite state, non-positive step,
+ *         non-orthonormal frames); nothing changes then. On success writes
+ *         the restored positions and axes into the swimmers.
  */
 MS_API ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len);
 

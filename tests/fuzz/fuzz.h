@@ -67,13 +67,12 @@ static inline int fz_int(fz *f) {
   return (int)fz_u32(f);
 }
 
-/* Strict mode (MS_FUZZ_STRICT=1 in the environment) also fails on the
- * contract breaks already reported as KNOWN ISSUE in tests/test_misuse.c
- * (a success with a non-finite result), so that the smoke runs stay green
- * until they are fixed while the fuzzer can still look for them. */
+/* Strict mode also fails on a success that carries a non-finite result.
+ * It is on by default now that the library refuses such inputs (the cases
+ * found are replayed from regressions/); MS_FUZZ_STRICT=0 turns it off. */
 static inline int fz_strict(void) {
   const char *s = getenv("MS_FUZZ_STRICT");
-  return s && s[0] == '1';
+  return !(s && s[0] == '0');
 }
 
 /* A broken contract: print it and abort, which libFuzzer and replay.c

@@ -10,8 +10,8 @@
  *   message;
  * - ms_dimensionless_to_params() output passes the swimmer and field checks
  *   (the mapping promises valid parameters);
- * - in strict mode (MS_FUZZ_STRICT=1), a success never carries a non-finite
- *   number (the KNOWN ISSUEs of tests/test_misuse.c break this today).
+ * - a success never carries a non-finite number (strict mode, the default;
+ *   MS_FUZZ_STRICT=0 turns it off).
  * Sizes are bounded (N <= 64 beads, periodic boxes of at most 48 radii,
  * grids <= 64) so each input runs in milliseconds. */
 #include "fuzz.h"
