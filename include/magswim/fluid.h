@@ -148,7 +148,9 @@ MS_API ms_status ms_fluid_get_params(const ms_fluid *f, ms_fluid_params *out);
  * @return MS_OK; MS_ERR_NULL; MS_ERR_NONFINITE for non-finite input;
  *         MS_ERR_NOCONV if an iterative stresslet solve does not converge;
  *         MS_ERR_LINALG if a dense one fails. Outputs untouched on failure.
- * Overlapping particles are allowed (FCM is regular at contact).
+ * Overlapping particles are allowed (FCM is regular at contact), but two
+ * centres that (nearly) coincide make the full level's stresslet system
+ * singular: MS_ERR_LINALG says so.
  */
 MS_API ms_status ms_fluid_solve(ms_fluid *f, const double *pos, const double *force,
                                 const double *torque, double *vel, double *rot);
