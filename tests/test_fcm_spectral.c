@@ -24,6 +24,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lattice_sums.h"
+
 #define HASIMOTO_C 2.8372974794806
 
 static ms_fluid_params sp_params(ms_fcm_level level, double lx, double ly, double lz, double tol) {
@@ -65,92 +67,10 @@ static void sbasis(int a, double B[9]) {
   }
 }
 
-/* ---- Exact periodic FCM by lattice sums over k = 2 pi (a/Lx, b/Ly, c/Lz).
- * f_k = sum_j e^{-i k.Y_j} (F_j Delta_j,k + i (G_j k) Xi_j,k), u_k as the
- * library's Stokes solve, then V = (1/V) sum_k u_k Delta_k e^{i k.Y},
- * D_cl = (1/V) sum_k Re(u_c e^{i k.Y} (-i k_l)) Xi_k, Omega and E from D. */
-static void lattice_apply(size_t n, const double *rad, const double box[3], double eta,
-                          const double *Y, const double *F, const double *T, const double *S,
-                          double *V, double *O, double *E) {
-  double smin = INFINITY;
-  for (size_t i = 0; i < n; i++) smin = fmin(smin, ms__sigma_xi(rad[i]));
-  double kmax = 7.0 / smin; /* the slowest factor exp(-(k sigma_X)^2) < 5e-22 beyond */
-  int nm[3];
-  for (int d = 0; d < 3; d++) nm[d] = (int)ceil(kmax * box[d] / (2 * M_PI));
-  double vol = box[0] * box[1] * box[2];
-  double *D = calloc(9 * n, sizeof(double)), *G = calloc(9 * n, sizeof(double));
-  double *ph = calloc(4 * n, sizeof(double));
-  assert_non_null(D);
-  assert_non_null(G);
-  assert_non_null(ph);
-  memset(V, 0, 3 * n * sizeof(double));
-  for (size_t j = 0; j < n; j++) {
-    double *g = G + 9 * j;
-    for (int k = 0; k < 9; k++) g[k] = S ? S[9 * j + k] : 0;
-    if (T) {
-      const double *t = T + 3 * j;
-      g[1] += 0.5 * t[2];
-      g[3] -= 0.5 * t[2];
-      g[5] += 0.5 * t[0];
-      g[7] -= 0.5 * t[0];
-      g[6] += 0.5 * t[1];
-      g[2] -= 0.5 * t[1];
-    }
-  }
-  for (int a = -nm[0]; a <= nm[0]; a++)
-    for (int b = -nm[1]; b <= nm[1]; b++)
-      for (int c = -nm[2]; c <= nm[2]; c++) {
-        if (!a && !b && !c) continue;
-        double k[3] = {2 * M_PI * a / box[0], 2 * M_PI * b / box[1], 2 * M_PI * c / box[2]};
-        double k2 = k[0] * k[0] + k[1] * k[1] + k[2] * k[2];
-        if (k2 > kmax * kmax) continue;
-        double fr[3] = {0, 0, 0}, fi[3] = {0, 0, 0};
-        for (size_t j = 0; j < n; j++) {
-          double sd = ms__sigma_delta(rad[j]), sx = ms__sigma_xi(rad[j]);
-          double dh = exp(-0.5 * k2 * sd * sd), xh = exp(-0.5 * k2 * sx * sx);
-          double arg = k[0] * Y[3 * j] + k[1] * Y[3 * j + 1] + k[2] * Y[3 * j + 2];
-          double cr = cos(arg), ci = sin(arg);
-          ph[4 * j] = cr;
-          ph[4 * j + 1] = ci;
-          ph[4 * j + 2] = dh;
-          ph[4 * j + 3] = xh;
-          for (int q = 0; q < 3; q++) {
-            double gk = G[9 * j + 3 * q] * k[0] + G[9 * j + 3 * q + 1] * k[1] +
-                        G[9 * j + 3 * q + 2] * k[2];
-            double re = (F ? F[3 * j + q] : 0) * dh, im = gk * xh;
-            /* (re + i im) e^{-i arg} */
-            fr[q] += re * cr + im * ci;
-            fi[q] += im * cr - re * ci;
-          }
-        }
-        double kr = (k[0] * fr[0] + k[1] * fr[1] + k[2] * fr[2]) / k2;
-        double ki = (k[0] * fi[0] + k[1] * fi[1] + k[2] * fi[2]) / k2;
-        double ur[3], ui[3];
-        for (int q = 0; q < 3; q++) {
-          ur[q] = (fr[q] - k[q] * kr) / (eta * k2 * vol);
-          ui[q] = (fi[q] - k[q] * ki) / (eta * k2 * vol);
-        }
-        for (size_t i = 0; i < n; i++) {
-          double cr = ph[4 * i], ci = ph[4 * i + 1], dh = ph[4 * i + 2], xh = ph[4 * i + 3];
-          for (int q = 0; q < 3; q++) {
-            double re = ur[q] * cr - ui[q] * ci, im = ur[q] * ci + ui[q] * cr;
-            V[3 * i + q] += re * dh;
-            for (int l = 0; l < 3; l++) D[9 * i + 3 * q + l] += im * k[l] * xh;
-          }
-        }
-      }
-  for (size_t i = 0; i < n; i++) {
-    const double *d = D + 9 * i;
-    O[3 * i] = 0.5 * (d[5] - d[7]);
-    O[3 * i + 1] = 0.5 * (d[6] - d[2]);
-    O[3 * i + 2] = 0.5 * (d[1] - d[3]);
-    if (E)
-      for (int p = 0; p < 3; p++)
-        for (int q = 0; q < 3; q++) E[9 * i + 3 * p + q] = -0.5 * (d[3 * p + q] + d[3 * q + p]);
-  }
-  free(D);
-  free(G);
-  free(ph);
+static void lattice_apply_checked(size_t n, const double *rad, const double box[3], double eta,
+                                  const double *Y, const double *F, const double *T,
+                                  const double *S, double *V, double *O, double *E) {
+  assert_true(lattice_apply(n, rad, box, eta, Y, F, T, S, V, O, E));
 }
 
 /* Full level by lattice sums: M x = b with M_ab = -B_a : E(B_b) over all
@@ -164,7 +84,7 @@ static void lattice_full(size_t n, const double *rad, const double box[3], doubl
   double *Vc = calloc(3 * n * (m + 1), sizeof(double)), *Oc = calloc(3 * n * (m + 1), sizeof(double));
   int *ipiv = calloc(m, sizeof(int));
   assert_true(Mx && b && E && Sc && Vc && Oc && ipiv);
-  lattice_apply(n, rad, box, eta, Y, F, T, NULL, Vc, Oc, E);
+  lattice_apply_checked(n, rad, box, eta, Y, F, T, NULL, Vc, Oc, E);
   for (size_t i = 0; i < n; i++)
     for (int a = 0; a < 5; a++) {
       double B[9];
@@ -176,7 +96,7 @@ static void lattice_full(size_t n, const double *rad, const double box[3], doubl
   for (size_t col = 0; col < m; col++) {
     memset(Sc, 0, 9 * n * sizeof(double));
     sbasis((int)(col % 5), Sc + 9 * (col / 5));
-    lattice_apply(n, rad, box, eta, Y, NULL, NULL, Sc, Vc + 3 * n * (col + 1),
+    lattice_apply_checked(n, rad, box, eta, Y, NULL, NULL, Sc, Vc + 3 * n * (col + 1),
                   Oc + 3 * n * (col + 1), E);
     for (size_t i = 0; i < n; i++)
       for (int a = 0; a < 5; a++) {
@@ -368,7 +288,7 @@ static void test_against_lattice_sums(void **state) {
     if (lev == MS_FCM_FULL) {
       lattice_full(3, rad, box, 1, Y, F, T, Vr, Or, Sr);
     } else {
-      lattice_apply(3, rad, box, 1, Y, F, lev == MS_FCM_TORQUES ? T : NULL, NULL, Vr, Or, NULL);
+      lattice_apply_checked(3, rad, box, 1, Y, F, lev == MS_FCM_TORQUES ? T : NULL, NULL, Vr, Or, NULL);
       memset(Sr, 0, sizeof Sr);
       if (lev == MS_FCM_FORCES)
         for (int i = 0; i < 3; i++)
@@ -469,7 +389,7 @@ static void test_error_falls_with_tol(void **state) {
   double Y[6] = {1.2, 3.4, 2.2, 3.1, 4.6, 3.9};
   double F[6] = {0.8, -0.5, 0.3, 0.2, 1.1, -0.6}, T[6] = {0.4, 0.9, -1.2, -0.7, 0.1, 0.5};
   double Vr[6], Or[6];
-  lattice_apply(2, rad, box, 1, Y, F, T, NULL, Vr, Or, NULL);
+  lattice_apply_checked(2, rad, box, 1, Y, F, T, NULL, Vr, Or, NULL);
   const double tols[4] = {1e-2, 1e-4, 1e-6, 1e-8};
   double prev = INFINITY;
   for (int t = 0; t < 4; t++) {
@@ -754,7 +674,7 @@ static void test_fourier_derivatives(void **state) {
     if (lev == MS_FCM_FULL)
       lattice_full(2, rad, box, 1, Y, F, T, Vr, Or, Sr);
     else
-      lattice_apply(2, rad, box, 1, Y, F, T, NULL, Vr, Or, NULL);
+      lattice_apply_checked(2, rad, box, 1, Y, F, T, NULL, Vr, Or, NULL);
     bounds b = tol_bounds(2, rad, 1, F, T, NULL, tol);
     double amp = lev == MS_FCM_FULL ? 3 : 1; /* as in test_against_lattice_sums */
     check_vec(V, Vr, 6, amp * b.v, "V");
@@ -776,7 +696,7 @@ static void test_forces_level(void **state) {
   double Y[6] = {1.0, 1.5, 2.0, 3.2, 2.1, 1.1}, F[6] = {0.5, -1.0, 0.25, 0, 0, 0};
   double T[6] = {0, 0, 0, 0.3, 0.6, -0.9}, V[6], O[6], Vr[6], Or[6];
   assert_status(ms__spectral_solve(s, Y, F, T, V, O, NULL, NULL), MS_OK);
-  lattice_apply(2, rad, p.box, 1, Y, F, NULL, NULL, Vr, Or, NULL);
+  lattice_apply_checked(2, rad, p.box, 1, Y, F, NULL, NULL, Vr, Or, NULL);
   bounds b = tol_bounds(2, rad, 1, F, T, NULL, tol);
   /* the rotation of particle 1 from particle 0's force is measurable */
   assert_true(fmax(fabs(Or[3]), fmax(fabs(Or[4]), fabs(Or[5]))) > 100 * b.o);

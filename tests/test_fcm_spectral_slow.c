@@ -59,7 +59,7 @@ static void test_slow_rule_entrywise(void **state) {
           else
             sbasis(col - 6, S + 9 * j);
           assert_status(ms__spectral_apply(s, Y, F, T, S, V, O, E, NULL), MS_OK);
-          lattice_apply(n, rad, box, 1, Y, F, T, S, Vr, Or, Er);
+          lattice_apply_checked(n, rad, box, 1, Y, F, T, S, Vr, Or, Er);
           for (size_t i = 0; i < n; i++) {
             double a = fmin(rad[i], rad[j]);
             double st = 1 / (6 * M_PI * a), sc = 1 / (8 * M_PI * a * a), sr = sc / a,
@@ -106,7 +106,7 @@ static void test_slow_many_particles(void **state) {
     if (lev == MS_FCM_FULL) {
       lattice_full(N, rad, box, 1, Y, F, T, Vr, Or, Sr);
     } else {
-      lattice_apply(N, rad, box, 1, Y, F, lev == MS_FCM_TORQUES ? T : NULL, NULL, Vr, Or, NULL);
+      lattice_apply_checked(N, rad, box, 1, Y, F, lev == MS_FCM_TORQUES ? T : NULL, NULL, Vr, Or, NULL);
       if (lev == MS_FCM_FORCES)
         for (int i = 0; i < N; i++)
           for (int k = 0; k < 3; k++) Or[3 * i + k] += T[3 * i + k] / (8 * M_PI * pow(rad[i], 3));
@@ -170,7 +170,7 @@ static void test_slow_suspension(void **state) {
   ms_fluid_params p = sp_params(MS_FCM_TORQUES, L, L, L, tol);
   ms__spectral *s = sp_make(&p, N, rad);
   assert_status(ms__spectral_solve(s, Y, F, T, V, O, NULL, NULL), MS_OK);
-  lattice_apply(N, rad, box, 1, Y, F, T, NULL, Vr, Or, NULL);
+  lattice_apply_checked(N, rad, box, 1, Y, F, T, NULL, Vr, Or, NULL);
   bounds b = tol_bounds(N, rad, 1, F, T, NULL, tol);
   check_vec(V, Vr, 3 * N, b.v, "V");
   check_vec(O, Or, 3 * N, b.o, "Omega");
