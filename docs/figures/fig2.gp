@@ -36,6 +36,7 @@ plot csv using (sel(@h_of)):(sel(column("U_par") / column("U_inf"))) w lp pt 7 p
      [x=0.3:*] C27 / (x * L)**2 lc rgb '#d62728' dt 2 lw 1.5 t '(27)'
 
 set title '(b) log-log'
+set key bottom left
 set logscale xy
 set xrange [*:*]
 set yrange [*:*]
@@ -48,6 +49,7 @@ unset format
 unset arrow 1
 
 set title '(c) speeds'
+set key bottom right
 set ylabel 'U / U_{/Symbol \245}'
 set xrange [0:*]
 set yrange [*:1.005]

@@ -50,7 +50,7 @@ set output outdir . '/fig5.png'
 set terminal pngcairo size 700,520 font ',11'
 set title 'Fig. 5: precession and repulsion, side by side, rotating field'
 set logscale xy
-set xrange [*:*]
+set xrange [0.3:10]
 set yrange [*:*]
 set format y '10^{%T}'
 set key bottom left

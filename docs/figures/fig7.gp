@@ -31,9 +31,10 @@ set key top right
 set xrange [1:*]
 plot csv using (selp(@d_of)):(selp(column("U1") / column("U_inf"))) w lp pt 7 ps 0.9 lc rgb '#d62728' t 'planar, rear', \
      csv using (selp(@d_of)):(selp(column("U0") / column("U_inf"))) w lp pt 5 ps 0.9 lc rgb '#1f77b4' t 'planar, front', \
-     csv using (selp(@d_of)):(selp(0.5 * (column("U0") + column("U1")) / column("U_inf"))) w l dt 2 lc rgb '#444444' t 'planar, mean', \
+     csv using (selp(@d_of)):(selp(0.5 * (column("U0") + column("U1")) / column("U_inf"))) w l dt 2 lw 1.5 lc rgb '#444444' t 'planar, mean', \
      csv using (selr(@d_of)):(selr(column("U1") / column("U_inf"))) w lp pt 6 ps 1.1 lc rgb '#ff7f0e' t 'rotating, rear', \
      csv using (selr(@d_of)):(selr(column("U0") / column("U_inf"))) w lp pt 4 ps 1.1 lc rgb '#2ca02c' t 'rotating, front', \
+     csv using (selr(@d_of)):(selr(0.5 * (column("U0") + column("U1")) / column("U_inf"))) w l dt 4 lc rgb '#888800' t 'rotating, mean', \
      1 lc rgb '#888888' dt 3 t 'isolated'
 set title '(b) speed difference, log-log'
 set ylabel '(U_{rear} - U_{front}) / U_{/Symbol \245}'

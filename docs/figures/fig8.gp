@@ -25,7 +25,7 @@ set title '(a) side by side: repulsion'
 set xlabel 'h / L'
 set ylabel 'U_{/Symbol \174\174} / U_{/Symbol \245}'
 set key top right
-set xrange [0.4:2.5]
+set xrange [0.3:2.5]
 set yrange [0:*]
 plot csv2 using (sel("side", "on", @s_of)):(sel("side", "on", column("U_par") / column("U_inf"))) w lp pt 7 ps 1.0 lc rgb '#1f77b4' t 'with', \
      csv using (sel("side", "off", @s_of)):(sel("side", "off", column("U_par") / column("U_inf"))) w lp pt 9 ps 1.2 dt 2 lc rgb '#d62728' t 'without'
