@@ -392,6 +392,24 @@ static void test_explicit_limit_from_stiffness(void **state) {
       assert_true(e == MS_ERR_LENGTH || e == MS_ERR_UNSTABLE || e == MS_ERR_OVERLAP);
     scene_free(&s);
   }
+  /* a penalty 64 times stiffer raises the stiffest rate past the shear
+   * modes' (stability_map: in proportion to the penalty beyond ~4 x), so the
+   * step that was safe fails */
+  scene_make(&s, 3, MS_FIELD_PLANAR, MS_FCM_TORQUES, MS_METHOD_EXPLICIT, 0.9 * limit, 0);
+  ms_stepper_params tp;
+  ms_stepper_params_default(&tp);
+  tp.method = MS_METHOD_EXPLICIT;
+  tp.dt = 0.9 * limit;
+  tp.penalty_scale = 64;
+  ms_stepper_destroy(s.st);
+  assert_status(ms_stepper_create(&tp, &s.sw, 1, s.field, s.fluid, &s.st), MS_OK);
+  double stiff_rate;
+  assert_status(ms_stepper_stiffness(s.st, &stiff_rate, NULL), MS_OK);
+  assert_true(stiff_rate * tp.dt > 4.0 / 3.0);
+  ms_status e = MS_OK;
+  for (int i = 0; i < 3000 && e == MS_OK; i++) e = ms_stepper_step(s.st);
+  assert_true(e == MS_ERR_LENGTH || e == MS_ERR_UNSTABLE || e == MS_ERR_OVERLAP);
+  scene_free(&s);
 }
 
 /* Steps until a failure (at most max_steps); checks that the failed call
