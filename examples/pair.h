@@ -94,9 +94,9 @@ void pair_point_default(pair_point *p);
 
 /* The measurement over the window [t_a, t_b] of whole periods of the
  * relative motion (speeds in L omega): difference quotients (displacement
- * over the window / window); the _hann values are Hann-weighted means over
- * the same window, which leak less from oscillations whose amplitude drifts
- * with the separation (pair.c, log_means). */
+ * over the window / window), and the same as Hann-weighted means (_hann),
+ * which leak less from oscillations whose amplitude drifts with the
+ * separation (pair.c, log_means). */
 typedef struct pair_result {
   double U[2];        /* speed along -x of each sphere */
   double U_par;       /* repulsion: half the rate of change of the separation */
@@ -128,9 +128,11 @@ ms_status pair_run(const pair_config *c, const pair_isolated *iso, const pair_po
 
 /* Snapshots of both swimmers over one field period after the pre-run:
  * n_snap equally spaced true states, at t_k = t_a + k T / n_snap,
- * k = 0..n_snap. For each, every particle's centre relative to the
- * midpoint of the two spheres and its radius are written to out as CSV
- * lines "k,t_over_T,swimmer,particle,x,y,z,radius" after a header. */
+ * k = 0..n_snap. For each, every particle's centre relative to the midpoint
+ * of the two spheres at that state (x, y, z) and at the first one (xa, ya,
+ * za), and its radius, are written to out as CSV lines
+ * "k,t_over_T,swimmer,particle,x,y,z,xa,ya,za,radius" after that header.
+ * r receives the sampled period's measurement (a one-period window). */
 ms_status pair_snapshots(const pair_config *c, const pair_isolated *iso, const pair_point *p,
                          int n_snap, FILE *out, pair_result *r);
 

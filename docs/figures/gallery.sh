@@ -7,14 +7,18 @@
 # fig6_consecutive_snapshots, fig7_consecutive, fig8_no_magnetic; Fig. 8 reads
 # fig2.csv and fig7.csv, so it runs after them). Builds first if needed.
 #
-#   docs/figures/gallery.sh [--fresh] [--jobs=J] [--build=DIR] [--only=NAME[,NAME...]]
+#   docs/figures/gallery.sh [--fresh] [--jobs=J] [--build=DIR] [--out-dir=DIR]
+#                           [--only=NAME[,NAME...]]
 #
 # The sweeps (fig1, fig2, fig4, fig7, fig8) are resumable: without --fresh a
 # complete CSV is kept and only replotted, an interrupted one is completed.
 # --fresh discards their CSVs and journals and recomputes every point.
 # --jobs is the number of worker processes of a sweep (default 2; the
 # single-run programs use one process). --only runs the named programs
-# (e.g. --only=fig2_side_planar,fig8_no_magnetic). Ends with the wall time of
+# (e.g. --only=fig2_side_planar,fig8_no_magnetic). --out-dir writes
+# everything elsewhere (default docs/figures; the gnuplot scripts are copied
+# there, since some programs look for them beside their CSVs; --build defaults
+# to build). Ends with the wall time of
 # each program and of the whole gallery. Each program's stdout (key = value
 # lines) goes to <build>/gallery-logs/<program>.txt, its stderr to <program>.err.
 set -euo pipefail
@@ -24,13 +28,15 @@ fresh=0
 jobs=2
 build=build
 only=""
+out=docs/figures
 for a in "$@"; do
   case "$a" in
     --fresh) fresh=1 ;;
     --jobs=*) jobs=${a#--jobs=} ;;
     --build=*) build=${a#--build=} ;;
     --only=*) only=${a#--only=} ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    --out-dir=*) out=${a#--out-dir=} ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) echo "gallery.sh: unknown argument '$a' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -44,6 +50,11 @@ if [ ! -f "$build/build.ninja" ]; then
   meson setup "$build" -Dwerror=true
 fi
 ninja -C "$build" -j 2
+
+mkdir -p "$out"
+if [ "$(cd "$out" && pwd)" != "$(cd docs/figures && pwd)" ]; then
+  cp docs/figures/*.gp "$out"/
+fi
 
 command -v gnuplot >/dev/null || echo "gallery.sh: gnuplot not found: the CSVs are written, the PNGs not" >&2
 
@@ -76,12 +87,12 @@ for entry in "${programs[@]}"; do
     status=1
     continue
   fi
-  args=()
+  args=("--out-dir=$out")
   if [ "$kind" = sweep ]; then
     args+=("--jobs=$jobs")
     [ "$fresh" = 1 ] && args+=("--fresh")
   fi
-  echo "== $prog ${args[*]:-}" >&2
+  echo "== $prog ${args[*]}" >&2
   t0=$(date +%s.%N)
   rc=0
   "$exe" "${args[@]}" >"$logs/$prog.txt" 2>"$logs/$prog.err" || rc=$?
