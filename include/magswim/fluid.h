@@ -90,8 +90,9 @@ MS_API ms_status ms_fluid_params_check(const ms_fluid_params *p, char *msg, size
  * smallest radius and grid_tol unless set; a box smaller than the Gaussian
  * support of the largest particle is refused with MS_ERR_BOX, and a user grid
  * too coarse for grid_tol with MS_ERR_GRID.
- * FFTW planning is not thread-safe: create periodic fluids from one thread at
- * a time (solving on distinct fluids from distinct threads is safe).
+ * FFTW's planner is not thread-safe: create and destroy periodic fluids from
+ * one thread at a time (solving on distinct fluids from distinct threads is
+ * safe).
  * Without the periodic backend compiled in (lib/fcm_spectral.c), a periodic
  * request returns MS_ERR_INVALID. There is no handle to hold a message on
  * failure: ms_fluid_params_check() says which parameter is wrong.
@@ -128,7 +129,8 @@ MS_API ms_status ms_fluid_create_for_swimmers(const ms_fluid_params *p,
                                               ms_swimmer *const *swimmers, size_t nswim,
                                               ms_fluid **out);
 
-/** @brief Frees a solver; NULL is a no-op. */
+/** @brief Frees a solver; NULL is a no-op. For a periodic fluid this destroys
+ *  FFTW plans: not at the same time as another thread creates or destroys one. */
 MS_API void ms_fluid_destroy(ms_fluid *f);
 
 /** @brief Number of particles the solver was created for (0 for NULL). */
