@@ -255,17 +255,16 @@ static ms_status newton(ms_stepper *s, double tn, double ch) {
         }
       }
     }
-    double nrm = lambda * update_norm(s, s->du);
-    since++;
+    double full = update_norm(s, s->du), nrm = lambda * full;
     if (accepted) {
       memcpy(s->u, s->u_try, nd * sizeof(double));
       memcpy(s->res, s->res_try, nd * sizeof(double));
       rnorm = tnorm;
       if (nrm < s->p.newton_tol) return MS_OK;
-    } else if (!(nrm < s->p.newton_tol) && rebuilds == MS_NEWTON_REBUILDS) {
-      break;
+    } else if (full < s->p.newton_tol) {
+      return MS_OK; /* the whole update is below tolerance: the residual is at round-off */
     }
-    if (!accepted && nrm < s->p.newton_tol) return MS_OK; /* at round-off: no descent left */
+    since++;
     if (!accepted || (since > 1 && nrm > MS_NEWTON_STALL * prev) ||
         since >= s->p.newton_max_iter) {
       if (rebuilds == MS_NEWTON_REBUILDS) break;
@@ -280,7 +279,7 @@ static ms_status newton(ms_stepper *s, double tn, double ch) {
   }
   s->msg[0] = '\0';
   return ms__fail(s->msg, MS_ERR_NOCONV,
-                  "Newton iteration did not converge in the step from t = %.17g (h = %.3g); "
+                  "Newton iteration did not converge in the step from t = %.17g (c h = %.3g); "
                   "reduce dt",
                   s->t, ch);
 }
