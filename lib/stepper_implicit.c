@@ -387,7 +387,10 @@ static int retryable(ms_status st) {
 #define MS_MAX_HALVINGS 12
 ms_status ms__step_implicit(ms_stepper *s, double h) {
   double t_end = s->t + h, cur = h, err;
-  ms__stepper_snapshot(s, s->snapshot, 0);
+  /* the state needs saving only once a step is split: a whole step that
+   * fails has changed nothing, but pieces accepted before a later failure
+   * must be undone */
+  int saved = 0;
   while (1) {
     /* t_end - t may differ from the intended piece by an ulp: a remainder
      * below 1e-9 h belongs to this piece, never to a piece of its own */
@@ -395,6 +398,10 @@ ms_status ms__step_implicit(ms_stepper *s, double h) {
     int last = cur >= rem - 1e-9 * h;
     double piece = last ? rem : cur;
     if (!last && s->last_h > 0 && piece > 2 * s->last_h) piece = 2 * s->last_h;
+    if (!last && !saved) {
+      ms__stepper_snapshot(s, s->snapshot, 0);
+      saved = 1;
+    }
     ms_status st = attempt(s, piece, 0.0, &err);
     if (st == MS_OK) {
       if (last) {
@@ -407,7 +414,7 @@ ms_status ms__step_implicit(ms_stepper *s, double h) {
     s->rejected++;
     cur = 0.5 * piece;
     if (!retryable(st) || cur < h / (double)(1 << MS_MAX_HALVINGS)) {
-      roll_back(s);
+      if (saved) roll_back(s);
       if (retryable(st)) {
         char why[MS_MSG_LEN];
         snprintf(why, sizeof why, "%s", s->msg);
@@ -432,7 +439,7 @@ ms_status ms__step_adaptive(ms_stepper *s, double h_limit) {
   double tol = s->p.tol, err;
   double h = s->h_next < h_limit ? s->h_next : h_limit;
   const double h_min = 1e-12 * s->period;
-  ms__stepper_snapshot(s, s->snapshot, 0);
+  /* every attempt is a whole step, taken or not: nothing to roll back */
   while (1) {
     ms_status st = attempt(s, h, tol, &err);
     if (st == MS_OK && !(err > tol)) {
@@ -441,16 +448,12 @@ ms_status ms__step_adaptive(ms_stepper *s, double h_limit) {
       return MS_OK;
     }
     s->rejected++;
-    if (st != MS_OK && !retryable(st)) {
-      roll_back(s);
-      return st;
-    }
+    if (st != MS_OK && !retryable(st)) return st;
     /* too large an error: shrink by the controller (at least by 0.9); a
      * failed Newton iteration: by 4 */
     double f = step_factor(err, tol);
     h *= st == MS_OK ? (f < 0.9 ? f : 0.9) : 0.25;
     if (h < h_min) {
-      roll_back(s);
       return ms__fail(s->msg, st == MS_OK ? MS_ERR_NOCONV : st,
                       "adaptive step fell below %.3g at t = %.17g (tol = %.3g)", h_min, s->t, tol);
     }
