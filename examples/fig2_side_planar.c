@@ -26,13 +26,8 @@ int main(int argc, char **argv) {
   double w0 = ex_now();
   pair_isolated iso;
   if (pair_fig_isolated(&o, MS_FIELD_PLANAR, &iso) != MS_OK) return 1;
-  double sep[64];
-  size_t n = o.n_sep ? o.n_sep : pair_default_separations(&o.cfg, PAIR_SIDE, MS_FIELD_PLANAR, sep, 64);
-  if (o.n_sep)
-    for (size_t i = 0; i < n; i++) sep[i] = o.sep[i];
   pair_item items[64];
-  for (size_t i = 0; i < n; i++)
-    items[i] = (pair_item){PAIR_SIDE, MS_FIELD_PLANAR, 1, sep[i]};
+  size_t n = pair_cli_items(&o, PAIR_SIDE, MS_FIELD_PLANAR, 1, items, 64);
   char csv[4096];
   double *v;
   int *status;
@@ -54,7 +49,7 @@ int main(int argc, char **argv) {
   for (size_t i = 0; i < n; i++) {
     const double *p = v + i * PV_N;
     if (status[i] != 0) {
-      printf("%-7g failed\n", sep[i]);
+      printf("%-7g failed\n", items[i].sep0);
       continue;
     }
     double h = p[PV_SEP_MID], ratio = p[PV_UPAR] / p[PV_PRED_PAR];

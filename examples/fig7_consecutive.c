@@ -32,17 +32,10 @@ int main(int argc, char **argv) {
     return 1;
   }
   /* one list per field (the planar pairs start further apart), or --sep for both */
-  double sep[2][64];
-  size_t n[2];
-  for (int f = 0; f < 2; f++) {
-    ms_field_kind fk = f ? MS_FIELD_ROTATING : MS_FIELD_PLANAR;
-    n[f] = o.n_sep ? o.n_sep : pair_default_separations(&o.cfg, PAIR_CONSECUTIVE, fk, sep[f], 64);
-    for (size_t i = 0; o.n_sep && i < n[f]; i++) sep[f][i] = o.sep[i];
-  }
   pair_item items[128];
-  for (size_t i = 0; i < n[0]; i++) items[i] = (pair_item){PAIR_CONSECUTIVE, MS_FIELD_PLANAR, 1, sep[0][i]};
-  for (size_t i = 0; i < n[1]; i++)
-    items[n[0] + i] = (pair_item){PAIR_CONSECUTIVE, MS_FIELD_ROTATING, 1, sep[1][i]};
+  size_t n[2];
+  n[0] = pair_cli_items(&o, PAIR_CONSECUTIVE, MS_FIELD_PLANAR, 1, items, 64);
+  n[1] = pair_cli_items(&o, PAIR_CONSECUTIVE, MS_FIELD_ROTATING, 1, items + n[0], 64);
   char csv[4096];
   double *v;
   int *status;
@@ -69,7 +62,7 @@ int main(int argc, char **argv) {
     for (size_t i = 0; i < n[f]; i++) {
       const double *p = v + (base + i) * PV_N;
       if (status[base + i] != 0) {
-        printf("%-7g failed\n", sep[f][i]);
+        printf("%-7g failed\n", items[base + i].sep0);
         continue;
       }
       double d = p[PV_SEP_MID], diff = p[PV_U1] - p[PV_U0], ratio = diff / p[PV_PRED_DIFF];

@@ -29,21 +29,15 @@ int main(int argc, char **argv) {
   double w0 = ex_now();
   pair_isolated iso;
   if (pair_fig_isolated(&o, MS_FIELD_PLANAR, &iso) != MS_OK) return 1;
-  double sep[2][64];
-  size_t n[2];
-  for (int l = 0; l < 2; l++) {
-    n[l] = o.n_sep ? o.n_sep : pair_default_separations(&o.cfg, l, MS_FIELD_PLANAR, sep[l], 64);
-    for (size_t i = 0; o.n_sep && i < n[l]; i++) sep[l][i] = o.sep[i];
-  }
   pair_item items[128], on[128];
-  size_t m = 0;
-  for (int l = 0; l < 2; l++)
-    for (size_t i = 0; i < n[l]; i++) {
-      items[m] = (pair_item){(pair_layout)l, MS_FIELD_PLANAR, 0, sep[l][i]};
-      on[m] = items[m];
-      on[m].coupling = 1;
-      m++;
-    }
+  size_t n[2];
+  n[0] = pair_cli_items(&o, (pair_layout)0, MS_FIELD_PLANAR, 0, items, 64);
+  n[1] = pair_cli_items(&o, (pair_layout)1, MS_FIELD_PLANAR, 0, items + n[0], 64);
+  const size_t m = n[0] + n[1];
+  for (size_t i = 0; i < m; i++) {
+    on[i] = items[i];
+    on[i].coupling = 1;
+  }
   char csv[4096];
   double *v;
   int *status;
@@ -77,7 +71,7 @@ int main(int argc, char **argv) {
   for (size_t i = 0; i < n[0]; i++) {
     const double *p = v + i * PV_N, *q = von ? von + i * PV_N : NULL;
     if (status[i] != 0) {
-      printf("%-7g failed\n", sep[0][i]);
+      printf("%-7g failed\n", items[i].sep0);
       continue;
     }
     int both = q && son[i] == 0;
@@ -97,7 +91,7 @@ int main(int argc, char **argv) {
     const size_t j = n[0] + i;
     const double *p = v + j * PV_N, *q = von ? von + j * PV_N : NULL;
     if (status[j] != 0) {
-      printf("%-7g failed\n", sep[1][i]);
+      printf("%-7g failed\n", items[j].sep0);
       continue;
     }
     int both = q && son[j] == 0;

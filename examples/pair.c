@@ -1170,3 +1170,13 @@ int pair_snapshot_main(int argc, char **argv, const char *prog, const char *name
   pair_isolated_free(&iso);
   return ret;
 }
+
+size_t pair_cli_items(const pair_cli *o, pair_layout layout, ms_field_kind field, int coupling,
+                      pair_item *out, size_t max) {
+  double sep[64];
+  size_t n = o->n_sep ? o->n_sep : pair_default_separations(&o->cfg, layout, field, sep, 64);
+  if (n > max) n = max;
+  for (size_t i = 0; i < n; i++)
+    out[i] = (pair_item){layout, field, coupling, o->n_sep ? o->sep[i] : sep[i]};
+  return n;
+}

@@ -186,6 +186,14 @@ size_t pair_default_separations(const pair_config *c, pair_layout layout, ms_fie
 
 /* --- the figure programs' shared command line -------------------------- */
 
+struct pair_cli;
+
+/* Writes the sweep items of one layout, field and coupling into out: one per
+ * separation of --sep, or of pair_default_separations() without it. At most
+ * max items; returns their number. */
+size_t pair_cli_items(const struct pair_cli *o, pair_layout layout, ms_field_kind field,
+                      int coupling, pair_item *out, size_t max);
+
 typedef struct pair_cli {
   pair_config cfg;
   pair_point proto;
