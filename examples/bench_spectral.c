@@ -60,18 +60,6 @@ static void lattice_apply1(size_t n, const double *rad, const double box[3], con
   if (!lattice_apply(n, rad, box, 1.0, Y, F, T, S, V, O, E)) exit(2);
 }
 
-static void sbasis(int a, double B[9]) {
-  const double r2 = sqrt(0.5), r6 = 1 / sqrt(6.0);
-  memset(B, 0, 9 * sizeof(double));
-  switch (a) {
-  case 0: B[0] = r2; B[4] = -r2; break;
-  case 1: B[0] = r6; B[4] = r6; B[8] = -2 * r6; break;
-  case 2: B[1] = B[3] = r2; break;
-  case 3: B[2] = B[6] = r2; break;
-  default: B[5] = B[7] = r2; break;
-  }
-}
-
 /* Worst error of the grand mobility entries of n <= 4 particles, per block,
  * relative to the block's self term at the smaller radius of the pair:
  * e[0] V from F (1/(6 pi a)), e[1] Omega from F and V from tau

@@ -1,7 +1,7 @@
 /* The exact periodic FCM response by lattice sums over wave vectors, with
  * no grid: the independent reference of the spectral backend's tests and
  * benchmark. Needs lib/fcm_spectral.h (the envelope widths), <math.h>,
- * <stdlib.h>, <string.h>. Returns 0 when out of memory. */
+ * <stdlib.h>, <string.h>. lattice_apply returns 0 when out of memory. */
 #ifndef MS_TEST_LATTICE_SUMS_H
 #define MS_TEST_LATTICE_SUMS_H
 
@@ -99,6 +99,19 @@ static int lattice_apply(size_t n, const double *rad, const double box[3], doubl
   free(G);
   free(ph);
   return 1;
+}
+
+/* Orthonormal symmetric traceless basis (as the library's, rebuilt here). */
+static void sbasis(int a, double B[9]) {
+  const double r2 = sqrt(0.5), r6 = 1 / sqrt(6.0);
+  memset(B, 0, 9 * sizeof(double));
+  switch (a) {
+  case 0: B[0] = r2; B[4] = -r2; break;
+  case 1: B[0] = r6; B[4] = r6; B[8] = -2 * r6; break;
+  case 2: B[1] = B[3] = r2; break;
+  case 3: B[2] = B[6] = r2; break;
+  default: B[5] = B[7] = r2; break;
+  }
 }
 
 #endif

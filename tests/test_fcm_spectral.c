@@ -54,19 +54,6 @@ static ms__spectral *sp_make(const ms_fluid_params *p, size_t n, const double *r
   return s;
 }
 
-/* Orthonormal symmetric traceless basis (as the library's, rebuilt here). */
-static void sbasis(int a, double B[9]) {
-  const double r2 = sqrt(0.5), r6 = 1 / sqrt(6.0);
-  memset(B, 0, 9 * sizeof(double));
-  switch (a) {
-  case 0: B[0] = r2; B[4] = -r2; break;
-  case 1: B[0] = r6; B[4] = r6; B[8] = -2 * r6; break;
-  case 2: B[1] = B[3] = r2; break;
-  case 3: B[2] = B[6] = r2; break;
-  default: B[5] = B[7] = r2; break;
-  }
-}
-
 static void lattice_apply_checked(size_t n, const double *rad, const double box[3], double eta,
                                   const double *Y, const double *F, const double *T,
                                   const double *S, double *V, double *O, double *E) {
