@@ -140,6 +140,7 @@ static ms_status build_scene(ms_stepper *s, ms_swimmer *const *sw) {
   s->min_radius = INFINITY;
   ms_field_params fp;
   ms_field_get_params(s->field, &fp);
+  s->mu0 = fp.mu0; /* fields are immutable: read once, not on every evaluation */
   double Hpeak = peak_field(s->field, s->p.t0);
   for (size_t k = 0; k < s->nswim; k++) {
     const ms_swimmer *w = sw[k];
@@ -333,14 +334,8 @@ ms_status ms__stepper_forces(ms_stepper *s, const double *pos, const double *axe
   ms_status st = ms_field_eval(s->field, t, H);
   if (st != MS_OK)
     return ms__fail(s->msg, st, "field evaluation at t = %.17g failed: %s", t, ms_strerror(st));
-  double mu0;
-  {
-    ms_field_params fp;
-    ms_field_get_params(s->field, &fp);
-    mu0 = fp.mu0;
-  }
   double c0 = ms__clock();
-  st = ms__mag_forces(s->mag, pos, H, mu0, s->force);
+  st = ms__mag_forces(s->mag, pos, H, s->mu0, s->force);
   double c1 = ms__clock();
   s->prof[MS__P_MAG] += c1 - c0;
   if (st != MS_OK)

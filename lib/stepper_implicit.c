@@ -127,8 +127,6 @@ static ms_status magnetic_jacobian(ms_stepper *s, double tn) {
   double H[3];
   ms_status st = ms_field_eval(s->field, tn, H);
   if (st != MS_OK) return ms__fail(s->msg, st, "field evaluation at t = %.17g failed", tn);
-  ms_field_params fp;
-  ms_field_get_params(s->field, &fp);
   memset(s->Kmag, 0, nd * nd * sizeof(double));
   double eps = 1e-6 * s->min_radius;
   for (size_t g = 0; g < s->nswim; g++) {
@@ -140,10 +138,10 @@ static ms_status magnetic_jacobian(ms_stepper *s, double tn) {
       for (int k = 0; k < 3; k++) {
         double keep = s->tpos[3 * i + k];
         s->tpos[3 * i + k] = keep + eps;
-        st = ms__mag_forces(m, s->tpos + off, H, fp.mu0, s->fd_plus + off);
+        st = ms__mag_forces(m, s->tpos + off, H, s->mu0, s->fd_plus + off);
         if (st == MS_OK) {
           s->tpos[3 * i + k] = keep - eps;
-          st = ms__mag_forces(m, s->tpos + off, H, fp.mu0, s->fd_minus + off);
+          st = ms__mag_forces(m, s->tpos + off, H, s->mu0, s->fd_minus + off);
         }
         s->tpos[3 * i + k] = keep;
         if (st != MS_OK) return ms__fail(s->msg, st, "magnetic Jacobian: %s", ms__mag_error(m));

@@ -44,6 +44,7 @@ struct ms_stepper {
   size_t np;
   double min_radius;
   double period;
+  double mu0;        /* the field's permeability */
   /* accepted state */
   double t, dt;
   uint64_t steps, rhs_evals, jac_builds, rejected;
