@@ -205,15 +205,64 @@ static inline double dip_sign(int k) { return k < 3 ? 1.0 : -1.0; }
 /* Group of dipole k: 1 (torque / rotation) or 2 (stresslet / strain). */
 static inline unsigned dip_group(int k) { return k < 3 ? 1u : 2u; }
 
-/* J1_abc = d_a J_bc = D3_abc - d_bc D3_aee (times eta). */
+/* The nonzeros of each unit dipole of dip[] (entry 3a + b, value): two or
+ * three of nine, so the contractions below visit only these. */
+typedef struct {
+  int n;
+  int e[3];
+  double v[3];
+} sparse_dipole;
+
+static const sparse_dipole sdip[8] = {
+    {2, {5, 7, 0}, {0.5, -0.5, 0}}, {2, {2, 6, 0}, {-0.5, 0.5, 0}},
+    {2, {1, 3, 0}, {0.5, -0.5, 0}}, {2, {1, 3, 0}, {R2, R2, 0}},
+    {2, {2, 6, 0}, {R2, R2, 0}},    {2, {5, 7, 0}, {R2, R2, 0}},
+    {2, {0, 4, 0}, {R2, -R2, 0}},   {3, {0, 4, 8}, {R6, R6, -2 * R6}},
+};
+
+/* J1_abc = d_a J_bc = D3_abc - d_bc D3_aee with, for the radial psi,
+ * D3_abc = f2 (d_ab x_c + d_ac x_b + d_bc x_a) + f3 x_a x_b x_c and
+ * D3_aee = (5 f2 + f3 r^2) x_a. */
 static void make_j1(const double x[3], double s, double J1[27]) {
-  double D3[27];
-  ms__fcm_psi_tensors(x, s, NULL, D3, NULL);
+  double f[4];
+  const double r2 = ms__dot3(x, x);
+  ms__fcm_radial(sqrt(r2), s, 0, f);
+  const double f2 = f[1], f3 = f[2], t = 5.0 * f2 + f3 * r2;
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      const double xab = f3 * x[a] * x[b];
+      for (int c = 0; c < 3; c++) {
+        double v = xab * x[c];
+        if (a == b) v += f2 * x[c];
+        if (a == c) v += f2 * x[b];
+        if (b == c) v += f2 * x[a] - t * x[a];
+        J1[9 * a + 3 * b + c] = v;
+      }
+    }
+}
+
+/* The gradient from a unit dipole G (traceless: every dipole of dip[]),
+ * W_ab = J2_aebd G_de with J2_aebd = D4_aebd - d_bd D4_aecc. Contracting
+ * the radial D4 (tensors_from_radial) and D4_aecc = t0 d_ae + t1 x_a x_e
+ * (t0 = 5 f2 + f3 r^2, t1 = 7 f3 + f4 r^2) with G in closed form:
+ *   W_ab = f2 (G_ab + G_ba) - t0 G_ba - t1 x_a (Gx)_b + f4 x_a x_b xGx
+ *        + f3 [x_b ((xG)_a + (Gx)_a) + x_a ((xG)_b + (Gx)_b) + d_ab xGx]. */
+static void dipole_gradient(const double x[3], const double f[4], double t0, double t1,
+                            const double G[9], double W[9]) {
+  double gx[3], xg[3], xgx = 0.0;
   for (int a = 0; a < 3; a++) {
-    double tr = D3[9 * a + 0] + D3[9 * a + 4] + D3[9 * a + 8];
-    for (int b = 0; b < 3; b++)
-      for (int c = 0; c < 3; c++) J1[9 * a + 3 * b + c] = D3[9 * a + 3 * b + c] - kd(b, c) * tr;
+    gx[a] = G[3 * a] * x[0] + G[3 * a + 1] * x[1] + G[3 * a + 2] * x[2];
+    xg[a] = x[0] * G[a] + x[1] * G[3 + a] + x[2] * G[6 + a];
+    xgx += x[a] * gx[a];
   }
+  const double f2 = f[1], f3 = f[2], f4 = f[3];
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      double v = f2 * G[3 * a + b] + (f2 - t0) * G[3 * b + a] - t1 * x[a] * gx[b] +
+                 f4 * x[a] * x[b] * xgx +
+                 f3 * (x[b] * (xg[a] + gx[a]) + x[a] * (xg[b] + gx[b]) + (a == b ? xgx : 0.0));
+      W[3 * a + b] = v;
+    }
 }
 
 void ms__fcm_pair_block(const double x[3], const ms__fcm_width *recv, const ms__fcm_width *src,
@@ -221,68 +270,63 @@ void ms__fcm_pair_block(const double x[3], const ms__fcm_width *recv, const ms__
   const double ie = 1.0 / eta;
   memset(B, 0, sizeof(double) * MS__FCM_NC * MS__FCM_NC);
 
-  if (mask & MS__FCM_BLK(0, 0)) { /* V from F: J = D2 - I tr D2 */
-    double D2[9];
-    ms__fcm_psi_tensors(x, sqrt(recv->d * recv->d + src->d * src->d), D2, NULL, NULL);
-    double tr = D2[0] + D2[4] + D2[8];
+  if (mask & MS__FCM_BLK(0, 0)) { /* V from F: J = D2 - I tr D2, D2 = f1 I + f2 x x */
+    double f[4];
+    const double r2 = ms__dot3(x, x);
+    ms__fcm_radial(sqrt(r2), sqrt(recv->d * recv->d + src->d * src->d), 0, f);
+    const double diag = -(2.0 * f[0] + f[1] * r2);
     for (int c = 0; c < 3; c++)
-      for (int d = 0; d < 3; d++) B[MS__FCM_NC * c + d] = ie * (D2[3 * c + d] - kd(c, d) * tr);
+      for (int d = 0; d < 3; d++)
+        B[MS__FCM_NC * c + d] = ie * (f[1] * x[c] * x[d] + (c == d ? diag : 0.0));
   }
 
-  if (mask & (MS__FCM_BLK(0, 1) | MS__FCM_BLK(0, 2))) { /* V from dipole: (d_b J_ca) G_ab */
-    double J1[27];
-    make_j1(x, sqrt(recv->d * recv->d + src->x * src->x), J1);
+  const unsigned vdip = MS__FCM_BLK(0, 1) | MS__FCM_BLK(0, 2);
+  const unsigned gforce = MS__FCM_BLK(1, 0) | MS__FCM_BLK(2, 0);
+  const double s_dx = sqrt(recv->d * recv->d + src->x * src->x);
+  const double s_xd = sqrt(recv->x * recv->x + src->d * src->d);
+  double J1[27];
+  if (mask & vdip) { /* V from dipole: (d_b J_ca) G_ab */
+    make_j1(x, s_dx, J1);
     for (int k = 0; k < 8; k++) {
       if (!(mask & MS__FCM_BLK(0, dip_group(k)))) continue;
+      const sparse_dipole *g = &sdip[k];
       for (int c = 0; c < 3; c++) {
         double acc = 0.0;
-        for (int a = 0; a < 3; a++)
-          for (int b = 0; b < 3; b++) acc += J1[9 * b + 3 * c + a] * dip[k][3 * a + b];
+        for (int q = 0; q < g->n; q++) acc += g->v[q] * J1[9 * (g->e[q] % 3) + 3 * c + g->e[q] / 3];
         B[MS__FCM_NC * c + dip_index(k)] = ie * acc;
       }
     }
   }
 
-  if (mask & (MS__FCM_BLK(1, 0) | MS__FCM_BLK(2, 0))) { /* gradient from force: (d_a J_bc) F_c */
-    double J1[27];
-    make_j1(x, sqrt(recv->x * recv->x + src->d * src->d), J1);
+  if (mask & gforce) { /* gradient from force: (d_a J_bc) F_c; equal widths share J1 */
+    if (!(mask & vdip) || s_xd != s_dx) make_j1(x, s_xd, J1);
     for (int m = 0; m < 8; m++) {
       if (!(mask & MS__FCM_BLK(dip_group(m), 0))) continue;
+      const sparse_dipole *g = &sdip[m];
       for (int c = 0; c < 3; c++) {
         double acc = 0.0;
-        for (int a = 0; a < 3; a++)
-          for (int b = 0; b < 3; b++) acc += dip[m][3 * a + b] * J1[9 * a + 3 * b + c];
+        for (int q = 0; q < g->n; q++) acc += g->v[q] * J1[3 * g->e[q] + c];
         B[MS__FCM_NC * dip_index(m) + c] = ie * dip_sign(m) * acc;
       }
     }
   }
 
   const unsigned dd = MS__FCM_BLK(1, 1) | MS__FCM_BLK(1, 2) | MS__FCM_BLK(2, 1) | MS__FCM_BLK(2, 2);
-  if (mask & dd) { /* gradient from dipole: (d_a d_e J_bd) G_de */
-    double D4[81], J2[81];
-    ms__fcm_psi_tensors(x, sqrt(recv->x * recv->x + src->x * src->x), NULL, NULL, D4);
-    for (int a = 0; a < 3; a++)
-      for (int e = 0; e < 3; e++) {
-        int ae = 27 * a + 9 * e;
-        double tr = D4[ae + 0] + D4[ae + 4] + D4[ae + 8];
-        for (int b = 0; b < 3; b++)
-          for (int d = 0; d < 3; d++) J2[ae + 3 * b + d] = D4[ae + 3 * b + d] - kd(b, d) * tr;
-      }
+  if (mask & dd) { /* gradient from dipole: (d_a d_e J_bd) G_de, W_ab = J2_aebd G_de */
+    double f[4];
+    const double r2 = ms__dot3(x, x);
+    ms__fcm_radial(sqrt(r2), sqrt(recv->x * recv->x + src->x * src->x), 0, f);
+    const double t0 = 5.0 * f[1] + f[2] * r2, t1 = 7.0 * f[2] + f[3] * r2;
     for (int k = 0; k < 8; k++) {
-      unsigned cg = dip_group(k);
+      const unsigned cg = dip_group(k);
       if (!(mask & (MS__FCM_BLK(1, cg) | MS__FCM_BLK(2, cg)))) continue;
-      double X[9]; /* W_ab from unit dipole k */
-      for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) {
-          double acc = 0.0;
-          for (int d = 0; d < 3; d++)
-            for (int e = 0; e < 3; e++) acc += J2[27 * a + 9 * e + 3 * b + d] * dip[k][3 * d + e];
-          X[3 * a + b] = acc;
-        }
+      double W[9];
+      dipole_gradient(x, f, t0, t1, dip[k], W);
       for (int m = 0; m < 8; m++) {
         if (!(mask & MS__FCM_BLK(dip_group(m), cg))) continue;
+        const sparse_dipole *gm = &sdip[m];
         double acc = 0.0;
-        for (int e = 0; e < 9; e++) acc += dip[m][e] * X[e];
+        for (int p = 0; p < gm->n; p++) acc += gm->v[p] * W[gm->e[p]];
         B[MS__FCM_NC * dip_index(m) + dip_index(k)] = ie * dip_sign(m) * acc;
       }
     }
