@@ -83,6 +83,8 @@ void ms_stepper_destroy(ms_stepper *s) {
   free(s->scene.first);
   free(s->scene.links);
   free(s->ipiv);
+  free(s->Jf);
+  free(s->rf);
   free(s->snapshot);
   free(s->swimmers);
   free(s);
@@ -267,6 +269,9 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
     s->K = alloc_doubles(nd * nd, &fail);
     s->Kmag = alloc_doubles(nd * nd, &fail);
     s->J = alloc_doubles(nd * nd, &fail);
+    s->Jf = malloc(nd * nd * sizeof(float));
+    s->rf = malloc(nd * sizeof(float));
+    if (!s->Jf || !s->rf) fail = 1;
     s->ipiv = calloc(nd, sizeof(int));
     if (!s->ipiv) fail = 1;
     s->u = alloc_doubles(nd, &fail);

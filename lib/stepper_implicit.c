@@ -169,9 +169,17 @@ ms_status ms__implicit_force_jacobian(ms_stepper *s, double t, const double *u) 
 }
 
 /* J = I - ch M K at the trial state of u (magnetic part refreshed when asked
- * or stale), LU-factorised. */
+ * or stale), LU-factorised in single precision (single = 1) or double.
+ *
+ * Single precision halves the O(n^3) factorisation, which dominates
+ * scenes of several swimmers, and costs no accuracy: the residual stays in
+ * double, so the iteration still converges to the double-precision
+ * solution, at a rate of about cond(J) x 6e-8 per iteration instead of
+ * quadratically. cond(J) ~ c h lambda_max (the stiffest link rate), 2e4 at
+ * the default step: 1e-3 per iteration. Where a step is so large that this
+ * rate stalls the iteration, the rebuild is in double. */
 static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const double *u,
-                                     int refresh_mag) {
+                                     int refresh_mag, int single) {
   size_t nd = s->ndof;
   ms__implicit_trial_state(s, u, 1.0, s->tpos, s->taxes);
   if (refresh_mag || !s->have_kmag || s->kmag_age >= MS_KMAG_MAX_AGE) {
@@ -198,7 +206,13 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
     }
     jc[c] += 1.0;
   }
-  dgetrf_(&n, &n, s->J, &n, s->ipiv, &info);
+  s->lu_single = single;
+  if (single) {
+    for (size_t i = 0; i < nd * nd; i++) s->Jf[i] = (float)s->J[i];
+    sgetrf_(&n, &n, s->Jf, &n, s->ipiv, &info);
+  } else {
+    dgetrf_(&n, &n, s->J, &n, s->ipiv, &info);
+  }
   s->prof[MS__P_LINALG] += ms__clock() - c0;
   s->jac_builds++;
   if (info != 0)
@@ -229,7 +243,7 @@ static double norm2(size_t n, const double *v) {
 static ms_status newton(ms_stepper *s, double tn, double ch) {
   size_t nd = s->ndof;
   memcpy(s->u, s->pred, nd * sizeof(double));
-  ms_status st = build_newton_matrix(s, tn, ch, s->u, 0);
+  ms_status st = build_newton_matrix(s, tn, ch, s->u, 0, 1);
   if (st != MS_OK) return st;
   st = residual(s, tn, ch, s->u, s->res);
   if (st != MS_OK) return st;
@@ -237,8 +251,14 @@ static ms_status newton(ms_stepper *s, double tn, double ch) {
   int n = (int)nd, one = 1, info = 0, rebuilds = 0, since = 0;
   for (int it = 0; it < s->p.newton_max_iter * (1 + MS_NEWTON_REBUILDS); it++) {
     double c0 = ms__clock();
-    memcpy(s->du, s->res, nd * sizeof(double));
-    dgetrs_("N", &n, &one, s->J, &n, s->ipiv, s->du, &n, &info);
+    if (s->lu_single) {
+      for (size_t i = 0; i < nd; i++) s->rf[i] = (float)s->res[i];
+      sgetrs_("N", &n, &one, s->Jf, &n, s->ipiv, s->rf, &n, &info);
+      for (size_t i = 0; i < nd; i++) s->du[i] = s->rf[i];
+    } else {
+      memcpy(s->du, s->res, nd * sizeof(double));
+      dgetrs_("N", &n, &one, s->J, &n, s->ipiv, s->du, &n, &info);
+    }
     s->prof[MS__P_LINALG] += ms__clock() - c0;
     double lambda = 1.0, tnorm = INFINITY;
     int accepted = 0;
@@ -267,7 +287,7 @@ static ms_status newton(ms_stepper *s, double tn, double ch) {
         since >= s->p.newton_max_iter) {
       if (rebuilds == MS_NEWTON_REBUILDS) break;
       rebuilds++;
-      st = build_newton_matrix(s, tn, ch, s->u, 1);
+      st = build_newton_matrix(s, tn, ch, s->u, 1, 0);
       if (st != MS_OK) return st;
       since = 0;
       prev = INFINITY;

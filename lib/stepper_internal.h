@@ -70,7 +70,9 @@ struct ms_stepper {
   /* implicit: mobility, force Jacobian, Newton matrix (LU) */
   size_t ndof;                          /* 6np */
   double *M, *K, *Kmag, *J;             /* ndof x ndof, column-major */
+  float *Jf, *rf;                       /* J in single precision (ndof^2), a vector (ndof) */
   int *ipiv;
+  int lu_single;                        /* the factorisation in ipiv is that of Jf */
   int have_kmag;                        /* Kmag holds a magnetic Jacobian */
   uint64_t kmag_age;                    /* steps since it was computed */
   double *u, *du, *res, *u_hist, *pred, *u_try, *res_try; /* ndof */
