@@ -12,7 +12,8 @@
  *     instead and reports its own U (hours of CPU); with --compare=F it runs
  *     F periods and compares the displacement of every particle with that of
  *     a fine implicit run (T/4000) over the same stretch from the same state;
- *  3. two swimmers side by side against one, full level. */
+ *  3. two swimmers side by side against one, full level: alternating
+ *     periods of each, the fastest of each compared. */
 #include "support.h"
 
 #include <getopt.h>
@@ -21,6 +22,17 @@
 #include <string.h>
 
 static double profile_sum(const ms_profile *p) { return p->total; }
+
+/* d = b - a, phase by phase. */
+static void profile_diff(const ms_profile *b, const ms_profile *a, ms_profile *d) {
+  d->magnetics = b->magnetics - a->magnetics;
+  d->links = b->links - a->links;
+  d->mobility = b->mobility - a->mobility;
+  d->jacobian = b->jacobian - a->jacobian;
+  d->linear_algebra = b->linear_algebra - a->linear_algebra;
+  d->checks = b->checks - a->checks;
+  d->total = b->total - a->total;
+}
 
 /* Runs the default swimmer at `level` to convergence; reports U, the wall
  * time of the last period and its profile. Leaves the simulation open. */
@@ -40,13 +52,7 @@ static int implicit_run(ms_fcm_level level, ex_sim *s, double *U, double *per_pe
   if (ex_sim_period(s, &u) != MS_OK) return 1;
   *per_period = ex_cpu() - w0;
   ms_stepper_get_profile(s->st, &b);
-  last->magnetics = b.magnetics - a.magnetics;
-  last->links = b.links - a.links;
-  last->mobility = b.mobility - a.mobility;
-  last->jacobian = b.jacobian - a.jacobian;
-  last->linear_algebra = b.linear_algebra - a.linear_algebra;
-  last->checks = b.checks - a.checks;
-  last->total = b.total - a.total;
+  profile_diff(&b, &a, last);
   *U = u;
   return 0;
 }
@@ -80,9 +86,15 @@ static ms_status explicit_stepper(ex_sim *s, ms_fcm_level level, double dt, ms_f
   return ms_stepper_create(&tp, &s->sw, 1, s->field, *fluid, st);
 }
 
-/* Wall time per period of two side-by-side swimmers h apart, full level,
- * measured over the second period. */
-static double pair_per_period(double h) {
+/* Two side-by-side swimmers h apart at the full level, compared with the
+ * single swimmer `one` (converged, left open by implicit_run): after a
+ * first period of the pair, `rounds` alternating periods of each, the
+ * fastest of each kept, so that load from elsewhere on the machine hits
+ * both alike. Returns the ratio; the pair's CPU time per period and the
+ * profile of its fastest period in *pair_per and *last. */
+static double pair_ratio(double h, ex_sim *one, int rounds, double *one_per, double *pair_per,
+                         ms_profile *last) {
+  *one_per = *pair_per = NAN;
   ex_config c;
   ex_config_default(&c);
   ex_sim a;
@@ -97,18 +109,32 @@ static double pair_per_period(double h) {
   ms_stepper *st = NULL;
   ms_stepper_params tp;
   ms_stepper_params_default(&tp);
-  double per = NAN;
-  if (ms_fluid_create_for_swimmers(&qp, sw, 2, &fl) == MS_OK &&
-      ms_stepper_create(&tp, sw, 2, a.field, fl, &st) == MS_OK &&
-      ms_stepper_advance(st, a.T) == MS_OK) {
+  double best_one = INFINITY, best_pair = INFINITY, u;
+  int ok = ms_fluid_create_for_swimmers(&qp, sw, 2, &fl) == MS_OK &&
+           ms_stepper_create(&tp, sw, 2, a.field, fl, &st) == MS_OK &&
+           ms_stepper_advance(st, a.T) == MS_OK;
+  for (int k = 0; ok && k < rounds; k++) {
     double w0 = ex_cpu();
-    if (ms_stepper_advance(st, 2 * a.T) == MS_OK) per = ex_cpu() - w0;
+    ok = ex_sim_period(one, &u) == MS_OK;
+    double w1 = ex_cpu();
+    if (w1 - w0 < best_one) best_one = w1 - w0;
+    ms_profile p0, p1;
+    ms_stepper_get_profile(st, &p0);
+    ok = ok && ms_stepper_advance(st, ms_stepper_time(st) + a.T) == MS_OK;
+    double w2 = ex_cpu();
+    ms_stepper_get_profile(st, &p1);
+    if (w2 - w1 < best_pair) {
+      best_pair = w2 - w1;
+      profile_diff(&p1, &p0, last);
+    }
   }
   ms_stepper_destroy(st);
   ms_fluid_destroy(fl);
   ms_swimmer_destroy(sw[1]);
   ex_sim_destroy(&a);
-  return per;
+  *one_per = best_one;
+  *pair_per = best_pair;
+  return ok ? best_pair / best_one : NAN;
 }
 
 int main(int argc, char **argv) {
@@ -228,12 +254,15 @@ int main(int argc, char **argv) {
     printf("U_explicit_torques = %.7f\nU_relative_difference = %.2e\n", U_exp,
            (U_exp - U_tq) / U_exp);
   }
-  double pair = pair_per_period(20.0);
+  ms_profile prof_two;
+  double one_per, pair, two_ratio = pair_ratio(20.0, &fu, 3, &one_per, &pair, &prof_two);
+  printf("implicit_s_per_period_one_swimmer_full_interleaved = %.3f\n", one_per);
   printf("implicit_s_per_period_two_swimmers_full = %.3f\n", pair);
+  print_profile("two_full", &prof_two);
   printf("ratio_implicit_over_explicit_torques = %.2e   (target <= 1e-3)\n",
          per_tq / exp_per_period);
   printf("ratio_full_over_torques = %.2f   (target <= 5)\n", per_fu / per_tq);
-  printf("ratio_two_over_one_swimmer_full = %.2f   (target <= 4)\n", pair / per_fu);
+  printf("ratio_two_over_one_swimmer_full = %.2f   (target <= 4)\n", two_ratio);
   ms_stepper_destroy(est);
   ms_fluid_destroy(efl);
   ex_sim_destroy(&tq);
