@@ -13,8 +13,21 @@
  * explicit trajectory in tests/test_stepper.c); the tightest implicit U of
  * the level stands for its U.
  *
- * Writes accuracy_chart.csv and, with gnuplot, accuracy_chart.png into
- * --out-dir (default docs/figures). */
+ * With --periodic it charts the periodic fluid instead, at the
+ * forces+torques level (the full level multiplies a periodic solve by its
+ * stresslet iterations): a few box sides and grid tolerances, each run
+ * started from the unbounded orbit (converged at the same level and
+ * tolerance, past the straight start's initial layer) and timed over
+ * at least --periodic-periods periods (the first point two), U from the
+ * last; the change over the last
+ * period says how far the start's transient has decayed. Its error against
+ * the same reference mixes the level's model error with the box's; the
+ * CSV also gives the error against the unbounded run it started from (the
+ * box's and the grid's alone).
+ *
+ * Writes accuracy_chart.csv (accuracy_chart_periodic.csv with --periodic)
+ * and, with gnuplot, accuracy_chart.png into --out-dir (default
+ * docs/figures). */
 #include "support.h"
 
 #include <getopt.h>
@@ -48,15 +61,86 @@ static int measure(const run *r, double *U, double *cpu_per_period, double *step
   return st != MS_OK || !conv;
 }
 
+/* One periodic point: box side (in filament lengths), grid tolerance and
+ * periods run in the box (U from the last). */
+typedef struct periodic_run {
+  double box_over_L, grid_tol;
+  int periods;
+} periodic_run;
+
+/* The periodic points at the forces+torques level, adaptive tol 1e-4: the
+ * unbounded orbit, then the run's periods in the box (at least
+ * min_periods). A period in a box of two filament lengths costs ten minutes
+ * of CPU (each Newton iteration is a periodic solve of a 140^3 grid), so
+ * only the first point runs two periods to measure the start's transient. */
+static int periodic_chart(const char *out_dir, double U_ref, int min_periods) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/accuracy_chart_periodic.csv", out_dir);
+  FILE *csv = fopen(path, "w");
+  if (!csv) {
+    fprintf(stderr, "accuracy_chart: cannot write %s\n", path);
+    return 1;
+  }
+  fprintf(csv, "level,box_over_L,grid_tol,steps_per_period,cpu_s_per_period,U,rel_error,"
+               "U_unbounded,rel_error_vs_unbounded,last_period_change\n");
+  const periodic_run runs[] = {{2, 1e-2, 2}, {2, 1e-3, 1}};
+  for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
+    ex_config c;
+    ex_config_default(&c);
+    c.level = MS_FCM_TORQUES;
+    c.tol = 1e-4;
+    ex_sim s;
+    if (ex_sim_create(&c, &s) != MS_OK) return 1;
+    s.quiet = 1;
+    double U_unb, Up, U = 0, U_prev = 0;
+    int done, conv;
+    if (ex_sim_converge(&s, 4, 14, 1e-5, &U_unb, &Up, &done, &conv) != MS_OK || !conv) return 1;
+    c.backend = MS_FLUID_PERIODIC;
+    c.box = runs[k].box_over_L * s.L;
+    c.grid_tol = runs[k].grid_tol;
+    if (ex_sim_switch(&s, &c) != MS_OK) return 1;
+    s.quiet = 0;
+    uint64_t steps0 = ms_stepper_steps(s.st);
+    double c0 = ex_cpu();
+    int periods = runs[k].periods > min_periods ? runs[k].periods : min_periods;
+    for (int p = 0; p < periods; p++) {
+      U_prev = U;
+      if (ex_sim_period(&s, &U) != MS_OK) {
+        fprintf(stderr, "accuracy_chart: periodic run %zu stopped\n", k);
+        ex_sim_destroy(&s);
+        U = NAN;
+        break;
+      }
+    }
+    if (isnan(U)) continue;
+    double cpu = (ex_cpu() - c0) / periods;
+    double spp = (double)(ms_stepper_steps(s.st) - steps0) / periods;
+    double change = periods > 1 ? fabs(U - U_prev) / U : NAN;
+    ex_sim_destroy(&s);
+    fprintf(csv, "torques,%g,%g,%.1f,%.2f,%.8f,%.3e,%.8f,%.3e,%.3e\n", runs[k].box_over_L,
+            runs[k].grid_tol, spp, cpu, U, fabs(U - U_ref) / U_ref, U_unb,
+            fabs(U - U_unb) / U_unb, change);
+    fflush(csv);
+    fprintf(stderr, "\r  torques periodic box %g L grid_tol %g: %.1f steps/T  %.1f s/T  U = %.7f"
+                    "  error %.2e (vs unbounded %.2e, last-period change %.1e)\n",
+            runs[k].box_over_L, runs[k].grid_tol, spp, cpu, U, fabs(U - U_ref) / U_ref,
+            fabs(U - U_unb) / U_unb, change);
+  }
+  fclose(csv);
+  return 0;
+}
+
 static const char *level_name(ms_fcm_level l) {
   return l == MS_FCM_FORCES ? "forces" : l == MS_FCM_TORQUES ? "torques" : "full";
 }
 
 int main(int argc, char **argv) {
   const char *out_dir = "docs/figures";
-  int plot = 1, explicit_steps = 5000;
+  int plot = 1, explicit_steps = 5000, periodic = 0, periodic_periods = 1;
   static const struct option opts[] = {{"out-dir", required_argument, 0, 'o'},
                                        {"explicit-steps", required_argument, 0, 'e'},
+                                       {"periodic", no_argument, 0, 'p'},
+                                       {"periodic-periods", required_argument, 0, 'P'},
                                        {"no-plot", no_argument, 0, 'n'},
                                        {"help", no_argument, 0, 'h'},
                                        {0, 0, 0, 0}};
@@ -67,8 +151,12 @@ int main(int argc, char **argv) {
     } else if (ch == 'e' && ex_parse_int(optarg, &explicit_steps) && explicit_steps > 0) {
     } else if (ch == 'n') {
       plot = 0;
+    } else if (ch == 'p') {
+      periodic = 1;
+    } else if (ch == 'P' && ex_parse_int(optarg, &periodic_periods) && periodic_periods > 0) {
     } else {
-      fprintf(stderr, "usage: accuracy_chart [--out-dir=DIR] [--explicit-steps=K] [--no-plot]\n");
+      fprintf(stderr, "usage: accuracy_chart [--out-dir=DIR] [--explicit-steps=K] [--periodic]\n"
+                      "                      [--periodic-periods=K] [--no-plot]\n");
       return ch == 'h' ? 0 : 2;
     }
   }
@@ -82,6 +170,11 @@ int main(int argc, char **argv) {
   }
   printf("U_reference = %.8f\nU_reference_at_half_the_steps = %.8f\n", U_ref, U_chk);
   printf("reference_relative_change = %.2e\n", fabs(U_chk - U_ref) / U_ref);
+  if (periodic) {
+    if (periodic_chart(out_dir, U_ref, periodic_periods)) return 1;
+    if (plot) ex_plot(out_dir, "accuracy_chart.gp");
+    return 0;
+  }
 
   char path[1024];
   snprintf(path, sizeof path, "%s/accuracy_chart.csv", out_dir);

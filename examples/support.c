@@ -81,6 +81,43 @@ static ms_status fail(const char *what, ms_status st, const char *detail) {
   return st;
 }
 
+/* The fluid and the stepper of configuration c for the swimmer of s, the
+ * stepper starting at time t0. */
+static ms_status make_dynamics(const ex_config *c, ex_sim *s, double t0) {
+  char msg[256] = "";
+  ms_status st;
+  ms_fluid_params qp;
+  ms_fluid_params_default(&qp);
+  qp.level = c->level;
+  qp.backend = c->backend;
+  if (c->backend == MS_FLUID_PERIODIC) {
+    double side = c->box > 0 ? c->box : 8 * s->L;
+    qp.box[0] = qp.box[1] = qp.box[2] = side;
+    qp.grid_tol = c->grid_tol;
+  }
+  /* the swimmer's radii, beads then sphere, so that a refusal says why */
+  double *radii = malloc(s->np * sizeof(double));
+  if (!radii) return fail("fluid", MS_ERR_NOMEM, "");
+  for (size_t i = 0; i < s->np; i++)
+    radii[i] = i + 1 == s->np ? s->sp.sphere_radius : s->sp.bead_radius;
+  st = ms_fluid_create_ex(&qp, s->np, radii, &s->fluid, msg, sizeof msg);
+  free(radii);
+  if (st != MS_OK) return fail("fluid", st, msg);
+  ms_stepper_params tp;
+  ms_stepper_params_default(&tp);
+  tp.method = c->method;
+  tp.dt = c->dt;
+  tp.penalty_scale = c->penalty_scale;
+  tp.tol = c->tol;
+  tp.t0 = t0;
+  st = ms_stepper_create(&tp, &s->sw, 1, s->field, s->fluid, &s->st);
+  if (st != MS_OK) {
+    ms_stepper_params_check(&tp, msg, sizeof msg);
+    return fail("stepper", st, msg);
+  }
+  return MS_OK;
+}
+
 ms_status ex_sim_create(const ex_config *c, ex_sim *s) {
   *s = (ex_sim){0};
   one_blas_thread();
@@ -108,38 +145,21 @@ ms_status ex_sim_create(const ex_config *c, ex_sim *s) {
   st = ms_field_create(&s->fp, &s->field);
   if (st != MS_OK) return fail("field", st, "");
   s->T = ms_field_period(s->field);
-  ms_fluid_params qp;
-  ms_fluid_params_default(&qp);
-  qp.level = c->level;
-  qp.backend = c->backend;
-  if (c->backend == MS_FLUID_PERIODIC) {
-    double side = c->box > 0 ? c->box : 8 * s->L;
-    qp.box[0] = qp.box[1] = qp.box[2] = side;
-    qp.grid_tol = c->grid_tol;
-  }
-  /* the swimmer's radii, beads then sphere, so that a refusal says why */
-  double *radii = malloc(s->np * sizeof(double));
-  if (!radii) return fail("fluid", MS_ERR_NOMEM, "");
-  for (size_t i = 0; i < s->np; i++)
-    radii[i] = i + 1 == s->np ? s->sp.sphere_radius : s->sp.bead_radius;
-  st = ms_fluid_create_ex(&qp, s->np, radii, &s->fluid, msg, sizeof msg);
-  free(radii);
-  if (st != MS_OK) return fail("fluid", st, msg);
-  ms_stepper_params tp;
-  ms_stepper_params_default(&tp);
-  tp.method = c->method;
-  tp.dt = c->dt;
-  tp.penalty_scale = c->penalty_scale;
-  tp.tol = c->tol;
-  st = ms_stepper_create(&tp, &s->sw, 1, s->field, s->fluid, &s->st);
-  if (st != MS_OK) {
-    ms_stepper_params_check(&tp, msg, sizeof msg);
-    return fail("stepper", st, msg);
-  }
+  st = make_dynamics(c, s, 0.0);
+  if (st != MS_OK) return st;
   double centre[3];
   ms_swimmer_sphere_centre(s->sw, centre);
   s->x_start = centre[0];
   return MS_OK;
+}
+
+ms_status ex_sim_switch(ex_sim *s, const ex_config *c) {
+  double t = ms_stepper_time(s->st);
+  ms_stepper_destroy(s->st);
+  ms_fluid_destroy(s->fluid);
+  s->st = NULL;
+  s->fluid = NULL;
+  return make_dynamics(c, s, t);
 }
 
 void ex_sim_destroy(ex_sim *s) {

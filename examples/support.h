@@ -54,6 +54,12 @@ typedef struct ex_sim {
 ms_status ex_sim_create(const ex_config *c, ex_sim *s);
 void ex_sim_destroy(ex_sim *s);
 
+/* Replaces the fluid and the stepper by those of c (level, backend, box,
+ * method, steps) at the swimmer's current state and time: a periodic run
+ * can start from an unbounded one past the straight start's initial layer.
+ * The stepper's history restarts. */
+ms_status ex_sim_switch(ex_sim *s, const ex_config *c);
+
 /* Advances one field period and returns its scaled speed
  * U = -(x_end - x_start) / (T L omega) of the sphere's centre. */
 ms_status ex_sim_period(ex_sim *s, double *U);
