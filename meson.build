@@ -17,6 +17,21 @@ fftw_dep = dependency('fftw3')
 blas_dep = dependency('openblas')
 ms_deps = [m_dep, fftw_dep, blas_dep]
 
+# OpenMP kernels; FFTW's OpenMP build (libfftw3_omp) shares the same thread
+# pool, where libfftw3_threads would start a second one.
+omp_dep = dependency('openmp', required : get_option('openmp'))
+ms_have_openmp = omp_dep.found()
+ms_have_fftw_omp = false
+if ms_have_openmp
+  ms_deps += omp_dep
+  fftw_omp_dep = cc.find_library('fftw3_omp', required : false)
+  if fftw_omp_dep.found() and cc.has_function('fftw_planner_nthreads',
+      dependencies : [fftw_omp_dep, fftw_dep, omp_dep], prefix : '#include <fftw3.h>')
+    ms_deps += fftw_omp_dep
+    ms_have_fftw_omp = true
+  endif
+endif
+
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
 
 subdir('include/magswim')

@@ -119,15 +119,61 @@ static inline double *gvec(double *u6, double *s5, size_t i, int g) {
   return g < 2 ? u6 + 6 * i + 3 * g : s5 + 5 * i;
 }
 
-/* y += sum over pairs: for (rg, cg) in fwd, y_i[rg] += B_ij[rg][cg] x_j[cg];
- * for (rg, cg) in rev, y_j[rg] += B_ji[rg][cg] x_i[cg] with
- * B_ji[rg][cg] = B_ij[cg][rg]^T. Arrays of unused groups may be NULL. */
-static void pair_apply(const ms__unbounded *u, const double *pos, unsigned fwd, unsigned rev,
-                       const double *xu, const double *xs, double *yu, double *ys) {
-  const unsigned need = fwd | ms__fcm_mask_transpose(rev);
+/* ---- Threads. The pair sums below accumulate each output row over j in
+ * ascending order (j < i through the transposed blocks, then j > i). With
+ * OpenMP the pairs are cut into K x K tiles of rows and columns and the
+ * upper-triangle tiles (I, J) are done by anti-diagonals I + J = d: the
+ * tiles of one anti-diagonal touch disjoint rows (I and J), and every row
+ * receives its tiles in ascending order of the other index, so each output
+ * element sees exactly the serial sequence of additions. The result is bit
+ * for bit the serial one, whatever the thread count or tiling. Each pair
+ * block is still evaluated once. */
+typedef void tile_fn(void *ctx, size_t i0, size_t i1, size_t j0, size_t j1);
+
+/* Pair sums on at least PAIR_OMP_MIN particles start threads: below, a
+ * parallel region (a few us of fork, join and anti-diagonal barriers) costs
+ * more than it saves (bench_parallel: forces level, 16 particles, ...). */
+#define PAIR_OMP_MIN 24
+
+static void tiles(size_t n, tile_fn *f, void *ctx) {
+  int nt = n >= PAIR_OMP_MIN ? ms__threads() : 1;
+  if (nt <= 1) {
+    f(ctx, 0, n, 0, n);
+    return;
+  }
+  /* 4 tiles per thread along each side: enough tiles per anti-diagonal to
+   * balance the threads, few enough barriers (2K - 1) */
+  size_t K = 4 * (size_t)nt;
+  if (K > n) K = n;
+  MS__OMP(parallel num_threads(nt))
+  for (size_t d = 0; d < 2 * K - 1; d++) {
+    size_t lo = d < K ? 0 : d - (K - 1);
+    MS__OMP(for schedule(dynamic, 1))
+    for (size_t I = lo; I <= d / 2; I++) {
+      size_t J = d - I;
+      f(ctx, I * n / K, (I + 1) * n / K, J * n / K, (J + 1) * n / K);
+    }
+  }
+}
+
+typedef struct pair_ctx {
+  const ms__unbounded *u;
+  const double *pos;
+  unsigned fwd, rev;
+  const double *xu, *xs;
+  double *yu, *ys;
+} pair_ctx;
+
+/* pair_apply on the pairs i < j with i in [i0, i1), j in [j0, j1). */
+static void pair_tile(void *c, size_t i0, size_t i1, size_t j0, size_t j1) {
+  const pair_ctx *p = c;
+  const ms__unbounded *u = p->u;
+  const double *pos = p->pos, *xu = p->xu, *xs = p->xs;
+  double *yu = p->yu, *ys = p->ys;
+  const unsigned fwd = p->fwd, rev = p->rev, need = fwd | ms__fcm_mask_transpose(rev);
   double B[MS__FCM_NC * MS__FCM_NC];
-  for (size_t i = 0; i < u->n; i++)
-    for (size_t j = i + 1; j < u->n; j++) {
+  for (size_t i = i0; i < i1; i++)
+    for (size_t j = j0 > i + 1 ? j0 : i + 1; j < j1; j++) {
       const double x[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
                            pos[3 * i + 2] - pos[3 * j + 2]};
       ms__fcm_pair_block(x, &u->w[i], &u->w[j], need, u->eta, B);
@@ -150,23 +196,40 @@ static void pair_apply(const ms__unbounded *u, const double *pos, unsigned fwd, 
     }
 }
 
-/* Full level, dense: assembles M_SS into D, M_SU into W and either adds
- * M_UU xu to yu (xu != NULL) or writes M_UU into M (6n x 6n). Self terms
- * included. */
-static void assemble_full(ms__unbounded *u, const double *pos, const double *xu, double *yu,
-                          double *M) {
+/* y += sum over pairs: for (rg, cg) in fwd, y_i[rg] += B_ij[rg][cg] x_j[cg];
+ * for (rg, cg) in rev, y_j[rg] += B_ji[rg][cg] x_i[cg] with
+ * B_ji[rg][cg] = B_ij[cg][rg]^T. Arrays of unused groups may be NULL. */
+static void pair_apply(const ms__unbounded *u, const double *pos, unsigned fwd, unsigned rev,
+                       const double *xu, const double *xs, double *yu, double *ys) {
+  pair_ctx c = {u, pos, fwd, rev, xu, xs, yu, ys};
+  tiles(u->n, pair_tile, &c);
+}
+
+typedef struct full_ctx {
+  ms__unbounded *u;
+  const double *pos, *xu;
+  double *yu, *M;
+} full_ctx;
+
+/* assemble_full on the pairs i < j with i in [i0, i1), j in [j0, j1); the
+ * self terms of row i with the diagonal tile, before its pairs j > i. */
+static void full_tile(void *c, size_t i0, size_t i1, size_t j0, size_t j1) {
+  const full_ctx *p = c;
+  ms__unbounded *u = p->u;
+  const double *pos = p->pos, *xu = p->xu;
+  double *yu = p->yu, *M = p->M;
   const size_t n = u->n, ls = 5 * n, lu = 6 * n;
   double B[MS__FCM_NC * MS__FCM_NC];
-  memset(u->D, 0, ls * ls * sizeof(double));
-  memset(u->W, 0, ls * lu * sizeof(double));
-  for (size_t i = 0; i < n; i++) {
-    for (int k = 0; k < 5; k++) u->D[(5 * i + k) * (ls + 1)] = u->self[3 * i + 2];
-    for (int k = 0; k < 6; k++) {
-      double m = u->self[3 * i + k / 3];
-      if (M) M[(6 * i + k) * (lu + 1)] = m;
-      else yu[6 * i + k] += m * xu[6 * i + k];
+  for (size_t i = i0; i < i1; i++) {
+    if (i0 == j0) {
+      for (int k = 0; k < 5; k++) u->D[(5 * i + k) * (ls + 1)] = u->self[3 * i + 2];
+      for (int k = 0; k < 6; k++) {
+        double m = u->self[3 * i + k / 3];
+        if (M) M[(6 * i + k) * (lu + 1)] = m;
+        else yu[6 * i + k] += m * xu[6 * i + k];
+      }
     }
-    for (size_t j = i + 1; j < n; j++) {
+    for (size_t j = j0 > i + 1 ? j0 : i + 1; j < j1; j++) {
       const double x[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
                            pos[3 * i + 2] - pos[3 * j + 2]};
       ms__fcm_pair_block(x, &u->w[i], &u->w[j], MS__FCM_ALL, u->eta, B);
@@ -194,6 +257,18 @@ static void assemble_full(ms__unbounded *u, const double *pos, const double *xu,
       }
     }
   }
+}
+
+/* Full level, dense: assembles M_SS into D, M_SU into W and either adds
+ * M_UU xu to yu (xu != NULL) or writes M_UU into M (6n x 6n). Self terms
+ * included. */
+static void assemble_full(ms__unbounded *u, const double *pos, const double *xu, double *yu,
+                          double *M) {
+  const size_t n = u->n, ls = 5 * n, lu = 6 * n;
+  memset(u->D, 0, ls * ls * sizeof(double));
+  memset(u->W, 0, ls * lu * sizeof(double));
+  full_ctx c = {u, pos, xu, yu, M};
+  tiles(n, full_tile, &c);
 }
 
 /* q = M_SS v (matrix-free). */
@@ -358,8 +433,10 @@ ms_status ms__unbounded_mobility(ms__unbounded *u, const double *pos, double *M,
   memset(M, 0, lu * lu * sizeof(double));
   if (u->level != MS_FCM_FULL) {
     const unsigned mask = u->level == MS_FCM_FORCES ? BLK_FORCES : BLK_UU;
-    double B[MS__FCM_NC * MS__FCM_NC];
+    /* every entry is written once: rows can go to threads in any order */
+    MS__OMP(parallel for schedule(dynamic, 1) if(n >= PAIR_OMP_MIN))
     for (size_t i = 0; i < n; i++) {
+      double B[MS__FCM_NC * MS__FCM_NC];
       for (int k = 0; k < 6; k++) M[(6 * i + k) * (lu + 1)] = u->self[3 * i + k / 3];
       for (size_t j = i + 1; j < n; j++) {
         const double x[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
@@ -398,8 +475,10 @@ void ms__unbounded_velocity_at(const ms__unbounded *u, const double *pos, const 
   unsigned mask = MS__FCM_BLK(0, 0);
   if (u->level >= MS_FCM_TORQUES && torque) mask |= MS__FCM_BLK(0, 1);
   if (u->level == MS_FCM_FULL) mask |= MS__FCM_BLK(0, 2);
-  double B[MS__FCM_NC * MS__FCM_NC];
+  /* each point is independent: any split over threads gives the serial bits */
+  MS__OMP(parallel for schedule(static) if(m * u->n >= 16 * PAIR_OMP_MIN * PAIR_OMP_MIN))
   for (size_t p = 0; p < m; p++) {
+    double B[MS__FCM_NC * MS__FCM_NC];
     double v[3] = {0, 0, 0};
     for (size_t j = 0; j < u->n; j++) {
       const double x[3] = {points[3 * p] - pos[3 * j], points[3 * p + 1] - pos[3 * j + 1],

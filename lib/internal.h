@@ -30,6 +30,20 @@ ms_status ms__fail(char *buf, ms_status status, const char *fmt, ...)
 /* Copies src into a caller's buffer of len bytes (NULL or 0: nothing). */
 void ms__copy_msg(char *dst, size_t len, const char *src);
 
+/* OpenMP, when the build has it (meson option `openmp`): MS__OMP(parallel for)
+ * expands to the pragma, or to nothing, so builds without OpenMP see no
+ * unknown pragmas. ms__threads() is the team size a parallel region would
+ * get (1 without OpenMP). */
+#ifdef MS_HAVE_OPENMP
+#include <omp.h>
+#define MS__PRAGMA(x) _Pragma(#x)
+#define MS__OMP(x) MS__PRAGMA(omp x)
+static inline int ms__threads(void) { return omp_in_parallel() ? 1 : omp_get_max_threads(); }
+#else
+#define MS__OMP(x)
+static inline int ms__threads(void) { return 1; }
+#endif
+
 static inline int ms__finite3(const double v[3]) {
   return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
 }

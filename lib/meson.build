@@ -13,6 +13,12 @@ ms_c_args = ['-DMS_BUILDING_LIBRARY']
 if fs.is_file('fcm_spectral.c')
   ms_c_args += ['-DMS_HAVE_SPECTRAL']
 endif
+if ms_have_openmp
+  ms_c_args += ['-DMS_HAVE_OPENMP']
+endif
+if ms_have_fftw_omp
+  ms_c_args += ['-DMS_HAVE_FFTW_OMP']
+endif
 
 # The objects are compiled once and shared by both libraries; the tests link
 # the static archive so they can reach internal (hidden) functions.
