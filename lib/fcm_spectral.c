@@ -15,6 +15,15 @@
 #include <string.h>
 #include <time.h>
 
+/* Threads (OpenMP builds): every loop below that runs on threads gives the
+ * serial result bit for bit (each output has one writer and sees the
+ * serial order of additions). Particle loops start threads from
+ * SPEC_OMP_MIN particles, grid loops from GRID_OMP_MIN doubles per
+ * component (a 32^3 grid); below, fork and join cost more than the loop
+ * (measured with bench_parallel). */
+#define SPEC_OMP_MIN 64
+#define GRID_OMP_MIN ((size_t)32 * 32 * 34)
+
 /* Orthonormal (Frobenius) basis of symmetric traceless 3x3 tensors: the five
  * stresslet coordinates. Orthonormality keeps the CG operator symmetric. */
 #define R2 0.70710678118654752440 /* 1/sqrt(2) */
@@ -415,6 +424,14 @@ ms_status ms__spectral_create_ex(const ms_fluid_params *p, size_t n, const doubl
   hc.is = hr.os;
   hc.os = hr.is;
   fftw_complex *cg = (fftw_complex *)s->grid;
+#ifdef MS_HAVE_FFTW_OMP
+  /* Threaded plans: the thread count is FFTW's planner-global setting, so it
+   * is set for these plans only and the caller's value put back; planning
+   * is serialised by the caller anyway (FFTW's planner is not thread-safe).
+   * fftw_init_threads() is idempotent. Small grids plan on one thread. */
+  int fftw_nt = fftw_init_threads() ? fftw_planner_nthreads() : 0;
+  if (fftw_nt > 0) fftw_plan_with_nthreads(m >= GRID_OMP_MIN ? ms__threads() : 1);
+#endif
   s->fwd = fftw_plan_guru64_dft_r2c(3, dr, 1, &hr, s->grid, cg, opt.fftw_flags);
   s->inv = fftw_plan_guru64_dft_c2r(3, dc, 1, &hc, cg, s->grid, opt.fftw_flags);
   ok = s->fwd && s->inv;
@@ -422,6 +439,9 @@ ms_status ms__spectral_create_ex(const ms_fluid_params *p, size_t n, const doubl
     s->inv1 = fftw_plan_guru64_dft_c2r(3, dc, 0, NULL, (fftw_complex *)s->scr, s->scr, opt.fftw_flags);
     ok = s->inv1 != NULL;
   }
+#ifdef MS_HAVE_FFTW_OMP
+  if (fftw_nt > 0) fftw_plan_with_nthreads(fftw_nt);
+#endif
   if (!ok) {
     ms__spectral_destroy(s);
     return ms__fail(msg, MS_ERR_NOMEM, "spectral: FFTW could not plan a %d x %d x %d transform",
@@ -460,6 +480,7 @@ void ms__spectral_stats(const ms__spectral *s, int *iterations, double *residual
  * particle and axis, with the wrapped grid index of each. Excluded grid
  * points are at least P dx / 2 from the centre along the axis. */
 static void weights(ms__spectral *s, const double *pos) {
+  MS__OMP(parallel for schedule(static) if(s->n >= SPEC_OMP_MIN))
   for (size_t i = 0; i < s->n; i++) {
     double sd = s->sd[i], sx = s->sx[i];
     double cd = 1 / (sqrt(2 * M_PI) * sd), cx = 1 / (sqrt(2 * M_PI) * sx);
@@ -516,10 +537,10 @@ static void dipole(const double *T, const double *S, double G[9]) {
 
 /* Force density of eq. (12) on the grid: F Delta + G . grad Xi, per particle
  * a P^3 loop of products of the precomputed 1D weights. */
-static void spread(ms__spectral *s, const double *F, const double *T, const double *S) {
-  double t0 = now();
+/* The part of spread() that lands on the x planes [x0, x1). */
+static void spread_slab(ms__spectral *s, const double *F, const double *T, const double *S, int x0,
+                        int x1) {
   double *g0 = s->grid;
-  memset(s->grid, 0, 3 * s->md * sizeof(double));
   size_t n1 = (size_t)s->ng[1], nzp = 2 * s->nzc;
   for (size_t ii = 0; ii < s->n; ii++) {
     size_t i = s->order[ii];
@@ -536,6 +557,7 @@ static void spread(ms__spectral *s, const double *F, const double *T, const doub
     const int *iz = s->wi + oz;
     int wz = s->wrap[3 * i + 2];
     for (int a = 0; a < Px; a++) {
+      if (s->wi[ox + a] < x0 || s->wi[ox + a] >= x1) continue;
       double dxa = s->wd[ox + a], xxa = s->wx[ox + a], pxa = s->wp[ox + a];
       size_t ra = (size_t)s->wi[ox + a] * n1;
       for (int b = 0; b < Py; b++) {
@@ -582,6 +604,28 @@ static void spread(ms__spectral *s, const double *F, const double *T, const doub
       }
     }
   }
+}
+
+static void spread(ms__spectral *s, const double *F, const double *T, const double *S) {
+  double t0 = now();
+  const size_t plane = (size_t)s->ng[1] * 2 * s->nzc;
+  /* Threads own slabs of x planes: each walks all particles in the serial
+   * order and adds only the part of each stencil that falls in its slab, so
+   * every grid value receives the serial sequence of additions (the same
+   * bits for any thread count) and no two threads write the same point. */
+  MS__OMP(parallel if(s->n >= SPEC_OMP_MIN))
+  {
+    int nt = 1, t = 0;
+#ifdef MS_HAVE_OPENMP
+    nt = omp_get_num_threads();
+    t = omp_get_thread_num();
+#endif
+    int x0 = (int)((long)s->ng[0] * t / nt), x1 = (int)((long)s->ng[0] * (t + 1) / nt);
+    for (int c = 0; c < 3; c++)
+      memset(s->grid + (size_t)c * s->md + (size_t)x0 * plane, 0,
+             (size_t)(x1 - x0) * plane * sizeof(double));
+    spread_slab(s, F, T, S, x0, x1);
+  }
   s->t_spread += now() - t0;
 }
 
@@ -592,6 +636,7 @@ static void stokes_multiply(ms__spectral *s) {
   fftw_complex *c0 = (fftw_complex *)s->grid, *c1 = c0 + s->md / 2, *c2 = c1 + s->md / 2;
   double norm = 1.0 / ((double)s->ng[0] * (double)s->ng[1] * (double)s->ng[2] * s->eta);
   size_t nzc = s->nzc;
+  MS__OMP(parallel for schedule(static) if(s->m >= GRID_OMP_MIN))
   for (int i = 0; i < s->ng[0]; i++) {
     double kx = s->kv[0][i];
     for (int j = 0; j < s->ng[1]; j++) {
@@ -624,6 +669,9 @@ static void interp(ms__spectral *s, double *V, double *D) {
   double t0 = now();
   const double *g0 = s->grid;
   size_t n1 = (size_t)s->ng[1], nzp = 2 * s->nzc, m = s->md;
+  /* each particle reads the grid and writes its own outputs: any split over
+   * threads gives the serial bits */
+  MS__OMP(parallel for schedule(static) if(s->n >= SPEC_OMP_MIN))
   for (size_t ii = 0; ii < s->n; ii++) {
     size_t i = s->order[ii];
     int Px = s->np[3 * i], Py = s->np[3 * i + 1], Pz = s->np[3 * i + 2];
@@ -679,6 +727,7 @@ static void interp(ms__spectral *s, double *V, double *D) {
 static void interp_scalar(ms__spectral *s, double *out, size_t stride) {
   double t0 = now();
   size_t n1 = (size_t)s->ng[1], nzp = 2 * s->nzc;
+  MS__OMP(parallel for schedule(static) if(s->n >= SPEC_OMP_MIN))
   for (size_t ii = 0; ii < s->n; ii++) {
     size_t i = s->order[ii];
     int Px = s->np[3 * i], Py = s->np[3 * i + 1], Pz = s->np[3 * i + 2];
@@ -712,6 +761,7 @@ static void derivative_field(ms__spectral *s, int q) {
       {2, 2, -1, -1}, {1, 0, 0, 1}, {2, 0, 0, 2}, {2, 1, 1, 2}};
   const int *e = pa[q];
   int strain = q >= 3, sym = q >= 6;
+  MS__OMP(parallel for schedule(static) if(s->m >= GRID_OMP_MIN))
   for (int i = 0; i < s->ng[0]; i++)
     for (int j = 0; j < s->ng[1]; j++)
       for (size_t l = 0; l < s->nzc; l++) {
