@@ -123,6 +123,13 @@ static inline void eval_link(const ms__link *lk, const double *kp, const double 
   for (int c = 0; c < 3; c++) e->tj[c] = rf[c] - e->ti[c];
 }
 
+/* What ms__elastica_forces needs of one link's evaluation. */
+typedef struct link_out {
+  double F[3], ti[3], tj[3], chk, err;
+} link_out;
+
+#define LINK_OMP_MIN 256
+
 void ms__elastica_forces(size_t nlinks, const ms__link *links, const double *penalty,
                          const double *pos, const double *axes, const double *radius,
                          double *force, double *torque, double *max_len_err) {
@@ -132,25 +139,46 @@ void ms__elastica_forces(size_t nlinks, const ms__link *links, const double *pen
   }
   double worst = 0.0;
   int bad = 0;
-  for (size_t n = 0; n < nlinks; n++) {
-    const ms__link *lk = &links[n];
-    link_eval e;
-    eval_link(lk, penalty ? penalty + n : NULL, pos, axes, radius, &e);
-    double *fi = force + 3 * lk->i, *fj = force + 3 * lk->j;
-    double *gi = torque + 3 * lk->i, *gj = torque + 3 * lk->j;
-    for (int c = 0; c < 3; c++) {
-      fi[c] += e.F[c]; /* (10): F^{n-1} = F, F^n = -F */
-      fj[c] -= e.F[c];
-      gi[c] += e.ti[c];
-      gj[c] += e.tj[c];
+  /* With OpenMP and many links, a chunk of links is evaluated on threads
+   * into a stack buffer, then added to the beads serially in link order:
+   * a bead shared by two links gets the serial sequence of additions, so
+   * the result is the serial one bit for bit. Below LINK_OMP_MIN links the
+   * fork and join cost more than the evaluations (bench_parallel). */
+  enum { CHUNK = 256 };
+  link_out buf[CHUNK];
+  for (size_t n0 = 0; n0 < nlinks; n0 += CHUNK) {
+    const size_t nc = nlinks - n0 < CHUNK ? nlinks - n0 : CHUNK;
+    MS__OMP(parallel for schedule(static) if(nlinks >= LINK_OMP_MIN))
+    for (size_t k = 0; k < nc; k++) {
+      const size_t n = n0 + k;
+      link_eval e;
+      eval_link(&links[n], penalty ? penalty + n : NULL, pos, axes, radius, &e);
+      link_out *o = &buf[k];
+      for (int c = 0; c < 3; c++) {
+        o->F[c] = e.F[c];
+        o->ti[c] = e.ti[c];
+        o->tj[c] = e.tj[c];
+      }
+      /* Every input reaches lambda or c, so one sum catches NaN/Inf anywhere. */
+      o->chk = e.lam[0] + e.lam[1] + e.lam[2] + e.c[0] + e.c[1] + e.c[2];
+      o->err = fabs(e.d[0] - links[n].length) * e.il;
     }
-    /* Every input reaches lambda or c, so one sum catches NaN/Inf anywhere. */
-    double chk = e.lam[0] + e.lam[1] + e.lam[2] + e.c[0] + e.c[1] + e.c[2];
-    double err = fabs(e.d[0] - lk->length) * e.il;
-    if (!isfinite(chk) || !isfinite(err))
-      bad = 1;
-    else if (err > worst)
-      worst = err;
+    for (size_t k = 0; k < nc; k++) {
+      const ms__link *lk = &links[n0 + k];
+      const link_out *o = &buf[k];
+      double *fi = force + 3 * lk->i, *fj = force + 3 * lk->j;
+      double *gi = torque + 3 * lk->i, *gj = torque + 3 * lk->j;
+      for (int c = 0; c < 3; c++) {
+        fi[c] += o->F[c]; /* (10): F^{n-1} = F, F^n = -F */
+        fj[c] -= o->F[c];
+        gi[c] += o->ti[c];
+        gj[c] += o->tj[c];
+      }
+      if (!isfinite(o->chk) || !isfinite(o->err))
+        bad = 1;
+      else if (o->err > worst)
+        worst = o->err;
+    }
   }
   if (max_len_err) *max_len_err = bad ? INFINITY : worst;
 }

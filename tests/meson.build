@@ -4,7 +4,8 @@ test_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP', 'OPENBLAS_NUM_THREADS' 
 # Unit test programs (default suite). A unit's test is built once its file exists.
 foreach t : ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',
              'fcm_unbounded', 'fcm_levels', 'fcm_spectral', 'farfield', 'stepper',
-             'checkpoint', 'swim_short', 'farfield_swimmer', 'sweep', 'fluid_messages', 'pair']
+             'checkpoint', 'swim_short', 'farfield_swimmer', 'sweep', 'fluid_messages', 'pair',
+             'parallel']
   src = 'test_' + t + '.c'
   if fs.is_file(src)
     exe = executable('test_' + t, src, dependencies : [magswim_static_dep, cmocka_dep])
