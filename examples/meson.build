@@ -9,7 +9,7 @@ if get_option('examples')
       executable(e, e + '.c', dependencies : ex_support_dep, install : false)
     endif
   endforeach
-  foreach e : ['bench_forces', 'bench_fcm', 'bench_spectral']
+  foreach e : ['bench_forces', 'bench_fcm', 'bench_spectral', 'bench_parallel']
     if fs.is_file(e + '.c')
       executable(e, e + '.c', dependencies : magswim_static_dep, install : false)
     endif

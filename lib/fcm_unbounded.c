@@ -141,10 +141,13 @@ static void tiles(size_t n, tile_fn *f, void *ctx) {
     f(ctx, 0, n, 0, n);
     return;
   }
-  /* 4 tiles per thread along each side: enough tiles per anti-diagonal to
-   * balance the threads, few enough barriers (2K - 1) */
-  size_t K = 4 * (size_t)nt;
-  if (K > n) K = n;
+  /* K tiles a side: more tiles balance the threads better (the diagonal
+   * tiles have half the pairs), each of the 2K - 1 anti-diagonals costs a
+   * barrier (~1 us). A model of both (pair 0.7 us, barrier 1.5 us) puts the
+   * best K near n / 3, at 1.5 (n = 32) to 1.8 (n >= 100) times on 2
+   * threads; the balance gains little beyond 12 tiles per thread. */
+  size_t K = n / 3 < 12 * (size_t)nt ? n / 3 : 12 * (size_t)nt;
+  if (K < 2 * (size_t)nt) K = 2 * (size_t)nt;
   MS__OMP(parallel num_threads(nt))
   for (size_t d = 0; d < 2 * K - 1; d++) {
     size_t lo = d < K ? 0 : d - (K - 1);
@@ -212,7 +215,8 @@ typedef struct full_ctx {
 } full_ctx;
 
 /* assemble_full on the pairs i < j with i in [i0, i1), j in [j0, j1); the
- * self terms of row i with the diagonal tile, before its pairs j > i. */
+ * self terms of row i with the tile that holds column i, before its pairs
+ * j > i. */
 static void full_tile(void *c, size_t i0, size_t i1, size_t j0, size_t j1) {
   const full_ctx *p = c;
   ms__unbounded *u = p->u;
@@ -221,7 +225,7 @@ static void full_tile(void *c, size_t i0, size_t i1, size_t j0, size_t j1) {
   const size_t n = u->n, ls = 5 * n, lu = 6 * n;
   double B[MS__FCM_NC * MS__FCM_NC];
   for (size_t i = i0; i < i1; i++) {
-    if (i0 == j0) {
+    if (j0 <= i) {
       for (int k = 0; k < 5; k++) u->D[(5 * i + k) * (ls + 1)] = u->self[3 * i + 2];
       for (int k = 0; k < 6; k++) {
         double m = u->self[3 * i + k / 3];
@@ -268,7 +272,13 @@ static void assemble_full(ms__unbounded *u, const double *pos, const double *xu,
   memset(u->D, 0, ls * ls * sizeof(double));
   memset(u->W, 0, ls * lu * sizeof(double));
   full_ctx c = {u, pos, xu, yu, M};
-  tiles(n, full_tile, &c);
+  if (!M) {
+    tiles(n, full_tile, &c);
+    return;
+  }
+  /* the matrix: every entry is written once, rows go to threads freely */
+  MS__OMP(parallel for schedule(dynamic, 1) if(n >= PAIR_OMP_MIN))
+  for (size_t i = 0; i < n; i++) full_tile(&c, i, i + 1, 0, n);
 }
 
 /* q = M_SS v (matrix-free). */
