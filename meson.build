@@ -24,8 +24,10 @@ ms_have_openmp = omp_dep.found()
 ms_have_fftw_omp = false
 if ms_have_openmp
   ms_deps += omp_dep
+  # Debian's libfftw3_omp is built against gcc's libgomp: with another
+  # compiler's runtime (clang: libomp) the process would load two.
   fftw_omp_dep = cc.find_library('fftw3_omp', required : false)
-  if fftw_omp_dep.found() and cc.has_function('fftw_planner_nthreads',
+  if cc.get_id() == 'gcc' and fftw_omp_dep.found() and cc.has_function('fftw_planner_nthreads',
       dependencies : [fftw_omp_dep, fftw_dep, omp_dep], prefix : '#include <fftw3.h>')
     ms_deps += fftw_omp_dep
     ms_have_fftw_omp = true

@@ -69,8 +69,14 @@ install_tools() {
   fi
 }
 
+# The hardening builds are serial (-Dopenmp=disabled): valgrind counts
+# libgomp's idle thread pool as "possibly lost" and libgomp is not built
+# with ThreadSanitizer (its barriers would be false races); clang-tidy
+# would not find gcc's omp.h, and the clang fuzz build would load clang's
+# libomp. The OpenMP code is built with -Werror and run under ASan + UBSan
+# by .ci/run, and tests/test_parallel.c checks it against the serial path.
 setup_main() {
-  [ -f "$bdir/build.ninja" ] || meson setup "$bdir" -Dwerror=true >/dev/null
+  [ -f "$bdir/build.ninja" ] || meson setup "$bdir" -Dwerror=true -Dopenmp=disabled >/dev/null
 }
 
 check_docs() {
@@ -159,13 +165,19 @@ check_clang_tidy() {
 check_tsan() {
   local t=build-hardening-tsan
   [ -f "$t/build.ninja" ] ||
-    meson setup "$t" -Dwerror=true -Db_sanitize=thread -Db_lundef=false -Dexamples=false >/dev/null
+    meson setup "$t" -Dwerror=true -Db_sanitize=thread -Db_lundef=false -Dexamples=false \
+      -Dopenmp=disabled >/dev/null
   ninja -C "$t" -j2 tests/test_threads
   TSAN_OPTIONS=halt_on_error=1 "$t/tests/test_threads"
 }
 
 check_fuzz() {
-  FUZZ_BUILD_DIR=build-hardening-fuzz bash tests/fuzz/run.sh "$fuzz_seconds"
+  local f=build-hardening-fuzz
+  # run.sh's own setup, serial (see setup_main); it reuses a configured dir
+  [ -f "$f/build.ninja" ] || CC=clang meson setup "$f" -Dwerror=true -Db_sanitize=address,undefined \
+    -Db_lundef=false -Dbuildtype=debugoptimized -Dc_args=-fsanitize=fuzzer-no-link \
+    -Dopenmp=disabled >/dev/null
+  FUZZ_BUILD_DIR=$f bash tests/fuzz/run.sh "$fuzz_seconds"
 }
 
 all_checks=(docs build valgrind swim cxx cppcheck clang_tidy tsan fuzz)

@@ -128,7 +128,7 @@ typedef struct link_out {
   double F[3], ti[3], tj[3], chk, err;
 } link_out;
 
-#define LINK_OMP_MIN 256
+#define LINK_OMP_MIN 512
 
 void ms__elastica_forces(size_t nlinks, const ms__link *links, const double *penalty,
                          const double *pos, const double *axes, const double *radius,

@@ -1,5 +1,9 @@
 cmocka_dep = dependency('cmocka')
-test_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP', 'OPENBLAS_NUM_THREADS' : '1'})
+# meson runs two tests at a time on the two cores: one thread each, and
+# waiting threads that sleep, so that no test's barrier spins against
+# another test (tests that want threads, test_parallel, set them).
+test_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP', 'OPENBLAS_NUM_THREADS' : '1',
+                        'OMP_NUM_THREADS' : '1', 'OMP_WAIT_POLICY' : 'passive'})
 
 # Unit test programs (default suite). A unit's test is built once its file exists.
 foreach t : ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',

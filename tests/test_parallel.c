@@ -178,16 +178,18 @@ static void unbounded_mobility(void **state) {
 }
 
 /* Periodic: 300 particles (above the spectral threshold of 64) at volume
- * fraction ~0.05, forces and full levels. The spreading, interpolation and
- * wavenumber loops give the serial bits; the FFTs on 2 threads run a plan
- * FFTW made for 2 threads, whose butterflies are the same codelets on
- * split loops. If a plan ever reorders its sums, the difference is
- * round-off of the transforms: a few eps times log2 of the grid size
- * relative to the largest velocity (the Stokes multiplier is a bounded
- * diagonal operator), times the stresslet CG's amplification at the full
- * level, which stops at stresslet_tol; hence the bound of 1e-12 relative to
- * the largest velocity (forces) and stresslet_tol (full). The note in the
- * log says which case happened. */
+ * fraction ~0.02, forces and full levels. The spreading, interpolation and
+ * wavenumber loops give the serial bits. The FFTs on 2 threads run a plan
+ * FFTW made for 2 threads: the same codelets on split loops, so far the
+ * same bits too (the log says), but FFTW does not promise it. If a plan
+ * reorders sums, the transforms differ by round-off, a few eps log2(N)
+ * relative to the largest velocity (the Stokes multiplier between them is
+ * a bounded diagonal operator): 1e-12 leaves a factor 100 of room at
+ * N = 64^3. At the full level both stresslet CG runs stop at a relative
+ * residual below stresslet_tol = 1e-10, so each is within cond * 1e-10 of
+ * the exact discrete solution; 1e-8 allows a condition number of 50 for
+ * the Jacobi-preconditioned operator of particles >= 2.2 a apart (CG needs
+ * a few tens of iterations here, which bounds it well below that). */
 #define NP 300
 
 static void periodic_run(ms_fcm_level level, int threads, double *vel, double *rot) {
@@ -228,7 +230,7 @@ static void periodic_solve(void **state) {
                memcmp(w1, w2, 3 * NP * sizeof(double)) == 0;
     test_note("periodic %s: %s (max rel. diff: velocities %.3g, rotations %.3g)\n",
               l ? "full" : "forces", same ? "bit for bit" : "round-off of the FFT", dv, dw);
-    const double tol = lv[l] == MS_FCM_FULL ? 1e-6 : 1e-12; /* stresslet_tol default 1e-6 */
+    const double tol = lv[l] == MS_FCM_FULL ? 1e-8 : 1e-12; /* see above */
     assert_true(dv <= tol);
     assert_true(dw <= tol);
     /* the velocities are not trivially zero */
