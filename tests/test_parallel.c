@@ -211,6 +211,10 @@ static void periodic_run(ms_fcm_level level, int threads, double *vel, double *r
   set_threads(threads); /* FFTW plans with the count current at create */
   ms_fluid *f = NULL;
   assert_status(ms_fluid_create(&p, NP, radii, &f), MS_OK);
+  ms_fluid_params got;
+  assert_status(ms_fluid_get_params(f, &got), MS_OK);
+  /* above the grid threshold (32^3), so the FFTs and grid loops use threads */
+  assert_true(got.grid[0] >= 32 && got.grid[1] >= 32 && got.grid[2] >= 32);
   assert_status(ms_fluid_solve(f, pos, F, T, vel, rot), MS_OK);
   set_threads(1);
   ms_fluid_destroy(f);
