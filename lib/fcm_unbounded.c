@@ -119,45 +119,13 @@ static inline double *gvec(double *u6, double *s5, size_t i, int g) {
   return g < 2 ? u6 + 6 * i + 3 * g : s5 + 5 * i;
 }
 
-/* ---- Threads. The pair sums below accumulate each output row over j in
- * ascending order (j < i through the transposed blocks, then j > i). With
- * OpenMP the pairs are cut into K x K tiles of rows and columns and the
- * upper-triangle tiles (I, J) are done by anti-diagonals I + J = d: the
- * tiles of one anti-diagonal touch disjoint rows (I and J), and every row
- * receives its tiles in ascending order of the other index, so each output
- * element sees exactly the serial sequence of additions. The result is bit
- * for bit the serial one, whatever the thread count or tiling. Each pair
- * block is still evaluated once. */
-typedef void tile_fn(void *ctx, size_t i0, size_t i1, size_t j0, size_t j1);
-
-/* Pair sums on at least PAIR_OMP_MIN particles start threads: below, a
- * parallel region (a few us of fork, join and anti-diagonal barriers) costs
- * more than it saves (bench_parallel: forces level, 16 particles, ...). */
+/* ---- Threads: the pair sums below accumulate each output row over j in
+ * ascending order (j < i through the transposed blocks, then j > i), and
+ * ms__pair_tiles (internal.h) runs them on threads with the serial bits;
+ * each pair block is still evaluated once. Sums over at least PAIR_OMP_MIN
+ * particles start threads: below, fork, join and the anti-diagonal
+ * barriers cost more than they save (measured: ...). */
 #define PAIR_OMP_MIN 24
-
-static void tiles(size_t n, tile_fn *f, void *ctx) {
-  int nt = n >= PAIR_OMP_MIN ? ms__threads() : 1;
-  if (nt <= 1) {
-    f(ctx, 0, n, 0, n);
-    return;
-  }
-  /* K tiles a side: more tiles balance the threads better (the diagonal
-   * tiles have half the pairs), each of the 2K - 1 anti-diagonals costs a
-   * barrier (~1 us). A model of both (pair 0.7 us, barrier 1.5 us) puts the
-   * best K near n / 3, at 1.5 (n = 32) to 1.8 (n >= 100) times on 2
-   * threads; the balance gains little beyond 12 tiles per thread. */
-  size_t K = n / 3 < 12 * (size_t)nt ? n / 3 : 12 * (size_t)nt;
-  if (K < 2 * (size_t)nt) K = 2 * (size_t)nt;
-  MS__OMP(parallel num_threads(nt))
-  for (size_t d = 0; d < 2 * K - 1; d++) {
-    size_t lo = d < K ? 0 : d - (K - 1);
-    MS__OMP(for schedule(dynamic, 1))
-    for (size_t I = lo; I <= d / 2; I++) {
-      size_t J = d - I;
-      f(ctx, I * n / K, (I + 1) * n / K, J * n / K, (J + 1) * n / K);
-    }
-  }
-}
 
 typedef struct pair_ctx {
   const ms__unbounded *u;
@@ -205,7 +173,7 @@ static void pair_tile(void *c, size_t i0, size_t i1, size_t j0, size_t j1) {
 static void pair_apply(const ms__unbounded *u, const double *pos, unsigned fwd, unsigned rev,
                        const double *xu, const double *xs, double *yu, double *ys) {
   pair_ctx c = {u, pos, fwd, rev, xu, xs, yu, ys};
-  tiles(u->n, pair_tile, &c);
+  ms__pair_tiles(0, u->n, PAIR_OMP_MIN, pair_tile, &c);
 }
 
 typedef struct full_ctx {
@@ -273,7 +241,7 @@ static void assemble_full(ms__unbounded *u, const double *pos, const double *xu,
   memset(u->W, 0, ls * lu * sizeof(double));
   full_ctx c = {u, pos, xu, yu, M};
   if (!M) {
-    tiles(n, full_tile, &c);
+    ms__pair_tiles(0, n, PAIR_OMP_MIN, full_tile, &c);
     return;
   }
   /* the matrix: every entry is written once, rows go to threads freely */

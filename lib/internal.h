@@ -44,6 +44,41 @@ static inline int ms__threads(void) { return omp_in_parallel() ? 1 : omp_get_max
 static inline int ms__threads(void) { return 1; }
 #endif
 
+/* Pair sums sum_{i<j} over [s, e) that add each pair to rows i and j, on
+ * threads with the serial bits. f(ctx, i0, i1, j0, j1) must do the pairs
+ * i < j with i in [i0, i1), j in [j0, j1), in ascending i then j. The pairs
+ * are cut into K x K tiles and the upper-triangle tiles (I, J) run by
+ * anti-diagonals I + J = d: the tiles of one anti-diagonal touch disjoint
+ * rows (I and J), and every row receives its tiles in ascending order of the
+ * other index, so each output element sees exactly the serial sequence of
+ * additions, whatever the thread count or tiling. Serial below nmin rows.
+ * K near (e - s) / 3: more tiles balance the threads better (the diagonal
+ * tiles have half the pairs), each of the 2K - 1 anti-diagonals costs a
+ * barrier (~1 us); a model of both puts the speed-up on 2 threads at 1.5
+ * (32 rows) to 1.8 (>= 100 rows), and balance gains little beyond 12 tiles
+ * per thread. */
+typedef void ms__tile_fn(void *ctx, size_t i0, size_t i1, size_t j0, size_t j1);
+
+static inline void ms__pair_tiles(size_t s, size_t e, size_t nmin, ms__tile_fn *f, void *ctx) {
+  const size_t n = e - s;
+  const int nt = n >= nmin ? ms__threads() : 1;
+  if (nt <= 1) {
+    f(ctx, s, e, s, e);
+    return;
+  }
+  size_t K = n / 3 < 12 * (size_t)nt ? n / 3 : 12 * (size_t)nt;
+  if (K < 2 * (size_t)nt) K = 2 * (size_t)nt;
+  MS__OMP(parallel num_threads(nt))
+  for (size_t d = 0; d < 2 * K - 1; d++) {
+    size_t lo = d < K ? 0 : d - (K - 1);
+    MS__OMP(for schedule(dynamic, 1))
+    for (size_t I = lo; I <= d / 2; I++) {
+      size_t J = d - I;
+      f(ctx, s + I * n / K, s + (I + 1) * n / K, s + J * n / K, s + (J + 1) * n / K);
+    }
+  }
+}
+
 static inline int ms__finite3(const double v[3]) {
   return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
 }

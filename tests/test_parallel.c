@@ -14,6 +14,7 @@
 
 #include "elastica.h"
 #include "fcm_unbounded.h"
+#include "magnetics.h"
 #include "scene.h"
 
 #include <magswim/magswim.h>
@@ -309,12 +310,63 @@ static void link_forces(void **state) {
   free(f);
 }
 
+/* Magnetic forces of a 400-bead chain (one block above the pair sums'
+ * threshold of 256 beads), by CG (induced field on threads at every
+ * iteration) and dense (forces on threads), on 1 and 2 threads: bit for
+ * bit, moments too. */
+#define NM 400
+
+static void magnetic_run(ms__mag_solver solver, int threads, double *force, double *mom) {
+  double *pos = malloc(3 * NM * sizeof(double)), rad[NM], chi[NM];
+  assert_non_null(pos);
+  ms_rng g = {29};
+  for (size_t i = 0; i < NM; i++) {
+    rad[i] = 1.0;
+    chi[i] = 0.5;
+    /* a wavy chain 2.2 apart: well-separated beads, many neighbours */
+    pos[3 * i] = 2.2 * (double)i;
+    pos[3 * i + 1] = 3.0 * sin(0.05 * (double)i) + ms_rng_range(&g, -0.05, 0.05);
+    pos[3 * i + 2] = ms_rng_range(&g, -0.05, 0.05);
+  }
+  ms__mag_params p;
+  ms__mag_params_default(&p);
+  p.solver = solver;
+  ms__mag *m = NULL;
+  assert_status(ms__mag_create(NM, rad, chi, NULL, &p, &m), MS_OK);
+  const double H[3] = {0.3, 1.0, 0.2};
+  set_threads(threads);
+  assert_status(ms__mag_forces(m, pos, H, 1.0, force), MS_OK);
+  set_threads(1);
+  memcpy(mom, ms__mag_moments(m), 3 * NM * sizeof(double));
+  ms__mag_destroy(m);
+  free(pos);
+}
+
+static void magnetic_forces(void **state) {
+  (void)state;
+  double *buf = malloc(12 * NM * sizeof(double));
+  assert_non_null(buf);
+  double *f1 = buf, *m1 = f1 + 3 * NM, *f2 = m1 + 3 * NM, *m2 = f2 + 3 * NM;
+  const ms__mag_solver sv[2] = {MS__MAG_ITERATIVE, MS__MAG_DENSE};
+  for (int k = 0; k < 2; k++) {
+    magnetic_run(sv[k], 1, f1, m1);
+    magnetic_run(sv[k], 2, f2, m2);
+    assert_same_bits(f2, f1, 3 * NM, "magnetic forces");
+    assert_same_bits(m2, m1, 3 * NM, "magnetic moments");
+    double fmax_ = 0;
+    for (size_t k = 0; k < 3 * NM; k++) fmax_ = fmax(fmax_, fabs(f1[k]));
+    assert_true(fmax_ > 0);
+  }
+  free(buf);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(unbounded_levels),
       cmocka_unit_test(unbounded_mobility),
       cmocka_unit_test(periodic_solve),
       cmocka_unit_test(link_forces),
+      cmocka_unit_test(magnetic_forces),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
