@@ -174,6 +174,14 @@ int main(int argc, char **argv) {
   printf("openmp = 0\n");
 #endif
   printf("repeats = %d\n", reps);
+  /* the machine may be shared: the load says how much of it was free */
+  FILE *la = fopen("/proc/loadavg", "r");
+  double load = -1;
+  if (la) {
+    if (fscanf(la, "%lf", &load) != 1) load = -1;
+    fclose(la);
+  }
+  printf("loadavg_1min_at_start = %.2f\n", load);
 
   /* (a) two swimmers, stepper */
   const int warm = 20, steps = 100;
