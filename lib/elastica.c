@@ -128,7 +128,7 @@ typedef struct link_out {
   double F[3], ti[3], tj[3], chk, err;
 } link_out;
 
-#define LINK_OMP_MIN 512
+#define LINK_OMP_MIN 256
 
 void ms__elastica_forces(size_t nlinks, const ms__link *links, const double *penalty,
                          const double *pos, const double *axes, const double *radius,
@@ -142,8 +142,9 @@ void ms__elastica_forces(size_t nlinks, const ms__link *links, const double *pen
   /* With OpenMP and many links, a chunk of links is evaluated on threads
    * into a stack buffer, then added to the beads serially in link order:
    * a bead shared by two links gets the serial sequence of additions, so
-   * the result is the serial one bit for bit. Below LINK_OMP_MIN links the
-   * fork and join cost more than the evaluations (bench_parallel). */
+   * the result is the serial one bit for bit. LINK_OMP_MIN: measured on 2
+   * idle cores with the threshold removed, speed-up 0.8-0.9 for 16-32
+   * links, 1.1 for 64-128, 1.4 for 256-512 (one swimmer has 15 links). */
   enum { CHUNK = 256 };
   link_out buf[CHUNK];
   for (size_t n0 = 0; n0 < nlinks; n0 += CHUNK) {

@@ -18,11 +18,14 @@
 /* Threads (OpenMP builds): every loop below that runs on threads gives the
  * serial result bit for bit (each output has one writer and sees the
  * serial order of additions). Particle loops start threads from
- * SPEC_OMP_MIN particles, grid loops from GRID_OMP_MIN doubles per
- * component (a 32^3 grid); below, fork and join cost more than the loop
- * (measured with bench_parallel). */
-#define SPEC_OMP_MIN 64
-#define GRID_OMP_MIN ((size_t)32 * 32 * 34)
+ * SPEC_OMP_MIN particles, grid loops and FFTW plans from GRID_OMP_MIN
+ * doubles per component (a 24^3 grid). Measured on 2 idle cores with both
+ * thresholds removed, speed-up of a forces + torques solve: 1.3 on a 24^3
+ * grid (16 particles), 1.3-1.4 on 35^3 and 48^3, 1.5-1.7 on 60^3 for 16
+ * to 256 particles. A particle's stencil is ~1e3 grid points (us of work),
+ * so 16 of them pay for a fork and join. */
+#define SPEC_OMP_MIN 16
+#define GRID_OMP_MIN ((size_t)24 * 24 * 26)
 
 /* Orthonormal (Frobenius) basis of symmetric traceless 3x3 tensors: the five
  * stresslet coordinates. Orthonormality keeps the CG operator symmetric. */
@@ -613,7 +616,7 @@ static void spread(ms__spectral *s, const double *F, const double *T, const doub
    * order and adds only the part of each stencil that falls in its slab, so
    * every grid value receives the serial sequence of additions (the same
    * bits for any thread count) and no two threads write the same point. */
-  MS__OMP(parallel if(s->n >= SPEC_OMP_MIN))
+  MS__OMP(parallel if(s->n >= SPEC_OMP_MIN || s->m >= GRID_OMP_MIN))
   {
     int nt = 1, t = 0;
 #ifdef MS_HAVE_OPENMP

@@ -123,8 +123,10 @@ static inline double *gvec(double *u6, double *s5, size_t i, int g) {
  * ascending order (j < i through the transposed blocks, then j > i), and
  * ms__pair_tiles (internal.h) runs them on threads with the serial bits;
  * each pair block is still evaluated once. Sums over at least PAIR_OMP_MIN
- * particles start threads: below, fork, join and the anti-diagonal
- * barriers cost more than they save (measured: ...). */
+ * particles start threads. Measured on 2 idle cores with the threshold
+ * removed, speed-up of a solve: 0.8-1.0 for 8-12 particles, 0.9-1.3 for 16
+ * (one swimmer: not worth the risk), 1.2-1.3 for 20, 1.3-1.4 for 24, 1.5
+ * for 32. */
 #define PAIR_OMP_MIN 24
 
 typedef struct pair_ctx {

@@ -233,7 +233,9 @@ ms_status ms__mag_create(size_t np, const double *radius, const double *chi, con
  * variable of the serial loop, live in acc between tiles and are added to
  * row i after all pairs, as the serial loop adds them after the j < i ones.
  * Blocks from MAG_OMP_MIN beads: a pair costs ~10 ns here, 70 times less
- * than an FCM pair, so the threshold is higher (measured: ...). */
+ * than an FCM pair, so the threshold is higher. Measured on 2 idle cores
+ * with the threshold removed, speed-up of a CG solve with its forces: 0.4
+ * for 32 beads, 0.5 for 64, 0.9 for 128, 1.5 for 256 and 512. */
 #define MAG_OMP_MIN 256
 
 typedef struct mag_ctx {

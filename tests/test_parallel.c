@@ -178,7 +178,7 @@ static void unbounded_mobility(void **state) {
   free(M2);
 }
 
-/* Periodic: 300 particles (above the spectral threshold of 64) at volume
+/* Periodic: 300 particles (above the spectral threshold of 16) at volume
  * fraction ~0.02, forces and full levels. The spreading, interpolation and
  * wavenumber loops give the serial bits. The FFTs on 2 threads run a plan
  * FFTW made for 2 threads: the same codelets on split loops, so far the
@@ -214,7 +214,7 @@ static void periodic_run(ms_fcm_level level, int threads, double *vel, double *r
   assert_status(ms_fluid_create(&p, NP, radii, &f), MS_OK);
   ms_fluid_params got;
   assert_status(ms_fluid_get_params(f, &got), MS_OK);
-  /* above the grid threshold (32^3), so the FFTs and grid loops use threads */
+  /* above the grid threshold (24^3), so the FFTs and grid loops use threads */
   assert_true(got.grid[0] >= 32 && got.grid[1] >= 32 && got.grid[2] >= 32);
   assert_status(ms_fluid_solve(f, pos, F, T, vel, rot), MS_OK);
   set_threads(1);
