@@ -72,7 +72,7 @@ static void scene(size_t n, double L, uint64_t seed, double *pos, double *radii)
   }
 }
 
-/* 48 particles: above the pair sums' thread threshold (24), 8 tiles a side
+/* 48 particles: above the pair sums' thread threshold (24), 16 tiles a side
  * with 2 threads, so the anti-diagonal schedule is exercised for real. */
 #define NU 48
 
