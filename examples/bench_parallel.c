@@ -1,7 +1,7 @@
 /* Speed-up of the OpenMP kernels: each figure is timed with 1 and with 2
- * threads (omp_set_num_threads) in this one process, alternating, repeated,
- * best of the repeats (wall time, CLOCK_MONOTONIC), so a shared machine's
- * noise hits both alike. Scenes:
+ * threads (omp_set_num_threads) in this one process, alternating in short
+ * windows, fastest window of each (wall time, CLOCK_MONOTONIC): other work
+ * on a shared machine only lengthens windows. Scenes:
  *  - two default swimmers side by side 20a apart (full level, implicit
  *    stepper with default parameters): seconds per step, and the bare
  *    ms_fluid_solve and mobility matrix of their 32 particles;
@@ -12,7 +12,9 @@
  * Also the largest difference between the 1- and 2-thread results relative
  * to the largest value (the kernels are built to give the serial bits, so 0
  * is expected; see tests/test_parallel.c). Output: `key = value` lines.
- * Usage: bench_parallel [repeats]. Run with OPENBLAS_NUM_THREADS=1 (set here
+ * Usage: bench_parallel [repeats] (default 3: 10 x repeats blocks of 10
+ * steps, 5 x repeats windows of 0.02 s per solve, repeats periodic solves
+ * per thread count). Run with OPENBLAS_NUM_THREADS=1 (set here
  * too): OpenBLAS's threads would fight OpenMP's for the cores. */
 #include "fluid_internal.h"
 
@@ -92,23 +94,50 @@ static int pair_create(pair_scene *p) {
          ms_stepper_create(&tp, p->sw, 2, p->field, p->fluid, &p->st) != MS_OK;
 }
 
-/* Seconds per step; the final positions (96 doubles) into pos. */
-static double pair_steps(int nt, int warm, int steps, double *pos) {
-  pair_scene p;
-  double t = NAN;
-  threads(nt);
-  if (pair_create(&p) == 0) {
-    int ok = 1;
-    for (int k = 0; k < warm && ok; k++) ok = ms_stepper_step(p.st) == MS_OK;
-    double t0 = now();
-    for (int k = 0; k < steps && ok; k++) ok = ms_stepper_step(p.st) == MS_OK;
-    if (ok) t = (now() - t0) / steps;
-    ms_swimmer_get_positions(p.sw[0], pos, 48);
-    ms_swimmer_get_positions(p.sw[1], pos + 48, 48);
+/* Two copies of the scene, one stepped on 1 thread and one on 2, in
+ * alternating blocks of `block` steps after `warm` steps each. Both take
+ * the same trajectory (the same bits), so block k costs both the same
+ * work: t[0], t[1] get the fastest block of each, per step (bursts of
+ * other work on a shared machine only lengthen blocks), med the median of
+ * the per-block ratios; pos the final positions of both (2 x 96). */
+static int pair_steps(int warm, int block, int nblock, double t[2], double *med, double *pos) {
+  pair_scene p[2];
+  int ok = 1;
+  double *ratio = malloc((size_t)nblock * sizeof(double));
+  for (int k = 0; k < 2; k++) ok = pair_create(&p[k]) == 0 && ok;
+  for (int k = 0; k < 2 && ok; k++) {
+    threads(k + 1);
+    for (int i = 0; i < warm && ok; i++) ok = ms_stepper_step(p[k].st) == MS_OK;
   }
-  pair_destroy(&p);
+  t[0] = t[1] = INFINITY;
+  for (int b = 0; b < nblock && ok && ratio; b++) {
+    double tb[2];
+    for (int k = 0; k < 2 && ok; k++) {
+      threads(k + 1);
+      double t0 = now();
+      for (int i = 0; i < block && ok; i++) ok = ms_stepper_step(p[k].st) == MS_OK;
+      tb[k] = (now() - t0) / block;
+      t[k] = fmin(t[k], tb[k]);
+    }
+    ratio[b] = tb[0] / tb[1];
+  }
   threads(1);
-  return t;
+  if (ok && ratio) {
+    for (int i = 1; i < nblock; i++) /* insertion sort: a few dozen values */
+      for (int j = i; j > 0 && ratio[j - 1] > ratio[j]; j--) {
+        double x = ratio[j];
+        ratio[j] = ratio[j - 1];
+        ratio[j - 1] = x;
+      }
+    *med = ratio[nblock / 2];
+  }
+  for (int k = 0; k < 2; k++) {
+    ms_swimmer_get_positions(p[k].sw[0], pos + 96 * k, 48);
+    ms_swimmer_get_positions(p[k].sw[1], pos + 96 * k + 48, 48);
+    pair_destroy(&p[k]);
+  }
+  free(ratio);
+  return ok && ratio ? 0 : 1;
 }
 
 /* ---- Bare solves: seconds per call, best of `rounds` batches. ---- */
@@ -184,12 +213,12 @@ int main(int argc, char **argv) {
   printf("loadavg_1min_at_start = %.2f\n", load);
 
   /* (a) two swimmers, stepper */
-  const int warm = 20, steps = 100;
-  double best[2] = {INFINITY, INFINITY}, pos[2][96];
-  for (int r = 0; r < reps; r++)
-    for (int k = 0; k < 2; k++) best[k] = fmin(best[k], pair_steps(k + 1, warm, steps, pos[k]));
-  printf("pair_steps_timed = %d\n", steps);
-  report("pair_step", "s", best, max_rel(pos[1], pos[0], 96));
+  const int warm = 20, block = 10, nblock = 10 * reps;
+  double best[2], med = NAN, pos[2 * 96];
+  if (pair_steps(warm, block, nblock, best, &med, pos)) return 1;
+  printf("pair_steps_timed = %d\n", block * nblock);
+  report("pair_step", "s", best, max_rel(pos + 96, pos, 96));
+  printf("pair_step_speedup_median_of_blocks = %.2f\n", med);
 
   /* the bare solve and matrix of those 32 particles, and of one swimmer */
   pair_scene p;
@@ -213,13 +242,13 @@ int main(int argc, char **argv) {
       ms_fluid *f = NULL;
       if (ms_fluid_create(&qp, (size_t)n, radii, &f) != MS_OK) return 1;
       double ts[2] = {INFINITY, INFINITY}, tm[2] = {INFINITY, INFINITY};
-      for (int r = 0; r < reps; r++)
+      for (int r = 0; r < 5 * reps; r++)
         for (int k = 0; k < 2; k++) {
           threads(k + 1);
           solve_case c = {f, (size_t)n, x, F, T, V[k], O[k], NULL};
-          ts[k] = fmin(ts[k], time_calls(&c, 0.1));
+          ts[k] = fmin(ts[k], time_calls(&c, 0.02));
           c.M = M + k * 36 * 32 * 32;
-          tm[k] = fmin(tm[k], time_calls(&c, 0.1));
+          tm[k] = fmin(tm[k], time_calls(&c, 0.02));
         }
       threads(1);
       char key[64];
@@ -265,7 +294,7 @@ int main(int argc, char **argv) {
     for (int k = 0; k < 2; k++) {
       threads(k + 1);
       solve_case c = {pf[k], n, X, FF, TT, VV[k], OO[k], NULL};
-      tp[k] = fmin(tp[k], time_calls(&c, 0.5));
+      tp[k] = fmin(tp[k], time_calls(&c, 0.0));
     }
   threads(1);
   report("periodic_solve", "s", tp, fmax(max_rel(VV[1], VV[0], 3 * n), max_rel(OO[1], OO[0], 3 * n)));
