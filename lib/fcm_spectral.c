@@ -538,8 +538,6 @@ static void dipole(const double *T, const double *S, double G[9]) {
   }
 }
 
-/* Force density of eq. (12) on the grid: F Delta + G . grad Xi, per particle
- * a P^3 loop of products of the precomputed 1D weights. */
 /* The part of spread() that lands on the x planes [x0, x1). */
 static void spread_slab(ms__spectral *s, const double *F, const double *T, const double *S, int x0,
                         int x1) {
@@ -609,6 +607,8 @@ static void spread_slab(ms__spectral *s, const double *F, const double *T, const
   }
 }
 
+/* Force density of eq. (12) on the grid: F Delta + G . grad Xi, per particle
+ * a P^3 loop of products of the precomputed 1D weights. */
 static void spread(ms__spectral *s, const double *F, const double *T, const double *S) {
   double t0 = now();
   const size_t plane = (size_t)s->ng[1] * 2 * s->nzc;
