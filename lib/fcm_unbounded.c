@@ -455,8 +455,9 @@ void ms__unbounded_velocity_at(const ms__unbounded *u, const double *pos, const 
   unsigned mask = MS__FCM_BLK(0, 0);
   if (u->level >= MS_FCM_TORQUES && torque) mask |= MS__FCM_BLK(0, 1);
   if (u->level == MS_FCM_FULL) mask |= MS__FCM_BLK(0, 2);
-  /* each point is independent: any split over threads gives the serial bits */
-  MS__OMP(parallel for schedule(static) if(m * u->n >= 16 * PAIR_OMP_MIN * PAIR_OMP_MIN))
+  /* each point is independent: any split over threads gives the serial
+   * bits; threads from the couplings of the pair sums' threshold (24^2 / 2) */
+  MS__OMP(parallel for schedule(static) if(m * u->n >= PAIR_OMP_MIN * PAIR_OMP_MIN / 2))
   for (size_t p = 0; p < m; p++) {
     double B[MS__FCM_NC * MS__FCM_NC];
     double v[3] = {0, 0, 0};

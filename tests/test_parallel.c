@@ -76,8 +76,10 @@ static void scene(size_t n, double L, uint64_t seed, double *pos, double *radii)
  * with 2 threads, so the anti-diagonal schedule is exercised for real. */
 #define NU 48
 
+#define NPT 40 /* flow points */
+
 typedef struct unb_out {
-  double vel[3 * NU], rot[3 * NU], s5[5 * NU];
+  double vel[3 * NU], rot[3 * NU], s5[5 * NU], flow[3 * NPT];
 } unb_out;
 
 static void unbounded_run(ms_fcm_level level, size_t dense_max, int threads, unb_out *o) {
@@ -99,6 +101,9 @@ static void unbounded_run(ms_fcm_level level, size_t dense_max, int threads, unb
   set_threads(threads);
   memset(o, 0, sizeof *o);
   assert_status(ms__unbounded_solve(u, pos, F, T, E, o->s5, o->vel, o->rot, msg), MS_OK);
+  double pts[3 * NPT];
+  for (size_t k = 0; k < 3 * NPT; k++) pts[k] = ms_rng_range(&g, -10, 40);
+  ms__unbounded_velocity_at(u, pos, F, T, o->s5, E, NPT, pts, o->flow);
   set_threads(1);
   ms__unbounded_destroy(u);
 }
@@ -120,6 +125,7 @@ static void unbounded_levels(void **state) {
     assert_same_bits(b.vel, a.vel, 3 * NU, c[k].name);
     assert_same_bits(b.rot, a.rot, 3 * NU, c[k].name);
     assert_same_bits(b.s5, a.s5, 5 * NU, c[k].name);
+    assert_same_bits(b.flow, a.flow, 3 * NPT, c[k].name);
     test_note("unbounded %s: 1 and 2 threads bit for bit\n", c[k].name);
   }
 }
