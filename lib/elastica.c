@@ -128,6 +128,44 @@ typedef struct link_out {
   double F[3], ti[3], tj[3], chk, err;
 } link_out;
 
+static inline void link_force(const ms__link *lk, const double *penalty, const double *pos,
+                              const double *axes, const double *radius, link_out *o) {
+  link_eval e;
+  eval_link(lk, penalty, pos, axes, radius, &e);
+  for (int c = 0; c < 3; c++) {
+    o->F[c] = e.F[c];
+    o->ti[c] = e.ti[c];
+    o->tj[c] = e.tj[c];
+  }
+  /* Every input reaches lambda or c, so one sum catches NaN/Inf anywhere. */
+  o->chk = e.lam[0] + e.lam[1] + e.lam[2] + e.c[0] + e.c[1] + e.c[2];
+  o->err = fabs(e.d[0] - lk->length) * e.il;
+}
+
+static inline void link_add(const ms__link *lk, const link_out *o, double *force, double *torque,
+                            double *worst, int *bad) {
+  double *fi = force + 3 * lk->i, *fj = force + 3 * lk->j;
+  double *gi = torque + 3 * lk->i, *gj = torque + 3 * lk->j;
+  for (int c = 0; c < 3; c++) {
+    fi[c] += o->F[c]; /* (10): F^{n-1} = F, F^n = -F */
+    fj[c] -= o->F[c];
+    gi[c] += o->ti[c];
+    gj[c] += o->tj[c];
+  }
+  if (!isfinite(o->chk) || !isfinite(o->err))
+    *bad = 1;
+  else if (o->err > *worst)
+    *worst = o->err;
+}
+
+/* With OpenMP and at least LINK_OMP_MIN links, chunks of links are
+ * evaluated on threads into a stack buffer, then added to the beads
+ * serially in link order: a bead shared by two links gets the serial
+ * sequence of additions, so the result is the serial one bit for bit.
+ * Measured on 2 idle cores with the threshold removed, speed-up 0.8-0.9
+ * for 16-32 links, 1.1 for 64-128, 1.4 for 256-512 (one swimmer has 15
+ * links, 0.6 us: below the threshold not even a parallel region is
+ * entered). */
 #define LINK_OMP_MIN 256
 
 void ms__elastica_forces(size_t nlinks, const ms__link *links, const double *penalty,
@@ -139,46 +177,21 @@ void ms__elastica_forces(size_t nlinks, const ms__link *links, const double *pen
   }
   double worst = 0.0;
   int bad = 0;
-  /* With OpenMP and many links, a chunk of links is evaluated on threads
-   * into a stack buffer, then added to the beads serially in link order:
-   * a bead shared by two links gets the serial sequence of additions, so
-   * the result is the serial one bit for bit. LINK_OMP_MIN: measured on 2
-   * idle cores with the threshold removed, speed-up 0.8-0.9 for 16-32
-   * links, 1.1 for 64-128, 1.4 for 256-512 (one swimmer has 15 links). */
-  enum { CHUNK = 256 };
-  link_out buf[CHUNK];
-  for (size_t n0 = 0; n0 < nlinks; n0 += CHUNK) {
-    const size_t nc = nlinks - n0 < CHUNK ? nlinks - n0 : CHUNK;
-    MS__OMP(parallel for schedule(static) if(nlinks >= LINK_OMP_MIN))
-    for (size_t k = 0; k < nc; k++) {
-      const size_t n = n0 + k;
-      link_eval e;
-      eval_link(&links[n], penalty ? penalty + n : NULL, pos, axes, radius, &e);
-      link_out *o = &buf[k];
-      for (int c = 0; c < 3; c++) {
-        o->F[c] = e.F[c];
-        o->ti[c] = e.ti[c];
-        o->tj[c] = e.tj[c];
-      }
-      /* Every input reaches lambda or c, so one sum catches NaN/Inf anywhere. */
-      o->chk = e.lam[0] + e.lam[1] + e.lam[2] + e.c[0] + e.c[1] + e.c[2];
-      o->err = fabs(e.d[0] - links[n].length) * e.il;
+  if (nlinks < LINK_OMP_MIN || ms__threads() <= 1) {
+    for (size_t n = 0; n < nlinks; n++) {
+      link_out o;
+      link_force(&links[n], penalty ? penalty + n : NULL, pos, axes, radius, &o);
+      link_add(&links[n], &o, force, torque, &worst, &bad);
     }
-    for (size_t k = 0; k < nc; k++) {
-      const ms__link *lk = &links[n0 + k];
-      const link_out *o = &buf[k];
-      double *fi = force + 3 * lk->i, *fj = force + 3 * lk->j;
-      double *gi = torque + 3 * lk->i, *gj = torque + 3 * lk->j;
-      for (int c = 0; c < 3; c++) {
-        fi[c] += o->F[c]; /* (10): F^{n-1} = F, F^n = -F */
-        fj[c] -= o->F[c];
-        gi[c] += o->ti[c];
-        gj[c] += o->tj[c];
-      }
-      if (!isfinite(o->chk) || !isfinite(o->err))
-        bad = 1;
-      else if (o->err > worst)
-        worst = o->err;
+  } else {
+    enum { CHUNK = 256 };
+    link_out buf[CHUNK];
+    for (size_t n0 = 0; n0 < nlinks; n0 += CHUNK) {
+      const size_t nc = nlinks - n0 < CHUNK ? nlinks - n0 : CHUNK;
+      MS__OMP(parallel for schedule(static))
+      for (size_t k = 0; k < nc; k++)
+        link_force(&links[n0 + k], penalty ? penalty + n0 + k : NULL, pos, axes, radius, &buf[k]);
+      for (size_t k = 0; k < nc; k++) link_add(&links[n0 + k], &buf[k], force, torque, &worst, &bad);
     }
   }
   if (max_len_err) *max_len_err = bad ? INFINITY : worst;
