@@ -119,15 +119,34 @@ static inline double *gvec(double *u6, double *s5, size_t i, int g) {
   return g < 2 ? u6 + 6 * i + 3 * g : s5 + 5 * i;
 }
 
-/* y += sum over pairs: for (rg, cg) in fwd, y_i[rg] += B_ij[rg][cg] x_j[cg];
- * for (rg, cg) in rev, y_j[rg] += B_ji[rg][cg] x_i[cg] with
- * B_ji[rg][cg] = B_ij[cg][rg]^T. Arrays of unused groups may be NULL. */
-static void pair_apply(const ms__unbounded *u, const double *pos, unsigned fwd, unsigned rev,
-                       const double *xu, const double *xs, double *yu, double *ys) {
-  const unsigned need = fwd | ms__fcm_mask_transpose(rev);
+/* ---- Threads: the pair sums below accumulate each output row over j in
+ * ascending order (j < i through the transposed blocks, then j > i), and
+ * ms__pair_tiles (internal.h) runs them on threads with the serial bits;
+ * each pair block is still evaluated once. Sums over at least PAIR_OMP_MIN
+ * particles start threads. Measured on 2 idle cores with the threshold
+ * removed, speed-up of a solve: 0.8-1.0 for 8-12 particles, 0.9-1.3 for 16
+ * (one swimmer: not worth the risk), 1.2-1.3 for 20, 1.3-1.4 for 24, 1.5
+ * for 32. */
+#define PAIR_OMP_MIN 24
+
+typedef struct pair_ctx {
+  const ms__unbounded *u;
+  const double *pos;
+  unsigned fwd, rev;
+  const double *xu, *xs;
+  double *yu, *ys;
+} pair_ctx;
+
+/* pair_apply on the pairs i < j with i in [i0, i1), j in [j0, j1). */
+static void pair_tile(void *c, size_t i0, size_t i1, size_t j0, size_t j1) {
+  const pair_ctx *p = c;
+  const ms__unbounded *u = p->u;
+  const double *pos = p->pos, *xu = p->xu, *xs = p->xs;
+  double *yu = p->yu, *ys = p->ys;
+  const unsigned fwd = p->fwd, rev = p->rev, need = fwd | ms__fcm_mask_transpose(rev);
   double B[MS__FCM_NC * MS__FCM_NC];
-  for (size_t i = 0; i < u->n; i++)
-    for (size_t j = i + 1; j < u->n; j++) {
+  for (size_t i = i0; i < i1; i++)
+    for (size_t j = j0 > i + 1 ? j0 : i + 1; j < j1; j++) {
       const double x[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
                            pos[3 * i + 2] - pos[3 * j + 2]};
       ms__fcm_pair_block(x, &u->w[i], &u->w[j], need, u->eta, B);
@@ -150,23 +169,41 @@ static void pair_apply(const ms__unbounded *u, const double *pos, unsigned fwd, 
     }
 }
 
-/* Full level, dense: assembles M_SS into D, M_SU into W and either adds
- * M_UU xu to yu (xu != NULL) or writes M_UU into M (6n x 6n). Self terms
- * included. */
-static void assemble_full(ms__unbounded *u, const double *pos, const double *xu, double *yu,
-                          double *M) {
+/* y += sum over pairs: for (rg, cg) in fwd, y_i[rg] += B_ij[rg][cg] x_j[cg];
+ * for (rg, cg) in rev, y_j[rg] += B_ji[rg][cg] x_i[cg] with
+ * B_ji[rg][cg] = B_ij[cg][rg]^T. Arrays of unused groups may be NULL. */
+static void pair_apply(const ms__unbounded *u, const double *pos, unsigned fwd, unsigned rev,
+                       const double *xu, const double *xs, double *yu, double *ys) {
+  pair_ctx c = {u, pos, fwd, rev, xu, xs, yu, ys};
+  ms__pair_tiles(0, u->n, PAIR_OMP_MIN, pair_tile, &c);
+}
+
+typedef struct full_ctx {
+  ms__unbounded *u;
+  const double *pos, *xu;
+  double *yu, *M;
+} full_ctx;
+
+/* assemble_full on the pairs i < j with i in [i0, i1), j in [j0, j1); the
+ * self terms of row i with the tile that holds column i, before its pairs
+ * j > i. */
+static void full_tile(void *c, size_t i0, size_t i1, size_t j0, size_t j1) {
+  const full_ctx *p = c;
+  ms__unbounded *u = p->u;
+  const double *pos = p->pos, *xu = p->xu;
+  double *yu = p->yu, *M = p->M;
   const size_t n = u->n, ls = 5 * n, lu = 6 * n;
   double B[MS__FCM_NC * MS__FCM_NC];
-  memset(u->D, 0, ls * ls * sizeof(double));
-  memset(u->W, 0, ls * lu * sizeof(double));
-  for (size_t i = 0; i < n; i++) {
-    for (int k = 0; k < 5; k++) u->D[(5 * i + k) * (ls + 1)] = u->self[3 * i + 2];
-    for (int k = 0; k < 6; k++) {
-      double m = u->self[3 * i + k / 3];
-      if (M) M[(6 * i + k) * (lu + 1)] = m;
-      else yu[6 * i + k] += m * xu[6 * i + k];
+  for (size_t i = i0; i < i1; i++) {
+    if (j0 <= i) {
+      for (int k = 0; k < 5; k++) u->D[(5 * i + k) * (ls + 1)] = u->self[3 * i + 2];
+      for (int k = 0; k < 6; k++) {
+        double m = u->self[3 * i + k / 3];
+        if (M) M[(6 * i + k) * (lu + 1)] = m;
+        else yu[6 * i + k] += m * xu[6 * i + k];
+      }
     }
-    for (size_t j = i + 1; j < n; j++) {
+    for (size_t j = j0 > i + 1 ? j0 : i + 1; j < j1; j++) {
       const double x[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
                            pos[3 * i + 2] - pos[3 * j + 2]};
       ms__fcm_pair_block(x, &u->w[i], &u->w[j], MS__FCM_ALL, u->eta, B);
@@ -194,6 +231,24 @@ static void assemble_full(ms__unbounded *u, const double *pos, const double *xu,
       }
     }
   }
+}
+
+/* Full level, dense: assembles M_SS into D, M_SU into W and either adds
+ * M_UU xu to yu (xu != NULL) or writes M_UU into M (6n x 6n). Self terms
+ * included. */
+static void assemble_full(ms__unbounded *u, const double *pos, const double *xu, double *yu,
+                          double *M) {
+  const size_t n = u->n, ls = 5 * n, lu = 6 * n;
+  memset(u->D, 0, ls * ls * sizeof(double));
+  memset(u->W, 0, ls * lu * sizeof(double));
+  full_ctx c = {u, pos, xu, yu, M};
+  if (!M) {
+    ms__pair_tiles(0, n, PAIR_OMP_MIN, full_tile, &c);
+    return;
+  }
+  /* the matrix: every entry is written once, rows go to threads freely */
+  MS__OMP(parallel for schedule(dynamic, 1) if(n >= PAIR_OMP_MIN))
+  for (size_t i = 0; i < n; i++) full_tile(&c, i, i + 1, 0, n);
 }
 
 /* q = M_SS v (matrix-free). */
@@ -358,8 +413,10 @@ ms_status ms__unbounded_mobility(ms__unbounded *u, const double *pos, double *M,
   memset(M, 0, lu * lu * sizeof(double));
   if (u->level != MS_FCM_FULL) {
     const unsigned mask = u->level == MS_FCM_FORCES ? BLK_FORCES : BLK_UU;
-    double B[MS__FCM_NC * MS__FCM_NC];
+    /* every entry is written once: rows can go to threads in any order */
+    MS__OMP(parallel for schedule(dynamic, 1) if(n >= PAIR_OMP_MIN))
     for (size_t i = 0; i < n; i++) {
+      double B[MS__FCM_NC * MS__FCM_NC];
       for (int k = 0; k < 6; k++) M[(6 * i + k) * (lu + 1)] = u->self[3 * i + k / 3];
       for (size_t j = i + 1; j < n; j++) {
         const double x[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
@@ -398,8 +455,11 @@ void ms__unbounded_velocity_at(const ms__unbounded *u, const double *pos, const 
   unsigned mask = MS__FCM_BLK(0, 0);
   if (u->level >= MS_FCM_TORQUES && torque) mask |= MS__FCM_BLK(0, 1);
   if (u->level == MS_FCM_FULL) mask |= MS__FCM_BLK(0, 2);
-  double B[MS__FCM_NC * MS__FCM_NC];
+  /* each point is independent: any split over threads gives the serial
+   * bits; threads from the couplings of the pair sums' threshold (24^2 / 2) */
+  MS__OMP(parallel for schedule(static) if(m * u->n >= PAIR_OMP_MIN * PAIR_OMP_MIN / 2))
   for (size_t p = 0; p < m; p++) {
+    double B[MS__FCM_NC * MS__FCM_NC];
     double v[3] = {0, 0, 0};
     for (size_t j = 0; j < u->n; j++) {
       const double x[3] = {points[3 * p] - pos[3 * j], points[3 * p + 1] - pos[3 * j + 1],

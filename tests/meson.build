@@ -1,10 +1,15 @@
 cmocka_dep = dependency('cmocka')
-test_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP', 'OPENBLAS_NUM_THREADS' : '1'})
+# meson runs two tests at a time on the two cores: one thread each, and
+# waiting threads that sleep, so that no test's barrier spins against
+# another test (tests that want threads, test_parallel, set them).
+test_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP', 'OPENBLAS_NUM_THREADS' : '1',
+                        'OMP_NUM_THREADS' : '1', 'OMP_WAIT_POLICY' : 'passive'})
 
 # Unit test programs (default suite). A unit's test is built once its file exists.
 foreach t : ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',
              'fcm_unbounded', 'fcm_levels', 'fcm_spectral', 'farfield', 'stepper',
-             'checkpoint', 'swim_short', 'farfield_swimmer', 'sweep', 'fluid_messages', 'pair']
+             'checkpoint', 'swim_short', 'farfield_swimmer', 'sweep', 'fluid_messages', 'pair',
+             'parallel']
   src = 'test_' + t + '.c'
   if fs.is_file(src)
     exe = executable('test_' + t, src, dependencies : [magswim_static_dep, cmocka_dep])
