@@ -85,6 +85,8 @@ void ms_stepper_destroy(ms_stepper *s) {
   free(s->ipiv);
   free(s->Jf);
   free(s->rf);
+  free(s->Mf);
+  free(s->Kf);
   free(s->snapshot);
   free(s->swimmers);
   free(s);
@@ -271,7 +273,14 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
     s->J = alloc_doubles(nd * nd, &fail);
     s->Jf = malloc(nd * nd * sizeof(float));
     s->rf = malloc(nd * sizeof(float));
-    if (!s->Jf || !s->rf) fail = 1;
+    s->Mf = malloc(nd * nd * sizeof(float));
+    size_t big = 0; /* the largest swimmer's degrees of freedom */
+    for (size_t g = 0; g < nswim; g++) {
+      size_t k = 6 * (s->scene.first[g + 1] - s->scene.first[g]);
+      if (k > big) big = k;
+    }
+    s->Kf = malloc(big * big * sizeof(float));
+    if (!s->Jf || !s->rf || !s->Mf || !s->Kf) fail = 1;
     s->ipiv = calloc(nd, sizeof(int));
     if (!s->ipiv) fail = 1;
     s->u = alloc_doubles(nd, &fail);

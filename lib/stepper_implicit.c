@@ -190,11 +190,33 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
   double c0 = ms__clock();
   size_t nn = nd * nd;
   for (size_t i = 0; i < nn; i++) s->K[i] += s->Kmag[i];
-  /* J = I - ch M K, column by column over the nonzeros of K: the links
-   * couple neighbours only and the magnetic part acts on bead positions
-   * within a swimmer, so K has a few dozen nonzeros per column where a
-   * dense product would spend nd */
   int n = (int)nd, info = 0, one = 1;
+  s->lu_single = single;
+  if (single) {
+    /* K is block diagonal by swimmer (links and the magnetic part act
+     * within one), so J's columns of swimmer g are I - ch M[:, g] K_gg: one
+     * single-precision product per swimmer, at matrix-product speed */
+    for (size_t i = 0; i < nd * nd; i++) s->Mf[i] = (float)s->M[i];
+    for (size_t g = 0; g < s->nswim; g++) {
+      size_t g0 = 6 * s->scene.first[g], m = 6 * s->scene.first[g + 1] - g0;
+      for (size_t c = 0; c < m; c++)
+        for (size_t r = 0; r < m; r++) s->Kf[c * m + r] = (float)s->K[(g0 + c) * nd + g0 + r];
+      int mi = (int)m;
+      float alpha = (float)-ch, beta = 0.0f;
+      sgemm_("N", "N", &n, &mi, &mi, &alpha, s->Mf + g0 * nd, &n, s->Kf, &mi, &beta,
+             s->Jf + g0 * nd, &n);
+    }
+    for (size_t c = 0; c < nd; c++) s->Jf[c * nd + c] += 1.0f;
+    sgetrf_(&n, &n, s->Jf, &n, s->ipiv, &info);
+    s->prof[MS__P_LINALG] += ms__clock() - c0;
+    s->jac_builds++;
+    if (info != 0)
+      return ms__fail(s->msg, MS_ERR_LINALG, "Newton matrix is singular (sgetrf info %d)", info);
+    return MS_OK;
+  }
+  /* in double: column by column over the nonzeros of K (the links couple
+   * neighbours only and the magnetic part acts on bead positions within a
+   * swimmer, so K has a few dozen nonzeros per column) */
   for (size_t c = 0; c < nd; c++) {
     double *jc = s->J + c * nd;
     const double *kc = s->K + c * nd;
@@ -206,13 +228,7 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
     }
     jc[c] += 1.0;
   }
-  s->lu_single = single;
-  if (single) {
-    for (size_t i = 0; i < nd * nd; i++) s->Jf[i] = (float)s->J[i];
-    sgetrf_(&n, &n, s->Jf, &n, s->ipiv, &info);
-  } else {
-    dgetrf_(&n, &n, s->J, &n, s->ipiv, &info);
-  }
+  dgetrf_(&n, &n, s->J, &n, s->ipiv, &info);
   s->prof[MS__P_LINALG] += ms__clock() - c0;
   s->jac_builds++;
   if (info != 0)

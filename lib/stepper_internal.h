@@ -71,6 +71,7 @@ struct ms_stepper {
   size_t ndof;                          /* 6np */
   double *M, *K, *Kmag, *J;             /* ndof x ndof, column-major */
   float *Jf, *rf;                       /* J in single precision (ndof^2), a vector (ndof) */
+  float *Mf, *Kf;                       /* M in single (ndof^2), one swimmer's block of K */
   int *ipiv;
   int lu_single;                        /* the factorisation in ipiv is that of Jf */
   int have_kmag;                        /* Kmag holds a magnetic Jacobian */
