@@ -12,8 +12,8 @@
  *     instead and reports its own U (hours of CPU); with --compare=F it runs
  *     F periods and compares the displacement of every particle with that of
  *     a fine implicit run (T/4000) over the same stretch from the same state;
- *  3. two swimmers side by side against one, full level: alternating
- *     periods of each, the fastest of each compared. */
+ *  3. two swimmers side by side against one, full level: --rounds
+ *     alternating periods of each (3), the fastest of each compared. */
 #include "support.h"
 
 #include <getopt.h>
@@ -141,7 +141,9 @@ int main(int argc, char **argv) {
   long explicit_steps = 20000;
   int explicit_periods = 0;
   double compare = 0;
+  int rounds = 3;
   static const struct option opts[] = {{"explicit-steps", required_argument, 0, 'e'},
+                                       {"rounds", required_argument, 0, 'r'},
                                        {"explicit-periods", required_argument, 0, 'P'},
                                        {"compare", required_argument, 0, 'C'},
                                        {"help", no_argument, 0, 'h'},
@@ -153,9 +155,11 @@ int main(int argc, char **argv) {
     } else if (ch == 'P' && ex_parse_int(optarg, &v) && v > 0) {
       explicit_periods = v;
     } else if (ch == 'C' && ex_parse_double(optarg, &compare) && compare > 0) {
+    } else if (ch == 'r' && ex_parse_int(optarg, &rounds) && rounds > 0) {
     } else {
       fprintf(stderr,
-              "usage: bench_stepper [--explicit-steps=K] [--explicit-periods=P] [--compare=F]\n");
+              "usage: bench_stepper [--explicit-steps=K] [--explicit-periods=P] [--compare=F]\n"
+              "                     [--rounds=R]\n");
       return ch == 'h' ? 0 : 2;
     }
   }
@@ -255,7 +259,7 @@ int main(int argc, char **argv) {
            (U_exp - U_tq) / U_exp);
   }
   ms_profile prof_two;
-  double one_per, pair, two_ratio = pair_ratio(20.0, &fu, 3, &one_per, &pair, &prof_two);
+  double one_per, pair, two_ratio = pair_ratio(20.0, &fu, rounds, &one_per, &pair, &prof_two);
   printf("implicit_s_per_period_one_swimmer_full_interleaved = %.3f\n", one_per);
   printf("implicit_s_per_period_two_swimmers_full = %.3f\n", pair);
   print_profile("two_full", &prof_two);
