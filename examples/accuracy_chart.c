@@ -25,6 +25,9 @@
  * CSV also gives the error against the unbounded run it started from (the
  * box's and the grid's alone).
  *
+ * --periodic-point=I runs only the I-th periodic point (0-based), so that
+ * the points can run as separate processes and their rows be joined.
+ *
  * Writes accuracy_chart.csv (accuracy_chart_periodic.csv with --periodic)
  * and, with gnuplot, accuracy_chart.png into --out-dir (default
  * docs/figures). */
@@ -73,7 +76,7 @@ typedef struct periodic_run {
  * min_periods). A period in a box of two filament lengths costs ten minutes
  * of CPU (each Newton iteration is a periodic solve of a 140^3 grid), so
  * only the first point runs two periods to measure the start's transient. */
-static int periodic_chart(const char *out_dir, double U_ref, int min_periods) {
+static int periodic_chart(const char *out_dir, double U_ref, int min_periods, int only) {
   char path[1024];
   snprintf(path, sizeof path, "%s/accuracy_chart_periodic.csv", out_dir);
   FILE *csv = fopen(path, "w");
@@ -85,6 +88,7 @@ static int periodic_chart(const char *out_dir, double U_ref, int min_periods) {
                "U_unbounded,rel_error_vs_unbounded,last_period_change\n");
   const periodic_run runs[] = {{2, 1e-2, 2}, {2, 1e-3, 1}};
   for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
+    if (only >= 0 && (size_t)only != k) continue;
     ex_config c;
     ex_config_default(&c);
     c.level = MS_FCM_TORQUES;
@@ -136,11 +140,12 @@ static const char *level_name(ms_fcm_level l) {
 
 int main(int argc, char **argv) {
   const char *out_dir = "docs/figures";
-  int plot = 1, explicit_steps = 5000, periodic = 0, periodic_periods = 1;
+  int plot = 1, explicit_steps = 5000, periodic = 0, periodic_periods = 1, only = -1;
   static const struct option opts[] = {{"out-dir", required_argument, 0, 'o'},
                                        {"explicit-steps", required_argument, 0, 'e'},
                                        {"periodic", no_argument, 0, 'p'},
                                        {"periodic-periods", required_argument, 0, 'P'},
+                                       {"periodic-point", required_argument, 0, 'k'},
                                        {"no-plot", no_argument, 0, 'n'},
                                        {"help", no_argument, 0, 'h'},
                                        {0, 0, 0, 0}};
@@ -154,9 +159,11 @@ int main(int argc, char **argv) {
     } else if (ch == 'p') {
       periodic = 1;
     } else if (ch == 'P' && ex_parse_int(optarg, &periodic_periods) && periodic_periods > 0) {
+    } else if (ch == 'k' && ex_parse_int(optarg, &only) && only >= 0) {
+      periodic = 1;
     } else {
       fprintf(stderr, "usage: accuracy_chart [--out-dir=DIR] [--explicit-steps=K] [--periodic]\n"
-                      "                      [--periodic-periods=K] [--no-plot]\n");
+                      "                      [--periodic-periods=K] [--periodic-point=I] [--no-plot]\n");
       return ch == 'h' ? 0 : 2;
     }
   }
@@ -171,7 +178,7 @@ int main(int argc, char **argv) {
   printf("U_reference = %.8f\nU_reference_at_half_the_steps = %.8f\n", U_ref, U_chk);
   printf("reference_relative_change = %.2e\n", fabs(U_chk - U_ref) / U_ref);
   if (periodic) {
-    if (periodic_chart(out_dir, U_ref, periodic_periods)) return 1;
+    if (periodic_chart(out_dir, U_ref, periodic_periods, only)) return 1;
     if (plot) ex_plot(out_dir, "accuracy_chart.gp");
     return 0;
   }
