@@ -6,6 +6,7 @@
  * stepper. Each figure is timed over at least 0.2 s with CLOCK_MONOTONIC.
  * Output: `key = value` lines. Links the static library (internal entry
  * points). Usage: bench_fcm [min_seconds]. */
+#include "threads.h"
 #include "fluid_internal.h"
 
 #include <magswim/fluid.h>
@@ -100,6 +101,7 @@ static int run(size_t n, const double *pos0, const double *radii, ms_fcm_level l
 }
 
 int main(int argc, char **argv) {
+  ex_default_threads();
   double tmin = argc > 1 ? atof(argv[1]) : 0.2;
   if (!(tmin > 0)) tmin = 0.2;
   const char *names[3] = {"forces", "torques", "full"};

@@ -7,6 +7,7 @@
  * timed as a stepper uses them: the field advances by T/400 between calls,
  * so the iterative solver's warm start sees a realistic change. Sections
  * follow one another in main; each prints its own keys. */
+#include "threads.h"
 #include <magswim/magswim.h>
 
 #include "elastica.h"
@@ -243,6 +244,7 @@ static ms_status links_jac_call(void *ctx) {
 }
 
 int main(void) {
+  ex_default_threads();
   int failed = 0;
   const char *thr = getenv("OPENBLAS_NUM_THREADS");
   printf("version = %s\n", ms_version_string());

@@ -23,6 +23,7 @@
  *          one, forces and torques levels: where the grid starts to pay.
  * Links the static library (internal entry points). Single-threaded.
  * The lattice sums below are the same independent reference as the tests'. */
+#include "threads.h"
 #include "fcm_spectral.h"
 
 #include <fftw3.h>
@@ -480,6 +481,7 @@ static void cross(size_t nmax) {
 }
 
 int main(int argc, char **argv) {
+  ex_default_threads();
   int quick = 0;
   size_t nmax = 100000;
   unsigned flags = FFTW_ESTIMATE;

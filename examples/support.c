@@ -1,9 +1,6 @@
 /* Shared code of the example programs; see support.h. */
 #include "support.h"
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include "threads.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -69,22 +66,6 @@ int ex_parse_int(const char *s, int *out) {
   return 1;
 }
 
-/* OpenBLAS (which the library is built on) spins its worker threads on
- * every call; on matrices of a hundred rows that costs far more than it
- * saves (a period of the default swimmer took 23 s instead of 2.7 s on two
- * busy cores). The library's OpenMP kernels gain on an idle machine (1.5x
- * for a periodic solve on two cores) but their waiting threads spin too,
- * and a sweep's worker processes would each start a team on every core.
- * So the examples run one BLAS thread and one OpenMP thread unless the user
- * chose a count (OPENBLAS_NUM_THREADS, OMP_NUM_THREADS). */
-void openblas_set_num_threads(int num_threads);
-static void one_thread(void) {
-  if (!getenv("OPENBLAS_NUM_THREADS")) openblas_set_num_threads(1);
-#ifdef _OPENMP
-  if (!getenv("OMP_NUM_THREADS")) omp_set_num_threads(1);
-#endif
-}
-
 static ms_status fail(const char *what, ms_status st, const char *detail) {
   fprintf(stderr, "%s: %s%s%s\n", what, ms_strerror(st), detail[0] ? ": " : "", detail);
   return st;
@@ -129,7 +110,7 @@ static ms_status make_dynamics(const ex_config *c, ex_sim *s, double t0) {
 
 ms_status ex_sim_create(const ex_config *c, ex_sim *s) {
   *s = (ex_sim){0};
-  one_thread();
+  ex_default_threads();
   ms_dimensionless d;
   ms_dimensionless_default(&d);
   d.Mn = c->Mn;
