@@ -18,7 +18,7 @@
  * stresslet iterations): a few box sides and grid tolerances, each run
  * started from the unbounded orbit (converged at the same level and
  * tolerance, past the straight start's initial layer) and timed over
- * at least --periodic-periods periods (the first point two), U from the
+ * at least --periodic-periods periods (some points two), U from the
  * last; the change over the last
  * period says how far the start's transient has decayed. Its error against
  * the same reference mixes the level's model error with the box's; the
@@ -75,7 +75,8 @@ typedef struct periodic_run {
  * unbounded orbit, then the run's periods in the box (at least
  * min_periods). A period in a box of two filament lengths costs ten minutes
  * of CPU (each Newton iteration is a periodic solve of a 140^3 grid), so
- * only the first point runs two periods to measure the start's transient. */
+ * the box of two lengths at the coarser grid and the smaller box run two
+ * periods, to measure how far the start's transient has decayed. */
 static int periodic_chart(const char *out_dir, double U_ref, int min_periods, int only) {
   char path[1024];
   snprintf(path, sizeof path, "%s/accuracy_chart_periodic.csv", out_dir);
@@ -86,7 +87,7 @@ static int periodic_chart(const char *out_dir, double U_ref, int min_periods, in
   }
   fprintf(csv, "level,box_over_L,grid_tol,steps_per_period,cpu_s_per_period,U,rel_error,"
                "U_unbounded,rel_error_vs_unbounded,last_period_change\n");
-  const periodic_run runs[] = {{2, 1e-2, 2}, {2, 1e-3, 1}};
+  const periodic_run runs[] = {{2, 1e-2, 2}, {2, 1e-3, 1}, {1.5, 1e-2, 2}};
   for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
     if (only >= 0 && (size_t)only != k) continue;
     ex_config c;
