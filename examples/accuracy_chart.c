@@ -73,10 +73,10 @@ typedef struct periodic_run {
 
 /* The periodic points at the forces+torques level, adaptive tol 1e-4: the
  * unbounded orbit, then the run's periods in the box (at least
- * min_periods). A period in a box of two filament lengths costs ten minutes
- * of CPU (each Newton iteration is a periodic solve of a 140^3 grid), so
- * the box of two lengths at the coarser grid and the smaller box run two
- * periods, to measure how far the start's transient has decayed. */
+ * min_periods). A period in a box of two filament lengths costs 15 to 20
+ * minutes of CPU (each Newton iteration is a periodic solve of a 140^3
+ * grid), so only some points run a second period, which measures how far
+ * the start's transient has decayed. */
 static int periodic_chart(const char *out_dir, double U_ref, int min_periods, int only) {
   char path[1024];
   snprintf(path, sizeof path, "%s/accuracy_chart_periodic.csv", out_dir);
