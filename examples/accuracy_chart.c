@@ -64,6 +64,17 @@ static int measure(const run *r, double *U, double *cpu_per_period, double *step
   return st != MS_OK || !conv;
 }
 
+/* dir/name opened for writing with its header line; NULL (said on stderr)
+ * on failure. */
+static FILE *open_csv(const char *dir, const char *name, const char *header) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  FILE *f = fopen(path, "w");
+  if (!f) fprintf(stderr, "accuracy_chart: cannot write %s\n", path);
+  else fprintf(f, "%s\n", header);
+  return f;
+}
+
 /* One periodic point: box side (in filament lengths), grid tolerance and
  * periods run in the box (U from the last). */
 typedef struct periodic_run {
@@ -78,15 +89,10 @@ typedef struct periodic_run {
  * grid), so only some points run a second period, which measures how far
  * the start's transient has decayed. */
 static int periodic_chart(const char *out_dir, double U_ref, int min_periods, int only) {
-  char path[1024];
-  snprintf(path, sizeof path, "%s/accuracy_chart_periodic.csv", out_dir);
-  FILE *csv = fopen(path, "w");
-  if (!csv) {
-    fprintf(stderr, "accuracy_chart: cannot write %s\n", path);
-    return 1;
-  }
-  fprintf(csv, "level,box_over_L,grid_tol,steps_per_period,cpu_s_per_period,U,rel_error,"
-               "U_unbounded,rel_error_vs_unbounded,last_period_change\n");
+  FILE *csv = open_csv(out_dir, "accuracy_chart_periodic.csv",
+                       "level,box_over_L,grid_tol,steps_per_period,cpu_s_per_period,U,rel_error,"
+                       "U_unbounded,rel_error_vs_unbounded,last_period_change");
+  if (!csv) return 1;
   const periodic_run runs[] = {{2, 1e-2, 2}, {2, 1e-3, 1}, {1.5, 1e-2, 2}};
   for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
     if (only >= 0 && (size_t)only != k) continue;
@@ -184,14 +190,9 @@ int main(int argc, char **argv) {
     return 0;
   }
 
-  char path[1024];
-  snprintf(path, sizeof path, "%s/accuracy_chart.csv", out_dir);
-  FILE *csv = fopen(path, "w");
-  if (!csv) {
-    fprintf(stderr, "accuracy_chart: cannot write %s\n", path);
-    return 1;
-  }
-  fprintf(csv, "level,method,control,steps_per_period,cpu_s_per_period,U,rel_error\n");
+  FILE *csv = open_csv(out_dir, "accuracy_chart.csv",
+                       "level,method,control,steps_per_period,cpu_s_per_period,U,rel_error");
+  if (!csv) return 1;
   const ms_fcm_level levels[3] = {MS_FCM_FORCES, MS_FCM_TORQUES, MS_FCM_FULL};
   const double tols[4] = {1e-4, 3e-5, 1e-5, 3e-6};
   const double fixed[2] = {T / 500, T / 1000};
