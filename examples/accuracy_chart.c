@@ -101,15 +101,27 @@ static int periodic_chart(const char *out_dir, double U_ref, int min_periods, in
     c.level = MS_FCM_TORQUES;
     c.tol = 1e-4;
     ex_sim s;
-    if (ex_sim_create(&c, &s) != MS_OK) return 1;
+    if (ex_sim_create(&c, &s) != MS_OK) {
+      fclose(csv);
+      return 1;
+    }
     s.quiet = 1;
     double U_unb, Up, U = 0, U_prev = 0;
     int done, conv;
-    if (ex_sim_converge(&s, 4, 14, 1e-5, &U_unb, &Up, &done, &conv) != MS_OK || !conv) return 1;
+    if (ex_sim_converge(&s, 4, 14, 1e-5, &U_unb, &Up, &done, &conv) != MS_OK || !conv) {
+      fprintf(stderr, "accuracy_chart: the unbounded start of periodic run %zu did not converge\n", k);
+      ex_sim_destroy(&s);
+      fclose(csv);
+      return 1;
+    }
     c.backend = MS_FLUID_PERIODIC;
     c.box = runs[k].box_over_L * s.L;
     c.grid_tol = runs[k].grid_tol;
-    if (ex_sim_switch(&s, &c) != MS_OK) return 1;
+    if (ex_sim_switch(&s, &c) != MS_OK) {
+      ex_sim_destroy(&s);
+      fclose(csv);
+      return 1;
+    }
     s.quiet = 0;
     uint64_t steps0 = ms_stepper_steps(s.st);
     double c0 = ex_cpu();
