@@ -134,6 +134,8 @@ static int periodic_chart(const char *out_dir, double U_ref, int min_periods, in
         U = NAN;
         break;
       }
+      fprintf(stderr, "\r  box %g L, period %d in the box: U = %.7f                    \n",
+              runs[k].box_over_L, p + 1, U);
     }
     if (isnan(U)) continue;
     double cpu = (ex_cpu() - c0) / periods;

@@ -32,6 +32,8 @@ struct ms__unbounded {
   double *b, *cr, *cz, *cp, *cq; /* 5n */
   double *D; /* 5n x 5n, M_SS */
   double *W; /* 5n x 6n, M_SU (ld 5n) */
+  float *Df, *Wf; /* single copies of D's factor and W (ms__unbounded_frozen_single), lazily */
+  int frozen; /* D holds the Cholesky factor and W M_SU of the last freeze */
   int last_iter;
 };
 
@@ -53,6 +55,8 @@ void ms__unbounded_destroy(ms__unbounded *u) {
   free(u->cq);
   free(u->D);
   free(u->W);
+  free(u->Df);
+  free(u->Wf);
   free(u);
 }
 
@@ -357,6 +361,7 @@ ms_status ms__unbounded_solve(ms__unbounded *u, const double *pos, const double 
     }
   memset(u->yu, 0, 6 * n * sizeof(double));
   u->last_iter = 0;
+  u->frozen = 0; /* D and W are rebuilt below */
 
   if (u->level != MS_FCM_FULL) {
     unsigned mask = u->level == MS_FCM_FORCES ? BLK_FORCES : BLK_UU;
@@ -410,6 +415,7 @@ ms_status ms__unbounded_mobility(ms__unbounded *u, const double *pos, double *M,
   const size_t n = u->n, lu = 6 * n;
   if (u->level == MS_FCM_FULL && !u->dense)
     return ms__fail(msg, MS_ERR_STATE, "unbounded mobility: no dense workspace above dense_max");
+  u->frozen = 0;
   memset(M, 0, lu * lu * sizeof(double));
   if (u->level != MS_FCM_FULL) {
     const unsigned mask = u->level == MS_FCM_FORCES ? BLK_FORCES : BLK_UU;
@@ -445,6 +451,69 @@ ms_status ms__unbounded_mobility(ms__unbounded *u, const double *pos, double *M,
   dsyrk_("U", "T", &lui, &ls, &mone, u->W, &ls, &pone, M, &lui);
   for (size_t c = 0; c < lu; c++)
     for (size_t r = c + 1; r < lu; r++) M[r + lu * c] = M[c + lu * r];
+  return MS_OK;
+}
+
+/* ---- Frozen full-level mobility (the implicit stepper) ------------------
+ * M = M_UU - M_US M_SS^-1 M_SU (16) of one configuration is applied to many
+ * force vectors and needed as a matrix only for a Newton matrix, which is
+ * factorised in single precision anyway. Keeping M_UU, M_SU and the double
+ * Cholesky factor of M_SS gives the exact M x in O(n^2), and the O(n^3)
+ * part, the product M_US M_SS^-1 M_SU, is formed in single precision. */
+ms_status ms__unbounded_freeze(ms__unbounded *u, const double *pos, double *Muu, char *msg) {
+  if (u->level != MS_FCM_FULL || !u->dense)
+    return ms__fail(msg, MS_ERR_STATE, "frozen mobility: full level with dense workspaces only");
+  const size_t lu = 6 * u->n;
+  memset(Muu, 0, lu * lu * sizeof(double));
+  assemble_full(u, pos, NULL, NULL, Muu);
+  ms_status st = factor(u, msg);
+  u->frozen = st == MS_OK;
+  return st;
+}
+
+ms_status ms__unbounded_frozen_apply(ms__unbounded *u, const double *Muu, const double *x,
+                                     double *y, char *msg) {
+  if (!u->frozen) return ms__fail(msg, MS_ERR_STATE, "frozen mobility: nothing frozen");
+  const int ls = (int)(5 * u->n), lu = (int)(6 * u->n), one = 1;
+  const double pone = 1.0, mone = -1.0, zero = 0.0;
+  dgemv_("N", &lu, &lu, &pone, Muu, &lu, x, &one, &zero, y, &one);
+  dgemv_("N", &ls, &lu, &pone, u->W, &ls, x, &one, &zero, u->b, &one);
+  dtrsv_("L", "N", "N", &ls, u->D, &ls, u->b, &one);
+  dtrsv_("L", "T", "N", &ls, u->D, &ls, u->b, &one);
+  dgemv_("T", &ls, &lu, &mone, u->W, &ls, u->b, &one, &pone, y, &one);
+  return MS_OK;
+}
+
+ms_status ms__unbounded_frozen_single(ms__unbounded *u, const double *Muu, float *Mf, char *msg) {
+  if (!u->frozen) return ms__fail(msg, MS_ERR_STATE, "frozen mobility: nothing frozen");
+  const size_t ls = 5 * u->n, lu = 6 * u->n;
+  if (!u->Df) u->Df = malloc(ls * ls * sizeof(float));
+  if (!u->Wf) u->Wf = malloc(ls * lu * sizeof(float));
+  if (!u->Df || !u->Wf)
+    return ms__fail(msg, MS_ERR_NOMEM, "frozen mobility: out of memory for %zu particles", u->n);
+  for (size_t c = 0; c < ls; c++)
+    for (size_t r = c; r < ls; r++) u->Df[r + ls * c] = (float)u->D[r + ls * c];
+  for (size_t k = 0; k < ls * lu; k++) u->Wf[k] = (float)u->W[k];
+  for (size_t k = 0; k < lu * lu; k++) Mf[k] = (float)Muu[k];
+  const int lsi = (int)ls, lui = (int)lu;
+  const float pone = 1.0f, mone = -1.0f;
+  /* Wf <- L^-1 M_SU, then Mf <- M_UU - Wf^T Wf (upper), mirrored */
+  strsm_("L", "L", "N", "N", &lsi, &lui, &pone, u->Df, &lsi, u->Wf, &lsi);
+  ssyrk_("U", "T", &lui, &lsi, &mone, u->Wf, &lsi, &pone, Mf, &lui);
+  for (size_t c = 0; c < lu; c++)
+    for (size_t r = c + 1; r < lu; r++) Mf[r + lu * c] = Mf[c + lu * r];
+  return MS_OK;
+}
+
+ms_status ms__unbounded_frozen_double(ms__unbounded *u, double *M, char *msg) {
+  if (!u->frozen) return ms__fail(msg, MS_ERR_STATE, "frozen mobility: nothing frozen");
+  u->frozen = 0; /* W is overwritten */
+  const int ls = (int)(5 * u->n), lui = (int)(6 * u->n);
+  const double pone = 1.0, mone = -1.0;
+  dtrsm_("L", "L", "N", "N", &ls, &lui, &pone, u->D, &ls, u->W, &ls);
+  dsyrk_("U", "T", &lui, &ls, &mone, u->W, &ls, &pone, M, &lui);
+  for (size_t c = 0; c < (size_t)lui; c++)
+    for (size_t r = c + 1; r < (size_t)lui; r++) M[r + (size_t)lui * c] = M[c + (size_t)lui * r];
   return MS_OK;
 }
 

@@ -386,6 +386,49 @@ ms_status ms_fluid_velocity_at(const ms_fluid *f, size_t m, const double *points
   return MS_OK;
 }
 
+int ms__fluid_can_freeze(const ms_fluid *f) {
+  return f && f->ub && f->p.level == MS_FCM_FULL && ms__unbounded_has_dense(f->ub);
+}
+
+ms_status ms__fluid_freeze(ms_fluid *f, const double *pos, double *Muu) {
+  if (!f) return MS_ERR_NULL;
+  if (!ms__fluid_can_freeze(f))
+    return ms__fail(f->msg, MS_ERR_STATE, "frozen mobility: unbounded full level, dense only");
+  ms_status st = check_finite(f, pos, 3 * f->n, "position");
+  if (st != MS_OK) return st;
+  return ms__unbounded_freeze(f->ub, pos, Muu, f->msg);
+}
+
+ms_status ms__fluid_frozen_apply(ms_fluid *f, const double *Muu, const double *x, double *y) {
+  if (!f) return MS_ERR_NULL;
+  if (!f->ub) return ms__fail(f->msg, MS_ERR_STATE, "frozen mobility: unbounded backend only");
+  return ms__unbounded_frozen_apply(f->ub, Muu, x, y, f->msg);
+}
+
+ms_status ms__fluid_frozen_single(ms_fluid *f, const double *Muu, float *Mf) {
+  if (!f) return MS_ERR_NULL;
+  if (!f->ub) return ms__fail(f->msg, MS_ERR_STATE, "frozen mobility: unbounded backend only");
+  ms_status st = ms__unbounded_frozen_single(f->ub, Muu, Mf, f->msg);
+  if (st != MS_OK) return st;
+  const size_t lu = 6 * f->n;
+  for (size_t k = 0; k < lu * lu; k++)
+    if (!isfinite(Mf[k]))
+      return ms__fail(f->msg, MS_ERR_NONFINITE, "single-precision mobility: entry %zu not finite", k);
+  return MS_OK;
+}
+
+ms_status ms__fluid_frozen_double(ms_fluid *f, double *M) {
+  if (!f) return MS_ERR_NULL;
+  if (!f->ub) return ms__fail(f->msg, MS_ERR_STATE, "frozen mobility: unbounded backend only");
+  ms_status st = ms__unbounded_frozen_double(f->ub, M, f->msg);
+  if (st != MS_OK) return st;
+  const size_t lu = 6 * f->n;
+  for (size_t k = 0; k < lu * lu; k++)
+    if (!isfinite(M[k]))
+      return ms__fail(f->msg, MS_ERR_NONFINITE, "mobility matrix: entry %zu not finite", k);
+  return MS_OK;
+}
+
 ms_status ms__fluid_mobility_matrix(ms_fluid *f, const double *pos, double *M) {
   if (!f) return MS_ERR_NULL;
   if (!pos || !M) return ms__fail(f->msg, MS_ERR_NULL, "mobility matrix: %s is NULL", !pos ? "pos" : "M");

@@ -55,5 +55,14 @@ void dsycon_(const char *uplo, const int *n, const double *a, const int *lda, co
 /* Triangular solve and symmetric rank-k update (fcm_unbounded.c: the dense effective mobility). */
 void dtrsm_(const char *side, const char *uplo, const char *ta, const char *diag, const int *m, const int *n, const double *alpha, const double *a, const int *lda, double *b, const int *ldb);
 void dsyrk_(const char *uplo, const char *trans, const int *n, const int *k, const double *alpha, const double *a, const int *lda, const double *beta, double *c, const int *ldc);
+/* Their single-precision forms and a double triangular solve with one
+ * right-hand side (the frozen mobility of fcm_unbounded.c). */
+void strsm_(const char *side, const char *uplo, const char *ta, const char *diag, const int *m,
+            const int *n, const float *alpha, const float *a, const int *lda, float *b,
+            const int *ldb);
+void ssyrk_(const char *uplo, const char *trans, const int *n, const int *k, const float *alpha,
+            const float *a, const int *lda, const float *beta, float *c, const int *ldc);
+void dtrsv_(const char *uplo, const char *ta, const char *diag, const int *n, const double *a,
+            const int *lda, double *x, const int *incx);
 
 #endif

@@ -87,9 +87,15 @@ static ms_status residual(ms_stepper *s, double tn, double ch, const double *u, 
     return MS_OK;
   }
   pack(s->np, s->force, s->torque, s->gen);
-  int n = (int)s->ndof, one = 1;
-  double alpha = 1.0, beta = 0.0;
-  dgemv_("N", &n, &n, &alpha, s->M, &n, s->gen, &one, &beta, s->w, &one);
+  if (s->m_split) {
+    st = ms__fluid_frozen_apply(s->fluid, s->M, s->gen, s->w);
+    if (st != MS_OK)
+      return ms__fail(s->msg, st, "frozen mobility: %s", ms_fluid_last_error(s->fluid));
+  } else {
+    int n = (int)s->ndof, one = 1;
+    double alpha = 1.0, beta = 0.0;
+    dgemv_("N", &n, &n, &alpha, s->M, &n, s->gen, &one, &beta, s->w, &one);
+  }
   for (size_t i = 0; i < s->ndof; i++) res[i] = u[i] - s->u_hist[i] - ch * s->w[i];
   s->prof[MS__P_LINALG] += ms__clock() - c0;
   return MS_OK;
@@ -191,12 +197,29 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
   size_t nn = nd * nd;
   for (size_t i = 0; i < nn; i++) s->K[i] += s->Kmag[i];
   int n = (int)nd, info = 0, one = 1;
+  ms_fluid *mf = s->jfluid ? s->jfluid : s->fluid;
+  if (!single && s->m_split) {
+    /* the double matrix needs the whole M in double: the split is undone
+     * (same frozen state, so the residual is unchanged to round-off) */
+    ms_status st = ms__fluid_frozen_double(mf, s->M);
+    s->prof[MS__P_MOBILITY] += ms__clock() - c0;
+    if (st != MS_OK) return ms__fail(s->msg, st, "mobility: %s", ms_fluid_last_error(mf));
+    s->m_split = 0;
+    c0 = ms__clock();
+  }
   s->lu_single = single;
   if (single) {
     /* K is block diagonal by swimmer (links and the magnetic part act
      * within one), so J's columns of swimmer g are I - ch M[:, g] K_gg: one
      * single-precision product per swimmer, at matrix-product speed */
-    for (size_t i = 0; i < nd * nd; i++) s->Mf[i] = (float)s->M[i];
+    if (s->m_split) {
+      ms_status st = ms__fluid_frozen_single(mf, s->M, s->Mf);
+      s->prof[MS__P_MOBILITY] += ms__clock() - c0;
+      if (st != MS_OK) return ms__fail(s->msg, st, "mobility: %s", ms_fluid_last_error(mf));
+      c0 = ms__clock();
+    } else {
+      for (size_t i = 0; i < nd * nd; i++) s->Mf[i] = (float)s->M[i];
+    }
     for (size_t g = 0; g < s->nswim; g++) {
       size_t g0 = 6 * s->scene.first[g], m = 6 * s->scene.first[g + 1] - g0;
       for (size_t c = 0; c < m; c++)
@@ -368,7 +391,11 @@ static ms_status attempt(ms_stepper *s, double h, double tol, double *err) {
    * and leaves the iteration a contraction (the residual is exact) */
   ms_fluid *mf = s->jfluid ? s->jfluid : s->fluid;
   double c0 = ms__clock();
-  ms_status st = ms__fluid_mobility_matrix(mf, s->xpos, s->M);
+  /* at the full level the stresslet elimination, the O(n^3) part, is kept
+   * apart (exact in the residual, single precision in the Newton matrix) */
+  s->m_split = ms__fluid_can_freeze(mf);
+  ms_status st = s->m_split ? ms__fluid_freeze(mf, s->xpos, s->M)
+                            : ms__fluid_mobility_matrix(mf, s->xpos, s->M);
   s->prof[MS__P_MOBILITY] += ms__clock() - c0;
   if (st != MS_OK)
     return ms__fail(s->msg, st, "mobility at t = %.17g: %s", tn, ms_fluid_last_error(mf));

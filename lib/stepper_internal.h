@@ -74,6 +74,7 @@ struct ms_stepper {
   float *Mf, *Kf;                       /* M in single (ndof^2), one swimmer's block of K */
   int *ipiv;
   int lu_single;                        /* the factorisation in ipiv is that of Jf */
+  int m_split;                          /* M holds M_UU only, the fluid the frozen rest */
   int have_kmag;                        /* Kmag holds a magnetic Jacobian */
   uint64_t kmag_age;                    /* steps since it was computed */
   double *u, *du, *res, *u_hist, *pred, *u_try, *res_try; /* ndof */
