@@ -101,11 +101,33 @@ static ms_status residual(ms_stepper *s, double tn, double ch, const double *u, 
   return MS_OK;
 }
 
+/* K and Kmag are block diagonal by swimmer (links and the kept magnetic
+ * terms act within one); the blocks between swimmers are zero from their
+ * allocation and never written, so only the swimmers' own blocks are
+ * cleared and summed: half the memory traffic for two swimmers. */
+static void zero_own_blocks(const ms_stepper *s, double *A) {
+  size_t nd = s->ndof;
+  for (size_t g = 0; g < s->nswim; g++) {
+    size_t g0 = 6 * s->scene.first[g], g1 = 6 * s->scene.first[g + 1];
+    for (size_t c = g0; c < g1; c++) memset(A + c * nd + g0, 0, (g1 - g0) * sizeof(double));
+  }
+}
+
+/* K += Kmag over the swimmers' own blocks. */
+static void add_kmag(ms_stepper *s) {
+  size_t nd = s->ndof;
+  for (size_t g = 0; g < s->nswim; g++) {
+    size_t g0 = 6 * s->scene.first[g], g1 = 6 * s->scene.first[g + 1];
+    for (size_t c = g0; c < g1; c++)
+      for (size_t r = g0; r < g1; r++) s->K[c * nd + r] += s->Kmag[c * nd + r];
+  }
+}
+
 /* The link part of K at the trial state in s->tpos / s->taxes, into s->K. */
 static void link_jacobian(ms_stepper *s) {
   double c0 = ms__clock();
   size_t nd = s->ndof;
-  memset(s->K, 0, nd * nd * sizeof(double));
+  zero_own_blocks(s, s->K);
   for (size_t l = 0; l < s->scene.nlinks; l++) {
     const ms__link *L = &s->scene.links[l];
     double B[144];
@@ -133,7 +155,7 @@ static ms_status magnetic_jacobian(ms_stepper *s, double tn) {
   double H[3];
   ms_status st = ms_field_eval(s->field, tn, H);
   if (st != MS_OK) return ms__fail(s->msg, st, "field evaluation at t = %.17g failed", tn);
-  memset(s->Kmag, 0, nd * nd * sizeof(double));
+  zero_own_blocks(s, s->Kmag);
   double eps = 1e-6 * s->min_radius;
   for (size_t g = 0; g < s->nswim; g++) {
     size_t i0 = s->scene.first[g], i1 = s->scene.first[g + 1];
@@ -169,8 +191,7 @@ ms_status ms__implicit_force_jacobian(ms_stepper *s, double t, const double *u) 
   link_jacobian(s);
   ms_status st = magnetic_jacobian(s, t);
   if (st != MS_OK) return st;
-  size_t nn = s->ndof * s->ndof;
-  for (size_t i = 0; i < nn; i++) s->K[i] += s->Kmag[i];
+  add_kmag(s);
   return MS_OK;
 }
 
@@ -194,8 +215,7 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
   }
   link_jacobian(s);
   double c0 = ms__clock();
-  size_t nn = nd * nd;
-  for (size_t i = 0; i < nn; i++) s->K[i] += s->Kmag[i];
+  add_kmag(s);
   int n = (int)nd, info = 0, one = 1;
   ms_fluid *mf = s->jfluid ? s->jfluid : s->fluid;
   if (!single && s->m_split) {

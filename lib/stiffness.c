@@ -20,11 +20,12 @@ ms_status ms_stepper_stiffness(ms_stepper *s, double *rate, double *imag_ratio) 
   dgeev_("N", "N", &n, NULL, &n, NULL, NULL, NULL, &n, NULL, &n, &q, &lwork, &info);
   lwork = info == 0 && q > 8.0 * nd ? (int)q : (int)(8 * nd);
   /* workspace of its own: this diagnostic runs rarely and the explicit
-   * method keeps no dense matrices */
-  double *M = malloc(nd * nd * sizeof(double)), *K = malloc(nd * nd * sizeof(double));
+   * method keeps no dense matrices (K and kmag zeroed: the Jacobians write
+   * only the swimmers' own blocks) */
+  double *M = malloc(nd * nd * sizeof(double)), *K = calloc(nd * nd, sizeof(double));
   double *A = malloc(nd * nd * sizeof(double)), *wr = malloc(nd * sizeof(double));
   double *wi = malloc(nd * sizeof(double)), *work = malloc((size_t)lwork * sizeof(double));
-  double *keepK = s->K, *keepKmag = s->Kmag, *kmag = malloc(nd * nd * sizeof(double));
+  double *keepK = s->K, *keepKmag = s->Kmag, *kmag = calloc(nd * nd, sizeof(double));
   ms_status st = MS_ERR_NOMEM;
   if (M && K && A && wr && wi && work && kmag) {
     st = ms__fluid_mobility_matrix(s->fluid, s->pos, M);
