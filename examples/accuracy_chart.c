@@ -18,8 +18,8 @@
  * stresslet iterations): a few box sides and grid tolerances, each run
  * started from the unbounded orbit (converged at the same level and
  * tolerance, past the straight start's initial layer) and timed over
- * at least --periodic-periods periods (some points two), U from the
- * last; the change over the last
+ * at least --periodic-periods periods (two to eight by point), U from
+ * the last; the change over the last
  * period says how far the start's transient has decayed. Its error against
  * the same reference mixes the level's model error with the box's; the
  * CSV also gives the error against the unbounded run it started from (the
@@ -86,14 +86,15 @@ typedef struct periodic_run {
  * unbounded orbit, then the run's periods in the box (at least
  * min_periods). A period in a box of two filament lengths costs 15 to 20
  * minutes of CPU (each Newton iteration is a periodic solve of a 140^3
- * grid), so only some points run a second period, which measures how far
- * the start's transient has decayed. */
+ * grid), so the points run two to eight periods: the start's transient is
+ * the first period's (10 % low in the 1.5 L box), the second is within
+ * 0.3 % of the settled U and the later ones within 0.05 % of each other. */
 static int periodic_chart(const char *out_dir, double U_ref, int min_periods, int only) {
   FILE *csv = open_csv(out_dir, "accuracy_chart_periodic.csv",
                        "level,box_over_L,grid_tol,steps_per_period,cpu_s_per_period,U,rel_error,"
                        "U_unbounded,rel_error_vs_unbounded,last_period_change");
   if (!csv) return 1;
-  const periodic_run runs[] = {{2, 1e-2, 2}, {2, 1e-3, 1}, {1.5, 1e-2, 2}};
+  const periodic_run runs[] = {{2, 1e-2, 2}, {2, 1e-3, 4}, {1.5, 1e-2, 8}};
   for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
     if (only >= 0 && (size_t)only != k) continue;
     ex_config c;

@@ -12,8 +12,9 @@
  *     instead and reports its own U (hours of CPU); with --compare=F it runs
  *     F periods and compares the displacement of every particle with that of
  *     a fine implicit run (T/4000) over the same stretch from the same state;
- *  3. two swimmers side by side against one, full level: --rounds
- *     alternating periods of each (3), the fastest of each compared. */
+ *  3. two swimmers side by side against one, full level: --rounds periods
+ *     of each (8) in alternating quarters, each quarter's fastest round
+ *     kept. */
 #include "support.h"
 
 #include <getopt.h>
@@ -88,12 +89,16 @@ static ms_status explicit_stepper(ex_sim *s, ms_fcm_level level, double dt, ms_f
 
 /* Two side-by-side swimmers h apart at the full level, compared with the
  * single swimmer `one` (converged, left open by implicit_run): after a
- * first period of the pair, `rounds` alternating periods of each, the
- * fastest of each kept, so that load from elsewhere on the machine hits
- * both alike. Returns the ratio; the pair's CPU time per period and the
- * profile of its fastest period in *pair_per and *last. */
+ * first period of the pair, `rounds` periods of each in alternating
+ * quarters. Each quarter of the period keeps its fastest round and the
+ * period's time is the sum of those four, so that load from elsewhere on
+ * the machine, which comes and goes within seconds, has to hit the same
+ * quarter in every round to count, and hits both alike. Returns the
+ * ratio; the two periods' times in *one_per and *pair_per and the pair's
+ * profile over all its rounds in *last. */
 static double pair_ratio(double h, ex_sim *one, int rounds, double *one_per, double *pair_per,
                          ms_profile *last) {
+  enum { QUARTERS = 4 };
   *one_per = *pair_per = NAN;
   ex_config c;
   ex_config_default(&c);
@@ -109,39 +114,45 @@ static double pair_ratio(double h, ex_sim *one, int rounds, double *one_per, dou
   ms_stepper *st = NULL;
   ms_stepper_params tp;
   ms_stepper_params_default(&tp);
-  double best_one = INFINITY, best_pair = INFINITY, u;
+  double best_one[QUARTERS], best_pair[QUARTERS];
+  for (int q = 0; q < QUARTERS; q++) best_one[q] = best_pair[q] = INFINITY;
   int ok = ms_fluid_create_for_swimmers(&qp, sw, 2, &fl) == MS_OK &&
            ms_stepper_create(&tp, sw, 2, a.field, fl, &st) == MS_OK &&
            ms_stepper_advance(st, a.T) == MS_OK;
-  for (int k = 0; ok && k < rounds; k++) {
-    double w0 = ex_cpu();
-    ok = ex_sim_period(one, &u) == MS_OK;
-    double w1 = ex_cpu();
-    if (w1 - w0 < best_one) best_one = w1 - w0;
-    ms_profile p0, p1;
-    ms_stepper_get_profile(st, &p0);
-    ok = ok && ms_stepper_advance(st, ms_stepper_time(st) + a.T) == MS_OK;
-    double w2 = ex_cpu();
-    ms_stepper_get_profile(st, &p1);
-    if (w2 - w1 < best_pair) {
-      best_pair = w2 - w1;
-      profile_diff(&p1, &p0, last);
+  ms_profile p0, p1;
+  ms_stepper_get_profile(st, &p0);
+  /* both start each round at a whole period (the single swimmer's clock
+   * is at one too), so that quarter q is the same stretch of the beat */
+  double t_one = ms_stepper_time(one->st), t_pair = ms_stepper_time(st);
+  for (int k = 0; ok && k < rounds; k++)
+    for (int q = 0; ok && q < QUARTERS; q++) {
+      double w0 = ex_cpu();
+      ok = ms_stepper_advance(one->st, t_one + (k * QUARTERS + q + 1) * one->T / QUARTERS) == MS_OK;
+      double w1 = ex_cpu();
+      ok = ok && ms_stepper_advance(st, t_pair + (k * QUARTERS + q + 1) * a.T / QUARTERS) == MS_OK;
+      double w2 = ex_cpu();
+      if (w1 - w0 < best_one[q]) best_one[q] = w1 - w0;
+      if (w2 - w1 < best_pair[q]) best_pair[q] = w2 - w1;
     }
-  }
+  ms_stepper_get_profile(st, &p1);
+  profile_diff(&p1, &p0, last);
   ms_stepper_destroy(st);
   ms_fluid_destroy(fl);
   ms_swimmer_destroy(sw[1]);
   ex_sim_destroy(&a);
-  *one_per = best_one;
-  *pair_per = best_pair;
-  return ok ? best_pair / best_one : NAN;
+  *one_per = *pair_per = 0.0;
+  for (int q = 0; q < QUARTERS; q++) {
+    *one_per += best_one[q];
+    *pair_per += best_pair[q];
+  }
+  return ok ? *pair_per / *one_per : NAN;
 }
 
 int main(int argc, char **argv) {
   long explicit_steps = 20000;
   int explicit_periods = 0;
   double compare = 0;
-  int rounds = 3;
+  int rounds = 8;
   static const struct option opts[] = {{"explicit-steps", required_argument, 0, 'e'},
                                        {"rounds", required_argument, 0, 'r'},
                                        {"explicit-periods", required_argument, 0, 'P'},
