@@ -411,6 +411,18 @@ ms_status ms__unbounded_solve(ms__unbounded *u, const double *pos, const double 
   return MS_OK;
 }
 
+/* M (holding M_UU) <- M_UU - M_US M_SS^-1 M_SU from the factor in D:
+ * W <- L^-1 M_SU (W is overwritten), then M <- M - W^T W (upper), mirrored. */
+static void eliminate(ms__unbounded *u, double *M) {
+  const size_t lu = 6 * u->n;
+  const int ls = (int)(5 * u->n), lui = (int)lu;
+  const double pone = 1.0, mone = -1.0;
+  dtrsm_("L", "L", "N", "N", &ls, &lui, &pone, u->D, &ls, u->W, &ls);
+  dsyrk_("U", "T", &lui, &ls, &mone, u->W, &ls, &pone, M, &lui);
+  for (size_t c = 0; c < lu; c++)
+    for (size_t r = c + 1; r < lu; r++) M[r + lu * c] = M[c + lu * r];
+}
+
 ms_status ms__unbounded_mobility(ms__unbounded *u, const double *pos, double *M, char *msg) {
   const size_t n = u->n, lu = 6 * n;
   if (u->level == MS_FCM_FULL && !u->dense)
@@ -444,13 +456,7 @@ ms_status ms__unbounded_mobility(ms__unbounded *u, const double *pos, double *M,
   assemble_full(u, pos, NULL, NULL, M);
   ms_status st = factor(u, msg);
   if (st != MS_OK) return st;
-  const int ls = (int)(5 * n), lui = (int)lu;
-  const double pone = 1.0, mone = -1.0;
-  /* W <- L^-1 M_SU, then M <- M_UU - W^T W (upper), mirrored */
-  dtrsm_("L", "L", "N", "N", &ls, &lui, &pone, u->D, &ls, u->W, &ls);
-  dsyrk_("U", "T", &lui, &ls, &mone, u->W, &ls, &pone, M, &lui);
-  for (size_t c = 0; c < lu; c++)
-    for (size_t r = c + 1; r < lu; r++) M[r + lu * c] = M[c + lu * r];
+  eliminate(u, M);
   return MS_OK;
 }
 
@@ -508,12 +514,7 @@ ms_status ms__unbounded_frozen_single(ms__unbounded *u, const double *Muu, float
 ms_status ms__unbounded_frozen_double(ms__unbounded *u, double *M, char *msg) {
   if (!u->frozen) return ms__fail(msg, MS_ERR_STATE, "frozen mobility: nothing frozen");
   u->frozen = 0; /* W is overwritten */
-  const int ls = (int)(5 * u->n), lui = (int)(6 * u->n);
-  const double pone = 1.0, mone = -1.0;
-  dtrsm_("L", "L", "N", "N", &ls, &lui, &pone, u->D, &ls, u->W, &ls);
-  dsyrk_("U", "T", &lui, &ls, &mone, u->W, &ls, &pone, M, &lui);
-  for (size_t c = 0; c < (size_t)lui; c++)
-    for (size_t r = c + 1; r < (size_t)lui; r++) M[r + (size_t)lui * c] = M[c + (size_t)lui * r];
+  eliminate(u, M);
   return MS_OK;
 }
 
