@@ -19,7 +19,7 @@ ms_status ms_stepper_params_default(ms_stepper_params *p) {
   p->length_tol = 1e-3;
   p->penalty_scale = 1.0;
   p->magnetic_cross_coupling = 1;
-  p->newton_tol = 1e-10;
+  p->newton_tol = 0.0; /* automatic: MS_NEWTON_TOL_FIXED or MS_NEWTON_TOL_ADAPTIVE x tol */
   p->newton_max_iter = 10;
   p->tol = 0.0;
   return MS_OK;
@@ -43,13 +43,14 @@ static ms_status check_params(const ms_stepper_params *p, char *msg) {
   if (p->magnetic_cross_coupling != 0 && p->magnetic_cross_coupling != 1)
     return ms__fail(msg, MS_ERR_INVALID, "magnetic_cross_coupling = %d must be 0 or 1",
                     p->magnetic_cross_coupling);
-  if (!(p->newton_tol > 0 && p->newton_tol < 1e-2))
-    return ms__fail(msg, MS_ERR_INVALID, "newton_tol = %g must be in (0, 1e-2)", p->newton_tol);
+  if (!(p->newton_tol == 0 || (p->newton_tol > 0 && p->newton_tol < 1e-2)))
+    return ms__fail(msg, MS_ERR_INVALID, "newton_tol = %g must be 0 (automatic) or in (0, 1e-2)",
+                    p->newton_tol);
   if (!(p->tol >= 0 && p->tol < 1e-2))
     return ms__fail(msg, MS_ERR_INVALID, "tol = %g must be in [0, 1e-2) (0: fixed steps)", p->tol);
   if (p->tol > 0 && p->method == MS_METHOD_EXPLICIT)
     return ms__fail(msg, MS_ERR_INVALID, "adaptive steps (tol > 0) need the implicit method");
-  if (p->tol > 0 && !(p->newton_tol < 0.1 * p->tol))
+  if (p->tol > 0 && p->newton_tol > 0 && !(p->newton_tol < 0.1 * p->tol))
     return ms__fail(msg, MS_ERR_INVALID,
                     "newton_tol = %g must be below a tenth of tol = %g, or the error estimate "
                     "measures the Newton iteration",
@@ -219,6 +220,8 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
   ms_stepper *s = calloc(1, sizeof *s);
   if (!s) return MS_ERR_NOMEM;
   s->p = *p;
+  if (s->p.newton_tol == 0)
+    s->p.newton_tol = s->p.tol > 0 ? MS_NEWTON_TOL_ADAPTIVE * s->p.tol : MS_NEWTON_TOL_FIXED;
   s->nswim = nswim;
   s->field = field;
   s->fluid = fluid;

@@ -22,6 +22,16 @@ static inline double ms__clock(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* The automatic Newton tolerance (ms_stepper_params.newton_tol = 0). With
+ * fixed steps the iteration runs to near round-off of the positions. With
+ * adaptive steps it stops at a thousandth of the local error tolerance:
+ * the iteration contracts by 0.05-0.15 an iteration, so its remaining error
+ * is below 2e-4 tol, invisible in the error estimate (which needs < tol/10)
+ * and in U (the same U to 8 digits at tol = 1e-4, 6.4 residuals a step
+ * instead of 9.9). */
+#define MS_NEWTON_TOL_FIXED 1e-10
+#define MS_NEWTON_TOL_ADAPTIVE 1e-3
+
 struct ms_stepper {
   ms_stepper_params p;
   char msg[MS_MSG_LEN];

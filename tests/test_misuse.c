@@ -779,7 +779,7 @@ static void test_stepper_params_misuse(void **state) {
     int field;
     double value;
   } cases[] = {{0, 2},     {0, -1},   {1, -1e-3}, {2, 0.0},  {2, 0.5},  {2, -1},   {3, 0.0},
-               {3, -2.0},  {4, 2},    {4, -1},    {5, 0.0},  {5, 1e-2}, {6, 1},    {6, 201},
+               {3, -2.0},  {4, 2},    {4, -1},    {5, -1e-12}, {5, 1e-2}, {6, 1},    {6, 201},
                {6, -7},    {7, 0.0}};
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     ms_stepper_params_default(&tp);

@@ -316,6 +316,59 @@ static void test_absurd_step_reported(void **state) {
   }
 }
 
+/* Positions after T/8 from the pre-run 3-bead scene with the given step
+ * tolerance (0: fixed steps of T/1000) and Newton tolerance; the residual
+ * count into *rhs. */
+static double *run_newton_tol(double tol, double newton_tol, uint64_t *rhs, size_t *np) {
+  const double t_pre = 0.5;
+  scene s;
+  scene_make(&s, 3, MS_FIELD_PLANAR, MS_FCM_TORQUES, MS_METHOD_IMPLICIT, 2 * M_PI / 1000, t_pre);
+  ms_stepper_params tp;
+  ms_stepper_params_default(&tp);
+  tp.t0 = t_pre;
+  tp.tol = tol;
+  tp.newton_tol = newton_tol;
+  tp.dt = 2 * M_PI / 1000;
+  ms_stepper_destroy(s.st);
+  assert_status(ms_stepper_create(&tp, &s.sw, 1, s.field, s.fluid, &s.st), MS_OK);
+  assert_status(ms_stepper_advance(s.st, t_pre + 2 * M_PI / 8), MS_OK);
+  *rhs = ms_stepper_rhs_evals(s.st);
+  *np = s.np;
+  double *p = positions(&s);
+  scene_free(&s);
+  return p;
+}
+
+/* The automatic Newton tolerance (newton_tol = 0, the default) is 1e-10
+ * with fixed steps and tol / 1000 with adaptive ones: the same run, to the
+ * bit, as those values given explicitly. Against a 1e-10 Newton tolerance
+ * at tol = 1e-5 it needs fewer residuals and moves the particles by at most
+ * 10 tol: each step keeps a Newton error below 0.15 x 1e-8 (the iteration
+ * contracts by 0.05-0.15), and a step chosen differently by the controller
+ * differs by local errors of at most tol each, over a few steps. */
+static void test_newton_tol_auto(void **state) {
+  (void)state;
+  uint64_t r_auto, r_given, r_tight;
+  size_t np;
+  double *a = run_newton_tol(0, 0, &r_auto, &np), *b = run_newton_tol(0, 1e-10, &r_given, &np);
+  assert_memory_equal(a, b, 3 * np * sizeof(double));
+  assert_true(r_auto == r_given);
+  free(a);
+  free(b);
+  a = run_newton_tol(1e-5, 0, &r_auto, &np);
+  b = run_newton_tol(1e-5, 1e-8, &r_given, &np);
+  double *c = run_newton_tol(1e-5, 1e-10, &r_tight, &np);
+  assert_memory_equal(a, b, 3 * np * sizeof(double));
+  assert_true(r_auto == r_given);
+  test_note("Newton tolerance: %llu residuals automatic, %llu at 1e-10, positions within %.2e\n",
+            (unsigned long long)r_auto, (unsigned long long)r_tight, max_diff(a, c, 3 * np));
+  assert_true(r_auto < r_tight);
+  assert_true(max_diff(a, c, 3 * np) <= 10 * 1e-5);
+  free(a);
+  free(b);
+  free(c);
+}
+
 /* Adaptive steps: the local error is held near tol, so over a fixed stretch
  * a second-order method takes steps ~ tol^(-1/3) and its global error, the
  * sum of ~1/h local errors of size tol, goes as tol^(2/3): a tenfold
@@ -531,6 +584,7 @@ int main(void) {
       cmocka_unit_test(test_checkpoint_bit_for_bit),
       cmocka_unit_test(test_absurd_step_reported),
       cmocka_unit_test(test_adaptive_tolerance),
+      cmocka_unit_test(test_newton_tol_auto),
       cmocka_unit_test(test_explicit_limit_from_stiffness),
       cmocka_unit_test(test_soft_penalty_reported),
       cmocka_unit_test(test_contact_reported),

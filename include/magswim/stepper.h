@@ -64,7 +64,9 @@ typedef struct ms_stepper_params {
                                     paper's Sec. III C). Default 1. */
   double newton_tol;       /**< implicit: stop when the largest Newton update
                                 of a position (in bead radii) or of a rotation
-                                (radians) is below this, in (0, 1e-2). Default 1e-10. */
+                                (radians) is below this, in (0, 1e-2); or 0
+                                (default): automatic, 1e-10 with fixed steps
+                                and tol / 1000 with adaptive steps. */
   int newton_max_iter;     /**< implicit: iterations before the Jacobian is
                                 rebuilt and, failing again, the step is refused
                                 with MS_ERR_NOCONV; in [2, 200]. Default 10. */
@@ -72,8 +74,8 @@ typedef struct ms_stepper_params {
                                 adaptive steps whose estimated local error
                                 (largest over positions in bead radii and
                                 rotations in radians) stays below tol, dt then
-                                being the first step; in [0, 1e-2), and
-                                newton_tol must be below tol / 10. */
+                                being the first step; in [0, 1e-2), and a
+                                nonzero newton_tol must be below tol / 10. */
 } ms_stepper_params;
 
 /** Opaque stepper handle. */
