@@ -482,7 +482,9 @@ ms_status ms__unbounded_frozen_apply(ms__unbounded *u, const double *Muu, const 
   if (!u->frozen) return ms__fail(msg, MS_ERR_STATE, "frozen mobility: nothing frozen");
   const int ls = (int)(5 * u->n), lu = (int)(6 * u->n), one = 1;
   const double pone = 1.0, mone = -1.0, zero = 0.0;
-  dgemv_("N", &lu, &lu, &pone, Muu, &lu, x, &one, &zero, y, &one);
+  /* M_UU is symmetric: one triangle read (the residual streams these
+   * matrices once per Newton iteration, so memory traffic is its cost) */
+  dsymv_("U", &lu, &pone, Muu, &lu, x, &one, &zero, y, &one);
   dgemv_("N", &ls, &lu, &pone, u->W, &ls, x, &one, &zero, u->b, &one);
   dtrsv_("L", "N", "N", &ls, u->D, &ls, u->b, &one);
   dtrsv_("L", "T", "N", &ls, u->D, &ls, u->b, &one);
