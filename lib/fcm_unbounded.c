@@ -502,7 +502,8 @@ ms_status ms__unbounded_frozen_single(ms__unbounded *u, const double *Muu, float
   for (size_t c = 0; c < ls; c++)
     for (size_t r = c; r < ls; r++) u->Df[r + ls * c] = (float)u->D[r + ls * c];
   for (size_t k = 0; k < ls * lu; k++) u->Wf[k] = (float)u->W[k];
-  for (size_t k = 0; k < lu * lu; k++) Mf[k] = (float)Muu[k];
+  for (size_t c = 0; c < lu; c++) /* the upper triangle: ssyrk reads it, the mirror fills the rest */
+    for (size_t r = 0; r <= c; r++) Mf[r + lu * c] = (float)Muu[r + lu * c];
   const int lsi = (int)ls, lui = (int)lu;
   const float pone = 1.0f, mone = -1.0f;
   /* Wf <- L^-1 M_SU, then Mf <- M_UU - Wf^T Wf (upper), mirrored */

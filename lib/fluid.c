@@ -399,16 +399,31 @@ ms_status ms__fluid_freeze(ms_fluid *f, const double *pos, double *Muu) {
   return ms__unbounded_freeze(f->ub, pos, Muu, f->msg);
 }
 
-ms_status ms__fluid_frozen_apply(ms_fluid *f, const double *Muu, const double *x, double *y) {
+/* The frozen forms live in the unbounded backend only. */
+static ms_status need_unbounded(ms_fluid *f) {
   if (!f) return MS_ERR_NULL;
   if (!f->ub) return ms__fail(f->msg, MS_ERR_STATE, "frozen mobility: unbounded backend only");
-  return ms__unbounded_frozen_apply(f->ub, Muu, x, y, f->msg);
+  return MS_OK;
+}
+
+/* MS_ERR_NONFINITE (said in f's message) at the first non-finite entry of
+ * the 6n x 6n matrix M. */
+static ms_status check_matrix(ms_fluid *f, const double *M) {
+  const size_t lu = 6 * f->n;
+  for (size_t k = 0; k < lu * lu; k++)
+    if (!isfinite(M[k]))
+      return ms__fail(f->msg, MS_ERR_NONFINITE, "mobility matrix: entry %zu not finite", k);
+  return MS_OK;
+}
+
+ms_status ms__fluid_frozen_apply(ms_fluid *f, const double *Muu, const double *x, double *y) {
+  ms_status st = need_unbounded(f);
+  return st != MS_OK ? st : ms__unbounded_frozen_apply(f->ub, Muu, x, y, f->msg);
 }
 
 ms_status ms__fluid_frozen_single(ms_fluid *f, const double *Muu, float *Mf) {
-  if (!f) return MS_ERR_NULL;
-  if (!f->ub) return ms__fail(f->msg, MS_ERR_STATE, "frozen mobility: unbounded backend only");
-  ms_status st = ms__unbounded_frozen_single(f->ub, Muu, Mf, f->msg);
+  ms_status st = need_unbounded(f);
+  if (st == MS_OK) st = ms__unbounded_frozen_single(f->ub, Muu, Mf, f->msg);
   if (st != MS_OK) return st;
   const size_t lu = 6 * f->n;
   for (size_t k = 0; k < lu * lu; k++)
@@ -418,15 +433,9 @@ ms_status ms__fluid_frozen_single(ms_fluid *f, const double *Muu, float *Mf) {
 }
 
 ms_status ms__fluid_frozen_double(ms_fluid *f, double *M) {
-  if (!f) return MS_ERR_NULL;
-  if (!f->ub) return ms__fail(f->msg, MS_ERR_STATE, "frozen mobility: unbounded backend only");
-  ms_status st = ms__unbounded_frozen_double(f->ub, M, f->msg);
-  if (st != MS_OK) return st;
-  const size_t lu = 6 * f->n;
-  for (size_t k = 0; k < lu * lu; k++)
-    if (!isfinite(M[k]))
-      return ms__fail(f->msg, MS_ERR_NONFINITE, "mobility matrix: entry %zu not finite", k);
-  return MS_OK;
+  ms_status st = need_unbounded(f);
+  if (st == MS_OK) st = ms__unbounded_frozen_double(f->ub, M, f->msg);
+  return st != MS_OK ? st : check_matrix(f, M);
 }
 
 ms_status ms__fluid_mobility_matrix(ms_fluid *f, const double *pos, double *M) {
@@ -457,8 +466,5 @@ ms_status ms__fluid_mobility_matrix(ms_fluid *f, const double *pos, double *M) {
     }
   }
   if (st != MS_OK) return st;
-  for (size_t k = 0; k < lu * lu; k++)
-    if (!isfinite(M[k]))
-      return ms__fail(f->msg, MS_ERR_NONFINITE, "mobility matrix: entry %zu not finite", k);
-  return MS_OK;
+  return check_matrix(f, M);
 }
