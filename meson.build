@@ -39,6 +39,9 @@ add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
 subdir('include/magswim')
 subdir('lib')
 subdir('pkgconfig')
+if get_option('default_library') != 'static'
+  subdir('cmake')
+endif
 subdir('docs')
 subdir('examples')
 if get_option('tests')
