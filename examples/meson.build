@@ -4,7 +4,7 @@ if get_option('examples')
   ex_support = static_library('ex_support', ['support.c', 'sweep.c', 'pair.c'], dependencies : magswim_dep)
   ex_support_dep = declare_dependency(link_with : ex_support, dependencies : magswim_dep)
   foreach e : ['swim', 'fig1_speed_vs_sp', 'fig9_planar_dipole', 'fig10_rotating_dipole',
-               'bench_stepper', 'stability_map', 'accuracy_chart', 'fig2_side_planar', 'fig3_side_rotating_snapshots', 'fig4_side_rotating', 'fig6_consecutive_snapshots', 'fig7_consecutive', 'fig8_no_magnetic']
+               'bench_stepper', 'bench_units', 'stability_map', 'accuracy_chart', 'fig2_side_planar', 'fig3_side_rotating_snapshots', 'fig4_side_rotating', 'fig6_consecutive_snapshots', 'fig7_consecutive', 'fig8_no_magnetic']
     if fs.is_file(e + '.c')
       executable(e, e + '.c', dependencies : ex_support_dep, install : false)
     endif

@@ -64,6 +64,13 @@ static void unpack(size_t np, const double *g, double *a, double *b) {
     }
 }
 
+/* The unit of unknown i: the smallest radius for a position, one radian for
+ * a rotation. Every norm, and the Newton matrix, sees the unknowns in these
+ * units, so that a scene and its rescaled copy take the same steps. */
+static double dof_unit(const ms_stepper *s, size_t i) {
+  return (i % 6) < 3 ? s->min_radius : 1.0;
+}
+
 /* res = u - u_hist - ch W(u); W left in s->w. W is the mobility of the
  * frozen state s->xpos applied to the forces of the trial state: the dense
  * matrix for the unbounded fluid, a fluid solve (matrix-free) otherwise. */
@@ -197,6 +204,10 @@ ms_status ms__implicit_force_jacobian(ms_stepper *s, double t, const double *u) 
 
 /* J = I - ch M K at the trial state of u (magnetic part refreshed when asked
  * or stale), LU-factorised in single precision (single = 1) or double.
+ * What is factorised is D^-1 J D, D = diag(dof_unit): partial pivoting
+ * compares the entries of a column, which in J carry the units of the
+ * unknowns (a position row against a rotation row), so without D the pivots,
+ * and with them the single-precision rounding, depend on the length unit.
  *
  * Single precision halves the O(n^3) factorisation, which dominates
  * scenes of several swimmers, and costs no accuracy: the residual stays in
@@ -250,6 +261,10 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
              s->Jf + g0 * nd, &n);
     }
     for (size_t c = 0; c < nd; c++) s->Jf[c * nd + c] += 1.0f;
+    if (s->min_radius != 1.0) /* D = I otherwise: nothing to scale */
+      for (size_t c = 0; c < nd; c++)
+        for (size_t r = 0; r < nd; r++)
+          s->Jf[c * nd + r] *= (float)(dof_unit(s, c) / dof_unit(s, r));
     sgetrf_(&n, &n, s->Jf, &n, s->ipiv, &info);
     s->prof[MS__P_LINALG] += ms__clock() - c0;
     s->jac_builds++;
@@ -270,6 +285,8 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
       daxpy_(&n, &a, s->M + r * nd, &one, jc, &one);
     }
     jc[c] += 1.0;
+    if (s->min_radius != 1.0)
+      for (size_t r = 0; r < nd; r++) jc[r] *= dof_unit(s, c) / dof_unit(s, r);
   }
   dgetrf_(&n, &n, s->J, &n, s->ipiv, &info);
   s->prof[MS__P_LINALG] += ms__clock() - c0;
@@ -279,19 +296,24 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
   return MS_OK;
 }
 
-/* Largest update: positions in units of the smallest radius, rotations in radians. */
+/* Largest update in units of dof_unit. */
 static double update_norm(const ms_stepper *s, const double *du) {
   double m = 0.0;
   for (size_t i = 0; i < s->ndof; i++) {
-    double v = fabs(du[i]) / ((i % 6) < 3 ? s->min_radius : 1.0);
+    double v = fabs(du[i]) / dof_unit(s, i);
     if (!(v <= m)) m = v; /* NaN wins */
   }
   return m;
 }
 
-static double norm2(size_t n, const double *v) {
+/* Euclidean norm of a residual in units of dof_unit (its entries are
+ * increments, like the unknowns). */
+static double res_norm(const ms_stepper *s, const double *v) {
   double m = 0.0;
-  for (size_t i = 0; i < n; i++) m += v[i] * v[i];
+  for (size_t i = 0; i < s->ndof; i++) {
+    double x = v[i] / dof_unit(s, i);
+    m += x * x;
+  }
   return sqrt(m);
 }
 
@@ -306,17 +328,19 @@ static ms_status newton(ms_stepper *s, double tn, double ch) {
   if (st != MS_OK) return st;
   st = residual(s, tn, ch, s->u, s->res);
   if (st != MS_OK) return st;
-  double rnorm = norm2(nd, s->res), prev = INFINITY;
+  double rnorm = res_norm(s, s->res), prev = INFINITY;
   int n = (int)nd, one = 1, info = 0, rebuilds = 0, since = 0;
   for (int it = 0; it < s->p.newton_max_iter * (1 + MS_NEWTON_REBUILDS); it++) {
     double c0 = ms__clock();
+    /* the factorised matrix is D^-1 J D (D = diag(dof_unit)): solve for D^-1 du */
     if (s->lu_single) {
-      for (size_t i = 0; i < nd; i++) s->rf[i] = (float)s->res[i];
+      for (size_t i = 0; i < nd; i++) s->rf[i] = (float)(s->res[i] / dof_unit(s, i));
       sgetrs_("N", &n, &one, s->Jf, &n, s->ipiv, s->rf, &n, &info);
-      for (size_t i = 0; i < nd; i++) s->du[i] = s->rf[i];
+      for (size_t i = 0; i < nd; i++) s->du[i] = s->rf[i] * dof_unit(s, i);
     } else {
-      memcpy(s->du, s->res, nd * sizeof(double));
+      for (size_t i = 0; i < nd; i++) s->du[i] = s->res[i] / dof_unit(s, i);
       dgetrs_("N", &n, &one, s->J, &n, s->ipiv, s->du, &n, &info);
+      for (size_t i = 0; i < nd; i++) s->du[i] *= dof_unit(s, i);
     }
     s->prof[MS__P_LINALG] += ms__clock() - c0;
     double lambda = 1.0, tnorm = INFINITY;
@@ -325,7 +349,7 @@ static ms_status newton(ms_stepper *s, double tn, double ch) {
       for (size_t i = 0; i < nd; i++) s->u_try[i] = s->u[i] - lambda * s->du[i];
       st = residual(s, tn, ch, s->u_try, s->res_try);
       if (st == MS_OK) {
-        tnorm = norm2(nd, s->res_try);
+        tnorm = res_norm(s, s->res_try);
         if (tnorm <= (1 - 1e-4 * lambda) * rnorm || tnorm == 0.0) {
           accepted = 1;
           break;

@@ -9,7 +9,7 @@ test_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP', 'OPENBLAS_NUM_THREADS' 
 foreach t : ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',
              'fcm_unbounded', 'fcm_levels', 'fcm_spectral', 'farfield', 'stepper',
              'checkpoint', 'swim_short', 'farfield_swimmer', 'sweep', 'fluid_messages', 'pair',
-             'parallel']
+             'parallel', 'units']
   src = 'test_' + t + '.c'
   if fs.is_file(src)
     exe = executable('test_' + t, src, dependencies : [magswim_static_dep, cmocka_dep])
