@@ -33,7 +33,6 @@
  * docs/figures). */
 #include "support.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -163,32 +162,28 @@ static const char *level_name(ms_fcm_level l) {
 int main(int argc, char **argv) {
   const char *out_dir = "docs/figures";
   int plot = 1, explicit_steps = 5000, periodic = 0, periodic_periods = 1, only = -1;
-  static const struct option opts[] = {{"out-dir", required_argument, 0, 'o'},
-                                       {"explicit-steps", required_argument, 0, 'e'},
-                                       {"periodic", no_argument, 0, 'p'},
-                                       {"periodic-periods", required_argument, 0, 'P'},
-                                       {"periodic-point", required_argument, 0, 'k'},
-                                       {"no-plot", no_argument, 0, 'n'},
-                                       {"help", no_argument, 0, 'h'},
-                                       {0, 0, 0, 0}};
-  int ch;
-  while ((ch = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (ch == 'o') {
-      out_dir = optarg;
-    } else if (ch == 'e' && ex_parse_int(optarg, &explicit_steps) && explicit_steps > 0) {
-    } else if (ch == 'n') {
-      plot = 0;
-    } else if (ch == 'p') {
-      periodic = 1;
-    } else if (ch == 'P' && ex_parse_int(optarg, &periodic_periods) && periodic_periods > 0) {
-    } else if (ch == 'k' && ex_parse_int(optarg, &only) && only >= 0) {
-      periodic = 1;
-    } else {
-      fprintf(stderr, "usage: accuracy_chart [--out-dir=DIR] [--explicit-steps=K] [--periodic]\n"
-                      "                      [--periodic-periods=K] [--periodic-point=I] [--no-plot]\n");
-      return ch == 'h' ? 0 : 2;
-    }
-  }
+  int no_plot = 0, only_given = 0;
+  const ex_opt opts[] = {
+      {"out-dir", EX_STRING, &out_dir, .arg = "DIR", .help = "where the CSV and PNG go"},
+      {"explicit-steps", EX_INT, &explicit_steps,
+       .help = "steps timed for each explicit point", .min = 1, .bounds = EX_GE_MIN},
+      {"periodic", EX_FLAG, &periodic, .help = "chart the periodic fluid instead"},
+      {"periodic-periods", EX_INT, &periodic_periods,
+       .help = "fewest periods timed in the box per periodic point", .min = 1,
+       .bounds = EX_GE_MIN},
+      {"periodic-point", EX_INT, &only, .given = &only_given, .arg = "I",
+       .help = "run only the I-th periodic point (0-based; implies --periodic)", .deflt = "all",
+       .min = 0, .max = 2, .bounds = EX_GE_MIN | EX_LE_MAX},
+      {"no-plot", EX_FLAG, &no_plot, .help = "do not run gnuplot"},
+      EX_OPT_END};
+  const ex_cli cli = {"accuracy_chart",
+                      "The speed-accuracy chart: error of the planar swimmer's U against CPU "
+                      "time per period,\none point per level, method and step control.",
+                      opts, NULL};
+  int pr = ex_cli_parse(&cli, argc, argv);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
+  plot = !no_plot;
+  if (only_given) periodic = 1;
   const double T = 2 * M_PI;
   /* the reference and its check */
   run ref = {MS_FCM_FULL, 0, T / 4000, "reference"}, chk = {MS_FCM_FULL, 0, T / 2000, "check"};

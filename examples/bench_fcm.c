@@ -6,6 +6,7 @@
  * stepper. Each figure is timed over at least 0.2 s with CLOCK_MONOTONIC.
  * Output: `key = value` lines. Links the static library (internal entry
  * points). Usage: bench_fcm [min_seconds]. */
+#include "options.h"
 #include "threads.h"
 #include "fluid_internal.h"
 
@@ -101,9 +102,15 @@ static int run(size_t n, const double *pos0, const double *radii, ms_fcm_level l
 }
 
 int main(int argc, char **argv) {
+  double tmin = 0.2;
+  const ex_opt opts[] = {{"min_seconds", EX_DOUBLE, &tmin, .positional = 1,
+                          .help = "least time over which each figure is timed", EX_POSITIVE},
+                         EX_OPT_END};
+  const ex_cli cli = {"bench_fcm", "Benchmark of the unbounded FCM solver: key = value lines.",
+                      opts, NULL};
+  int pr = ex_cli_parse(&cli, argc, argv);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   ex_default_threads();
-  double tmin = argc > 1 ? atof(argv[1]) : 0.2;
-  if (!(tmin > 0)) tmin = 0.2;
   const char *names[3] = {"forces", "torques", "full"};
   printf("min_seconds_per_figure = %g\n", tmin);
   for (int nchain = 1; nchain <= 2; nchain++) {

@@ -7,6 +7,7 @@
  * timed as a stepper uses them: the field advances by T/400 between calls,
  * so the iterative solver's warm start sees a realistic change. Sections
  * follow one another in main; each prints its own keys. */
+#include "options.h"
 #include "threads.h"
 #include <magswim/magswim.h>
 
@@ -243,7 +244,12 @@ static ms_status links_jac_call(void *ctx) {
   return MS_OK;
 }
 
-int main(void) {
+int main(int argc, char **argv) {
+  const ex_opt opts[] = {EX_OPT_END};
+  const ex_cli cli = {"bench_forces", "Benchmark of the force units: key = value lines.", opts,
+                      NULL};
+  int pr = ex_cli_parse(&cli, argc, argv);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   ex_default_threads();
   int failed = 0;
   const char *thr = getenv("OPENBLAS_NUM_THREADS");

@@ -17,6 +17,7 @@
  * per thread count). Run with OPENBLAS_NUM_THREADS=1 (set here
  * too): OpenBLAS's threads would fight OpenMP's for the cores. */
 #include "fluid_internal.h"
+#include "options.h"
 
 #include <magswim/magswim.h>
 
@@ -194,8 +195,16 @@ static void report(const char *key, const char *unit, const double t[2], double 
 }
 
 int main(int argc, char **argv) {
-  int reps = argc > 1 ? atoi(argv[1]) : 3;
-  if (reps < 1) reps = 3;
+  int reps = 3;
+  const ex_opt opts[] = {{"repeats", EX_INT, &reps, .positional = 1,
+                          .help = "timing rounds of each figure", .min = 1, .max = 1000,
+                          .bounds = EX_GE_MIN | EX_LE_MAX},
+                         EX_OPT_END};
+  const ex_cli cli = {"bench_parallel",
+                      "Speed-up of the OpenMP kernels, 1 against 2 threads: key = value lines.",
+                      opts, NULL};
+  int pr = ex_cli_parse(&cli, argc, argv);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   openblas_set_num_threads(1);
 #ifdef _OPENMP
   printf("openmp = 1\nomp_max_threads_at_start = %d\n", omp_get_max_threads());

@@ -23,6 +23,7 @@
  *          one, forces and torques levels: where the grid starts to pay.
  * Links the static library (internal entry points). Single-threaded.
  * The lattice sums below are the same independent reference as the tests'. */
+#include "options.h"
 #include "threads.h"
 #include "fcm_spectral.h"
 
@@ -482,26 +483,26 @@ static void cross(size_t nmax) {
 
 int main(int argc, char **argv) {
   ex_default_threads();
-  int quick = 0;
-  size_t nmax = 100000;
-  unsigned flags = FFTW_ESTIMATE;
-  const char *path = NULL, *only = NULL;
-  for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--quick"))
-      quick = 1;
-    else if (!strcmp(argv[i], "--only") && i + 1 < argc)
-      only = argv[++i];
-    else if (!strcmp(argv[i], "--measure"))
-      flags = FFTW_MEASURE;
-    else if (!strcmp(argv[i], "--nmax") && i + 1 < argc)
-      nmax = (size_t)strtoul(argv[++i], NULL, 10);
-    else if (argv[i][0] == '-') {
-      fprintf(stderr, "usage: %s [--quick] [--nmax N] [--measure] [--only calib|rule|closed|scale|cross] [out.csv]\n",
-              argv[0]);
-      return 1;
-    } else
-      path = argv[i];
-  }
+  int quick = 0, measure = 0, nmax_arg = 100000, section = -1;
+  const char *path = NULL;
+  static const ex_choice sections[] = {{"calib", 0}, {"rule", 1}, {"closed", 2}, {"scale", 3},
+                                       {"cross", 4}, {NULL, 0}};
+  const ex_opt opts[] = {
+      {"quick", EX_FLAG, &quick, .help = "fewer cases, N up to 1000"},
+      {"nmax", EX_INT, &nmax_arg, .arg = "N", .help = "largest suspension of scale and cross",
+       .min = 1, .max = 1000000, .bounds = EX_GE_MIN | EX_LE_MAX},
+      {"measure", EX_FLAG, &measure, .help = "FFTW_MEASURE plans (default FFTW_ESTIMATE)"},
+      {"only", EX_CHOICE, &section, .choices = sections, .help = "run one section",
+       .deflt = "all"},
+      {"out.csv", EX_STRING, &path, .positional = 1, .help = "rows for the chart"},
+      EX_OPT_END};
+  const ex_cli cli = {"bench_spectral",
+                      "Benchmark and calibration of the periodic spectral FCM backend.", opts,
+                      NULL};
+  int pr = ex_cli_parse(&cli, argc, argv);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
+  size_t nmax = (size_t)nmax_arg;
+  unsigned flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
   if (quick && nmax > 1000) nmax = 1000;
   if (path) {
     csv = fopen(path, "w");
@@ -513,11 +514,11 @@ int main(int argc, char **argv) {
   }
   printf("bench_spectral quick = %d nmax = %zu fftw = %s\n", quick, nmax,
          flags == FFTW_ESTIMATE ? "estimate" : "measure");
-  if (!only || !strcmp(only, "calib")) calibrate(quick);
-  if (!only || !strcmp(only, "rule")) rule(quick);
-  if (!only || !strcmp(only, "closed")) closed_form(quick);
-  if (!only || !strcmp(only, "scale")) scale(nmax, flags);
-  if (!only || !strcmp(only, "cross")) cross(nmax);
+  if (section < 0 || section == 0) calibrate(quick);
+  if (section < 0 || section == 1) rule(quick);
+  if (section < 0 || section == 2) closed_form(quick);
+  if (section < 0 || section == 3) scale(nmax, flags);
+  if (section < 0 || section == 4) cross(nmax);
   if (csv) fclose(csv);
   return 0;
 }

@@ -17,7 +17,6 @@
  *     kept. */
 #include "support.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -149,31 +148,26 @@ static double pair_ratio(double h, ex_sim *one, int rounds, double *one_per, dou
 }
 
 int main(int argc, char **argv) {
-  long explicit_steps = 20000;
-  int explicit_periods = 0;
+  int steps_arg = 20000, explicit_periods = 0, rounds = 8;
   double compare = 0;
-  int rounds = 8;
-  static const struct option opts[] = {{"explicit-steps", required_argument, 0, 'e'},
-                                       {"rounds", required_argument, 0, 'r'},
-                                       {"explicit-periods", required_argument, 0, 'P'},
-                                       {"compare", required_argument, 0, 'C'},
-                                       {"help", no_argument, 0, 'h'},
-                                       {0, 0, 0, 0}};
-  int ch, v;
-  while ((ch = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (ch == 'e' && ex_parse_int(optarg, &v) && v > 0) {
-      explicit_steps = v;
-    } else if (ch == 'P' && ex_parse_int(optarg, &v) && v > 0) {
-      explicit_periods = v;
-    } else if (ch == 'C' && ex_parse_double(optarg, &compare) && compare > 0) {
-    } else if (ch == 'r' && ex_parse_int(optarg, &rounds) && rounds > 0) {
-    } else {
-      fprintf(stderr,
-              "usage: bench_stepper [--explicit-steps=K] [--explicit-periods=P] [--compare=F]\n"
-              "                     [--rounds=R]\n");
-      return ch == 'h' ? 0 : 2;
-    }
-  }
+  const ex_opt opts[] = {
+      {"explicit-steps", EX_INT, &steps_arg, .help = "explicit steps timed", .min = 1,
+       .bounds = EX_GE_MIN},
+      {"explicit-periods", EX_INT, &explicit_periods, .arg = "P",
+       .help = "run P whole explicit periods instead (hours)", .deflt = "", .min = 1,
+       .bounds = EX_GE_MIN},
+      {"compare", EX_DOUBLE, &compare, .arg = "F",
+       .help = "run F explicit periods and compare with a fine implicit run", .deflt = "",
+       EX_POSITIVE},
+      {"rounds", EX_INT, &rounds, .help = "periods of the one- and two-swimmer timing",
+       .min = 1, .bounds = EX_GE_MIN},
+      EX_OPT_END};
+  const ex_cli cli = {"bench_stepper",
+                      "Benchmark of the time integration: key = value lines, CPU seconds.", opts,
+                      NULL};
+  int pr = ex_cli_parse(&cli, argc, argv);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
+  long explicit_steps = steps_arg;
   ex_sim tq, fu;
   double U_tq, U_fu, per_tq, per_fu;
   ms_profile prof_tq, prof_fu;

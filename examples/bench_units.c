@@ -19,7 +19,6 @@
  * --custom and runs only when --units names it. */
 #include "support.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -132,35 +131,44 @@ int main(int argc, char **argv) {
   int periods = 3, use_default = 1;
   ms_fcm_level level = MS_FCM_TORQUES;
   double tol = 0;
-  char which[64] = "paper,si,big";
+  static const ex_choice names[] = {{"paper", 0}, {"si", 1}, {"big", 2}, {"custom", 3},
+                                    {NULL, 0}};
   /* "custom" only when asked for */
-  static const struct option opts[] = {{"periods", required_argument, 0, 'p'},
-                                       {"tol", required_argument, 0, 't'},
-                                       {"units", required_argument, 0, 'u'},
-                                       {"custom", required_argument, 0, 'c'},
-                                       {"level", required_argument, 0, 'l'},
-                                       {"help", no_argument, 0, 'h'},
-                                       {0, 0, 0, 0}};
-  int ch;
-  while ((ch = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (ch == 'p' && ex_parse_int(optarg, &periods) && periods > 0) {
-    } else if (ch == 't' && ex_parse_double(optarg, &tol) && tol >= 0) {
-      use_default = 0;
-    } else if (ch == 'c' && sscanf(optarg, "%lf,%lf,%lf,%lf,%lf", &systems[3].a, &systems[3].l,
-                                   &systems[3].eta, &systems[3].mu0, &systems[3].omega) == 5) {
-    } else if (ch == 'l' && (!strcmp(optarg, "forces") || !strcmp(optarg, "torques") ||
-                             !strcmp(optarg, "full"))) {
-      level = optarg[1] == 'o' ? (optarg[2] == 'r' ? MS_FCM_FORCES : MS_FCM_TORQUES) : MS_FCM_FULL;
-    } else if (ch == 'u' && strlen(optarg) < sizeof which) {
-      strcpy(which, optarg);
-    } else {
-      fprintf(stderr,
-              "usage: bench_units [--periods=P] [--tol=X] [--level=forces|torques|full]\n"
-              "                   [--units=paper,si,big,custom]\n"
-              "                   [--custom=a,l,eta,mu0,omega]\n");
-      return ch == 'h' ? 0 : 2;
-    }
+  int which[4] = {0, 1, 2}, lv = level, tol_given = 0;
+  size_t n_which = 3, n_custom = 0;
+  double custom[5];
+  const ex_opt opts[] = {
+      {"periods", EX_INT, &periods, .help = "field periods per unit system", .min = 1,
+       .bounds = EX_GE_MIN},
+      {"tol", EX_DOUBLE, &tol, .given = &tol_given,
+       .help = "adaptive tolerance; 0: fixed steps of T/1000", .deflt = "the library's default",
+       .min = 0, .bounds = EX_GE_MIN},
+      {"units", EX_CHOICES, which, .choices = names, .count = &n_which, .max_count = 4,
+       .distinct = 1, .help = "unit systems to run"},
+      {"custom", EX_DOUBLES, custom, .count = &n_custom, .max_count = 5,
+       .arg = "a,l,eta,mu0,omega", .help = "the custom system's bead radius, link length,\n"
+                                          "viscosity, mu0 and angular frequency",
+       EX_POSITIVE},
+      {"level", EX_CHOICE, &lv, .choices = ex_level_choices, .help = "FCM multipoles"},
+      EX_OPT_END};
+  const ex_cli cli = {"bench_units",
+                      "The same swimmer in several unit systems: steps, U and CPU time.", opts,
+                      NULL};
+  int pr = ex_cli_parse(&cli, argc, argv);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
+  if (n_custom != 0 && n_custom != 5)
+    return ex_cli_exit(ex_cli_error(&cli, "--custom needs five values, a,l,eta,mu0,omega"));
+  if (n_custom == 5) {
+    systems[3].a = custom[0];
+    systems[3].l = custom[1];
+    systems[3].eta = custom[2];
+    systems[3].mu0 = custom[3];
+    systems[3].omega = custom[4];
   }
+  use_default = !tol_given;
+  level = (ms_fcm_level)lv;
+  int chosen[4] = {0, 0, 0, 0};
+  for (size_t k = 0; k < n_which; k++) chosen[which[k]] = 1;
   printf("level = %d\nperiods = %d\nsteps = %s\n", (int)level, periods,
          use_default ? "library default"
          : tol > 0   ? "adaptive"
@@ -170,7 +178,7 @@ int main(int argc, char **argv) {
   run ref = {0};
   int have_ref = 0;
   for (int k = 0; k < 4; k++) {
-    if (!strstr(which, systems[k].name)) continue;
+    if (!chosen[k]) continue;
     run r = {0};
     if (run_units(&systems[k], level, tol, use_default, periods, &r)) return 1;
     printf("%s: accepted = %llu rejected = %llu U = %.10f cpu = %.2f", systems[k].name,

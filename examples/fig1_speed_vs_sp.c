@@ -11,7 +11,6 @@
 #include "sweep.h"
 
 #include <errno.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -92,67 +91,6 @@ static int point_run(size_t i, double *v, void *user) {
   return (int)st;
 }
 
-static void usage(FILE *to) {
-  fprintf(to,
-          "usage: fig1_speed_vs_sp [options]\n"
-          "Reproduces Fig. 1 of Keaveny & Maxey (2008): U against Sp, Mn = 16, h0 = 1.16,\n"
-          "R/L = 0.129, N = 15, for FCM monopoles only and for the full model.\n"
-          "  --jobs=J            worker processes [online CPUs]\n"
-          "  --out-dir=DIR       where fig1.csv and fig1.png go [docs/figures]\n"
-          "  --levels=L[,L...]   forces, torques, full [forces,full]\n"
-          "  --sp=X[,X...]       sperm numbers [18 values from 1 to 12]\n"
-          "  --steps=K           time steps per field period [stepper default, 1000]\n"
-          "  --periods=K         largest number of periods per point [15]\n"
-          "  --converge=X        relative change of U per period that ends a point [1e-4]\n"
-          "  --gp=FILE           gnuplot script [docs/figures/fig1.gp]\n"
-          "  --retry-failed      run again points recorded as failed\n"
-          "  --fresh             discard earlier results in DIR first\n"
-          "  --no-plot           do not run gnuplot\n"
-          "  --quiet             no progress on stderr\n"
-          "  --help              this text\n"
-          "Interrupted runs (Ctrl-C) resume where they stopped when run again with the\n"
-          "same --out-dir; points are identified by (Sp, level) only, so use another\n"
-          "--out-dir when changing --steps, --periods or --converge.\n");
-}
-
-static int bad(const char *opt, const char *val) {
-  fprintf(stderr, "fig1: invalid value '%s' for --%s (see --help)\n", val, opt);
-  return 2;
-}
-
-static int parse_levels(const char *a, fig1 *f) {
-  char buf[64];
-  size_t len = strlen(a);
-  if (len >= sizeof buf) return 0;
-  memcpy(buf, a, len + 1);
-  f->n_levels = 0;
-  for (char *save = NULL, *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-    int k = 1;
-    while (k <= 3 && strcmp(t, level_names[k]) != 0) k++;
-    if (k > 3 || f->n_levels == 3) return 0;
-    for (size_t j = 0; j < f->n_levels; j++)
-      if (f->levels[j] == (ms_fcm_level)k) return 0;
-    f->levels[f->n_levels++] = (ms_fcm_level)k;
-  }
-  return f->n_levels > 0;
-}
-
-static int parse_sp(const char *a, fig1 *f) {
-  char buf[1024];
-  size_t len = strlen(a);
-  if (len >= sizeof buf) return 0;
-  memcpy(buf, a, len + 1);
-  f->n_sp = 0;
-  for (char *save = NULL, *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-    double x;
-    if (!ex_parse_double(t, &x) || !(x > 0) || f->n_sp == MAX_SP) return 0;
-    for (size_t j = 0; j < f->n_sp; j++)
-      if (f->sp[j] == x) return 0;
-    f->sp[f->n_sp++] = x;
-  }
-  return f->n_sp > 0;
-}
-
 typedef struct options {
   fig1 f;
   ex_sweep sw;
@@ -160,14 +98,13 @@ typedef struct options {
   int fresh, plot;
 } options;
 
-/* 0: run; 1: help printed; 2: bad options. */
+/* EX_CLI_RUN, EX_CLI_DONE or EX_CLI_BAD (options.h). */
 static int parse(int argc, char **argv, options *o) {
   fig1 *f = &o->f;
   f->n_sp = sizeof default_sp / sizeof default_sp[0];
   memcpy(f->sp, default_sp, sizeof default_sp);
-  f->levels[0] = MS_FCM_FORCES;
-  f->levels[1] = MS_FCM_FULL;
-  f->n_levels = 2;
+  int levels[3] = {MS_FCM_FORCES, MS_FCM_FULL};
+  size_t n_levels = 2;
   f->steps = 0;
   f->min_periods = 3;
   f->max_periods = 15;
@@ -175,73 +112,42 @@ static int parse(int argc, char **argv, options *o) {
   o->out_dir = "docs/figures";
   o->gp = "docs/figures/fig1.gp";
   o->fresh = 0;
-  o->plot = 1;
+  int no_plot = 0;
   o->sw = (ex_sweep){0};
-  static const struct option longopts[] = {
-      {"jobs", required_argument, 0, 'j'},     {"out-dir", required_argument, 0, 'o'},
-      {"levels", required_argument, 0, 'l'},   {"sp", required_argument, 0, 's'},
-      {"steps", required_argument, 0, 'n'},    {"periods", required_argument, 0, 'p'},
-      {"converge", required_argument, 0, 'c'}, {"gp", required_argument, 0, 'g'},
-      {"retry-failed", no_argument, 0, 'r'},   {"fresh", no_argument, 0, 'F'},
-      {"no-plot", no_argument, 0, 'P'},        {"quiet", no_argument, 0, 'q'},
-      {"help", no_argument, 0, 'H'},           {0, 0, 0, 0}};
-  optind = 1;
-  opterr = 0;
-  int ch;
-  while ((ch = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
-    const char *a = optarg;
-    switch (ch) {
-      case 'j':
-        if (!ex_parse_int(a, &o->sw.jobs) || o->sw.jobs < 1 || o->sw.jobs > 256)
-          return bad("jobs", a);
-        break;
-      case 'o':
-        o->out_dir = a;
-        break;
-      case 'l':
-        if (!parse_levels(a, f)) return bad("levels", a);
-        break;
-      case 's':
-        if (!parse_sp(a, f)) return bad("sp", a);
-        break;
-      case 'n':
-        if (!ex_parse_int(a, &f->steps) || f->steps < 10) return bad("steps", a);
-        break;
-      case 'p':
-        if (!ex_parse_int(a, &f->max_periods) || f->max_periods < f->min_periods)
-          return bad("periods", a);
-        break;
-      case 'c':
-        if (!ex_parse_double(a, &f->converge) || !(f->converge > 0)) return bad("converge", a);
-        break;
-      case 'g':
-        o->gp = a;
-        break;
-      case 'r':
-        o->sw.retry_failed = 1;
-        break;
-      case 'F':
-        o->fresh = 1;
-        break;
-      case 'P':
-        o->plot = 0;
-        break;
-      case 'q':
-        o->sw.quiet = 1;
-        break;
-      case 'H':
-        usage(stdout);
-        return 1;
-      default:
-        fprintf(stderr, "fig1: unknown option or missing value in '%s' (see --help)\n",
-                argv[optind - 1]);
-        return 2;
-    }
-  }
-  if (optind < argc) {
-    fprintf(stderr, "fig1: unexpected argument '%s' (see --help)\n", argv[optind]);
-    return 2;
-  }
+  const ex_opt opts[] = {
+      {"jobs", EX_INT, &o->sw.jobs, .help = "worker processes", .deflt = "online CPUs", .min = 1,
+       .max = 256, .bounds = EX_GE_MIN | EX_LE_MAX},
+      {"out-dir", EX_STRING, &o->out_dir, .arg = "DIR", .help = "where fig1.csv and fig1.png go"},
+      {"levels", EX_CHOICES, levels, .choices = ex_level_choices, .count = &n_levels,
+       .max_count = 3, .distinct = 1, .help = "FCM levels, one curve each"},
+      {"sp", EX_DOUBLES, f->sp, .count = &f->n_sp, .max_count = MAX_SP, .distinct = 1,
+       .help = "sperm numbers", .deflt = "18 values from 1 to 12", EX_POSITIVE},
+      {"steps", EX_INT, &f->steps, .help = "fixed time steps per field period",
+       .deflt = "the stepper's default", .min = 10, .bounds = EX_GE_MIN},
+      {"periods", EX_INT, &f->max_periods, .help = "largest number of periods per point",
+       .min = 3, .bounds = EX_GE_MIN},
+      {"converge", EX_DOUBLE, &f->converge,
+       .help = "relative change of U per period that ends a point", EX_POSITIVE},
+      {"gp", EX_STRING, &o->gp, .help = "gnuplot script"},
+      {"retry-failed", EX_FLAG, &o->sw.retry_failed,
+       .help = "run again points recorded as failed"},
+      {"fresh", EX_FLAG, &o->fresh, .help = "discard earlier results in DIR first"},
+      {"no-plot", EX_FLAG, &no_plot, .help = "do not run gnuplot"},
+      {"quiet", EX_FLAG, &o->sw.quiet, .help = "no progress on stderr"},
+      EX_OPT_END};
+  const ex_cli cli = {
+      "fig1_speed_vs_sp",
+      "Reproduces Fig. 1 of Keaveny & Maxey (2008): U against Sp, Mn = 16, h0 = 1.16,\n"
+      "R/L = 0.129, N = 15, for FCM monopoles only and for the full model.",
+      opts,
+      "Interrupted runs (Ctrl-C) resume where they stopped when run again with the\n"
+      "same --out-dir; points are identified by (Sp, level) only, so use another\n"
+      "--out-dir when changing --steps, --periods or --converge."};
+  int r = ex_cli_parse(&cli, argc, argv);
+  if (r != EX_CLI_RUN) return r;
+  o->plot = !no_plot;
+  f->n_levels = n_levels;
+  for (size_t l = 0; l < n_levels; l++) f->levels[l] = (ms_fcm_level)levels[l];
   /* sort Sp so that each curve's points are in order in the CSV */
   for (size_t i = 1; i < f->n_sp; i++)
     for (size_t j = i; j > 0 && f->sp[j - 1] > f->sp[j]; j--) {
@@ -249,7 +155,7 @@ static int parse(int argc, char **argv, options *o) {
       f->sp[j] = f->sp[j - 1];
       f->sp[j - 1] = t;
     }
-  return 0;
+  return EX_CLI_RUN;
 }
 
 /* The vertex of the parabola through three samples, for the peak between
@@ -356,7 +262,7 @@ static int plot(const char *gp, const char *csv, const char *png) {
 int main(int argc, char **argv) {
   options o;
   int pr = parse(argc, argv, &o);
-  if (pr) return pr == 1 ? 0 : pr;
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   if (mkdir(o.out_dir, 0755) != 0 && errno != EEXIST) {
     fprintf(stderr, "fig1: cannot create %s: %s\n", o.out_dir, strerror(errno));
     return 1;

@@ -16,13 +16,11 @@
 
 int main(int argc, char **argv) {
   pair_cli o;
-  int pr = pair_cli_parse(argc, argv, PROG, 1, &o);
-  if (pr == 1)
-    pair_cli_usage(stdout, PROG,
+  int pr = pair_cli_parse(argc, argv, PROG,
                    "Fig. 2 of Keaveny & Maxey (2008): repulsion of two planar swimmers side by\n"
                    "side against the separation h, with (27); and their speeds.",
-                   1);
-  if (pr) return pr == 1 ? 0 : pr;
+                          1, &o);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   double w0 = ex_now();
   pair_isolated iso;
   if (pair_fig_isolated(&o, MS_FIELD_PLANAR, &iso) != MS_OK) return 1;

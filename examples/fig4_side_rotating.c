@@ -36,13 +36,11 @@ static double fit_slope(const fit *f) {
 
 int main(int argc, char **argv) {
   pair_cli o;
-  int pr = pair_cli_parse(argc, argv, PROG, 1, &o);
-  if (pr == 1)
-    pair_cli_usage(stdout, PROG,
+  int pr = pair_cli_parse(argc, argv, PROG,
                    "Figs. 4 and 5 of Keaveny & Maxey (2008): speeds, precession and repulsion of\n"
                    "two swimmers side by side in the rotating field against h, with (28), (29).",
-                   1);
-  if (pr) return pr == 1 ? 0 : pr;
+                          1, &o);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   double w0 = ex_now();
   pair_isolated iso;
   if (pair_fig_isolated(&o, MS_FIELD_ROTATING, &iso) != MS_OK) return 1;

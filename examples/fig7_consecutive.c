@@ -17,13 +17,11 @@
 
 int main(int argc, char **argv) {
   pair_cli o;
-  int pr = pair_cli_parse(argc, argv, PROG, 1, &o);
-  if (pr == 1)
-    pair_cli_usage(stdout, PROG,
+  int pr = pair_cli_parse(argc, argv, PROG,
                    "Fig. 7 of Keaveny & Maxey (2008): speeds of two swimmers one behind the other\n"
                    "against d, planar and rotating field, and their difference with 2 |(30)|.",
-                   1);
-  if (pr) return pr == 1 ? 0 : pr;
+                          1, &o);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   double w0 = ex_now();
   pair_isolated iso[2];
   if (pair_fig_isolated(&o, MS_FIELD_PLANAR, &iso[0]) != MS_OK) return 1;

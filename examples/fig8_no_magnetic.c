@@ -18,14 +18,12 @@
 
 int main(int argc, char **argv) {
   pair_cli o;
-  int pr = pair_cli_parse(argc, argv, PROG, 1, &o);
-  if (pr == 1)
-    pair_cli_usage(stdout, PROG,
+  int pr = pair_cli_parse(argc, argv, PROG,
                    "Fig. 8 of Keaveny & Maxey (2008): planar pairs without the magnetic forces\n"
                    "between the swimmers, side by side (repulsion) and one behind the other\n"
                    "(speeds), against fig2.csv and fig7.csv.",
-                   1);
-  if (pr) return pr == 1 ? 0 : pr;
+                          1, &o);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   double w0 = ex_now();
   pair_isolated iso;
   if (pair_fig_isolated(&o, MS_FIELD_PLANAR, &iso) != MS_OK) return 1;

@@ -19,7 +19,6 @@
 #include "support.h"
 
 #include <errno.h>
-#include <getopt.h>
 #include <math.h>
 #include <spawn.h>
 #include <stdlib.h>
@@ -95,34 +94,7 @@ typedef struct options {
   double converge, dt;
 } options;
 
-static void usage(FILE *to) {
-  fprintf(to,
-          "usage: " FIG_PROG " [options]\n"
-          "Fig. %s of Keaveny & Maxey (2008): the force dipole G^T (A1), its stresslet G^S (A2)\n"
-          "and antisymmetric part G^A (A3) of the %s swimmer over one period, after its speed\n"
-          "has converged. Writes DIR/" FIG_NAME ".csv, prints period averages as key = value,\n"
-          "and plots DIR/" FIG_NAME "_*.png with gnuplot.\n"
-          "  --level=forces|torques|full FCM multipoles kept [full]\n"
-          "  --samples=K                 samples over the period, >= 8, even; best a divisor of the\n"
-          "                              steps per period, so the step size stays constant [200]\n"
-          "  --out-dir=DIR               where the CSV and PNGs go [docs/figures]\n"
-          "  --script=FILE               gnuplot script [DIR/" FIG_NAME ".gp, then docs/figures/" FIG_NAME ".gp]\n"
-          "  --no-plot                   do not call gnuplot\n"
-          "  --max-periods=K             largest number of periods to converge [12]\n"
-          "  --min-periods=K             periods before convergence is judged [3]\n"
-          "  --converge=X                relative change of U per period that counts as converged [1e-4]\n"
-          "  --dt=X                      time step in 1/omega [T / 1000]\n"
-          "  --quiet                     no progress on stderr\n"
-          "  --help                      this text\n",
-          FIG_ROTATING ? "10" : "9", FIG_ROTATING ? "rotating (26)" : "planar (23)");
-}
-
-static int bad(const char *opt, const char *val) {
-  fprintf(stderr, FIG_PROG ": invalid value '%s' for --%s (see --help)\n", val, opt);
-  return 2;
-}
-
-/* 0: run; 1: help printed; 2: bad options. */
+/* EX_CLI_RUN, EX_CLI_DONE or EX_CLI_BAD (options.h). */
 static int parse(int argc, char **argv, options *o) {
   *o = (options){.level = MS_FCM_FULL,
                  .out_dir = "docs/figures",
@@ -134,83 +106,45 @@ static int parse(int argc, char **argv, options *o) {
                  .plot = 1,
                  .converge = 1e-4,
                  .dt = 0};
-  static const struct option longopts[] = {{"level", required_argument, 0, 'l'},
-                                           {"samples", required_argument, 0, 'k'},
-                                           {"out-dir", required_argument, 0, 'o'},
-                                           {"script", required_argument, 0, 's'},
-                                           {"no-plot", no_argument, 0, 'n'},
-                                           {"max-periods", required_argument, 0, 'p'},
-                                           {"min-periods", required_argument, 0, 'm'},
-                                           {"converge", required_argument, 0, 'c'},
-                                           {"dt", required_argument, 0, 'd'},
-                                           {"quiet", no_argument, 0, 'q'},
-                                           {"help", no_argument, 0, 'H'},
-                                           {0, 0, 0, 0}};
-  static const char *const levels[] = {"forces", "torques", "full"};
-  optind = 1;
-  opterr = 0;
-  int ch;
-  while ((ch = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
-    const char *a = optarg;
-    switch (ch) {
-      case 'l': {
-        int k = -1;
-        for (int i = 0; i < 3; i++)
-          if (!strcmp(a, levels[i])) k = i;
-        if (k < 0) return bad("level", a);
-        o->level = (ms_fcm_level)(k + 1);
-        break;
-      }
-      case 'k':
-        /* even, so that the half-period symmetry pairs samples exactly */
-        if (!ex_parse_int(a, &o->samples) || o->samples < 8 || o->samples % 2 ||
-            o->samples > 1000000)
-          return bad("samples", a);
-        break;
-      case 'o':
-        if (!a[0] || strchr(a, '\'')) return bad("out-dir", a); /* quoted for gnuplot */
-        o->out_dir = a;
-        break;
-      case 's':
-        if (!a[0]) return bad("script", a);
-        o->script = a;
-        break;
-      case 'n':
-        o->plot = 0;
-        break;
-      case 'p':
-        if (!ex_parse_int(a, &o->max_periods) || o->max_periods < 2) return bad("max-periods", a);
-        break;
-      case 'm':
-        if (!ex_parse_int(a, &o->min_periods) || o->min_periods < 2) return bad("min-periods", a);
-        break;
-      case 'c':
-        if (!ex_parse_double(a, &o->converge) || !(o->converge > 0)) return bad("converge", a);
-        break;
-      case 'd':
-        if (!ex_parse_double(a, &o->dt) || !(o->dt > 0)) return bad("dt", a);
-        break;
-      case 'q':
-        o->quiet = 1;
-        break;
-      case 'H':
-        usage(stdout);
-        return 1;
-      default:
-        fprintf(stderr, FIG_PROG ": unknown option or missing value in '%s' (see --help)\n",
-                argv[optind - 1]);
-        return 2;
-    }
-  }
-  if (optind < argc) {
-    fprintf(stderr, FIG_PROG ": unexpected argument '%s' (see --help)\n", argv[optind]);
-    return 2;
-  }
-  if (o->min_periods > o->max_periods) {
-    fprintf(stderr, FIG_PROG ": --min-periods exceeds --max-periods (see --help)\n");
-    return 2;
-  }
-  return 0;
+  int level = o->level, no_plot = 0;
+  const ex_opt opts[] = {
+      {"level", EX_CHOICE, &level, .choices = ex_level_choices, .help = "FCM multipoles kept"},
+      /* even, so that the half-period symmetry pairs samples exactly */
+      {"samples", EX_INT, &o->samples,
+       .help = "samples over the period, >= 8, even; best a divisor of the\n"
+               "steps per period, so the step size stays constant",
+       .min = 8, .max = 1000000, .bounds = EX_GE_MIN | EX_LE_MAX, .multiple_of = 2},
+      {"out-dir", EX_STRING, &o->out_dir, .arg = "DIR", .help = "where the CSV and PNGs go"},
+      {"script", EX_STRING, &o->script, .help = "gnuplot script",
+       .deflt = "DIR/" FIG_NAME ".gp, then docs/figures/" FIG_NAME ".gp"},
+      {"no-plot", EX_FLAG, &no_plot, .help = "do not call gnuplot"},
+      {"max-periods", EX_INT, &o->max_periods, .help = "largest number of periods to converge",
+       .min = 2, .bounds = EX_GE_MIN},
+      {"min-periods", EX_INT, &o->min_periods, .help = "periods before convergence is judged",
+       .min = 2, .bounds = EX_GE_MIN},
+      {"converge", EX_DOUBLE, &o->converge,
+       .help = "relative change of U per period that counts as converged", EX_POSITIVE},
+      {"dt", EX_DOUBLE, &o->dt, .help = "fixed time step in 1/omega",
+       .deflt = "the stepper's default", EX_POSITIVE},
+      {"quiet", EX_FLAG, &o->quiet, .help = "no progress on stderr"},
+      EX_OPT_END};
+  char summary[512];
+  snprintf(summary, sizeof summary,
+           "Fig. %s of Keaveny & Maxey (2008): the force dipole G^T (A1), its stresslet G^S (A2)\n"
+           "and antisymmetric part G^A (A3) of the %s swimmer over one period, after its speed\n"
+           "has converged. Writes DIR/" FIG_NAME ".csv, prints period averages as key = value,\n"
+           "and plots DIR/" FIG_NAME "_*.png with gnuplot.",
+           FIG_ROTATING ? "10" : "9", FIG_ROTATING ? "rotating (26)" : "planar (23)");
+  const ex_cli cli = {FIG_PROG, summary, opts, NULL};
+  int r = ex_cli_parse(&cli, argc, argv);
+  if (r != EX_CLI_RUN) return r;
+  o->level = (ms_fcm_level)level;
+  o->plot = !no_plot;
+  /* quoted for gnuplot */
+  if (strchr(o->out_dir, '\'')) return ex_cli_error(&cli, "--out-dir contains a quote");
+  if (o->min_periods > o->max_periods)
+    return ex_cli_error(&cli, "--min-periods exceeds --max-periods");
+  return EX_CLI_RUN;
 }
 
 static double comp_value(const comp *c, const double GS[9], const double GA[9]) {
@@ -312,11 +246,14 @@ static int plot(const options *o, const char *csv) {
 int main(int argc, char **argv) {
   options o;
   int pr = parse(argc, argv, &o);
-  if (pr) return pr == 1 ? 0 : pr;
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
 
   char csv[4096], tmp[4200];
   if ((size_t)snprintf(csv, sizeof csv, "%s/" FIG_NAME ".csv", o.out_dir) >= sizeof csv)
-    return bad("out-dir", o.out_dir);
+  {
+    fprintf(stderr, FIG_PROG ": --out-dir too long\n");
+    return 2;
+  }
   /* Written to a temporary file renamed at the end, so a failed run leaves
    * the previous CSV; opened now, so an unwritable directory fails before
    * the run rather than after it. */

@@ -1,21 +1,33 @@
-# Example programs link the shared library exactly as a user's program
-# would; benchmarks link the static one to reach internal timers.
+# The example programs are thin mains over one support library: the option
+# parser (options.c), the one-swimmer simulation (support.c), the sweeps
+# (sweep.c), the two-swimmer measurement (pair.c) and swim's command line.
+# The support library is compiled against the headers only: the programs
+# link the shared library exactly as a user's program would, the benchmarks
+# and the tests link the static one (internal timers and entry points).
 if get_option('examples')
-  ex_support = static_library('ex_support', ['support.c', 'sweep.c', 'pair.c'], dependencies : magswim_dep)
-  ex_support_dep = declare_dependency(link_with : ex_support, dependencies : magswim_dep)
+  ex_headers_dep = magswim_dep.partial_dependency(compile_args : true, includes : true,
+                                                  sources : true)
+  ex_cli = static_library('ex_cli', 'options.c', dependencies : ex_headers_dep)
+  ex_support = static_library('ex_support',
+    ['support.c', 'sweep.c', 'pair.c', 'swim_options.c'],
+    link_with : ex_cli, dependencies : ex_headers_dep)
+  ex_support_dep = declare_dependency(link_with : [ex_support, ex_cli],
+                                      include_directories : include_directories('.'))
+  # name -> program, for the command-line and documentation checks (tests/)
+  ex_programs = {}
   foreach e : ['swim', 'fig1_speed_vs_sp', 'fig9_planar_dipole', 'fig10_rotating_dipole',
-               'bench_stepper', 'bench_units', 'stability_map', 'accuracy_chart', 'fig2_side_planar', 'fig3_side_rotating_snapshots', 'fig4_side_rotating', 'fig6_consecutive_snapshots', 'fig7_consecutive', 'fig8_no_magnetic']
-    if fs.is_file(e + '.c')
-      executable(e, e + '.c', dependencies : ex_support_dep, install : false)
-    endif
+               'bench_stepper', 'bench_units', 'stability_map', 'accuracy_chart', 'fig2_side_planar',
+               'fig3_side_rotating_snapshots', 'fig4_side_rotating', 'fig6_consecutive_snapshots',
+               'fig7_consecutive', 'fig8_no_magnetic']
+    ex_programs += {e : executable(e, e + '.c', dependencies : [ex_support_dep, magswim_dep],
+                                   install : false)}
   endforeach
   foreach e : ['bench_forces', 'bench_fcm', 'bench_spectral', 'bench_parallel']
-    if fs.is_file(e + '.c')
-      executable(e, e + '.c', dependencies : magswim_static_dep, install : false)
-    endif
+    ex_programs += {e : executable(e, e + '.c', link_with : ex_cli,
+                                   dependencies : magswim_static_dep, install : false)}
   endforeach
   # C++ use of the C API (RAII wrappers), built when a C++ compiler is available.
-  if fs.is_file('cxx_scene.cpp') and add_languages('cpp', required : false)
+  if add_languages('cpp', required : false)
     executable('cxx_scene', 'cxx_scene.cpp', dependencies : magswim_dep,
                override_options : ['cpp_std=c++17'], install : false)
   endif

@@ -2,7 +2,6 @@
 #include "pair.h"
 
 #include <errno.h>
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -830,42 +829,8 @@ size_t pair_default_separations(const pair_config *c, pair_layout layout, ms_fie
 /* ---------------------------------------------------------------------- */
 /* Command line                                                            */
 
-void pair_cli_usage(FILE *to, const char *prog, const char *what, int sweep) {
-  fprintf(to,
-          "usage: %s [options]\n%s\n"
-          "  --level=forces|torques|full  FCM multipoles [full]\n"
-          "  --tol=X                      adaptive step tolerance [3e-5]\n"
-          "  --pre=K                      field periods before the window [3]\n"
-          "  --window=K                   window, in periods of the relative motion, even [4]\n"
-          "  --start=straight|warm        start straight at t = 0, or both on the isolated\n"
-          "                               swimmer's periodic orbit [straight]\n"
-          "  --out-dir=DIR                where CSVs and PNGs go [docs/figures]\n"
-          "  --gp=FILE                    gnuplot script [docs/figures/<figure>.gp]\n"
-          "  --no-plot                    do not run gnuplot\n"
-          "  --quiet                      no progress on stderr\n"
-          "  --trace                      one line per field period on stderr\n"
-          "  --help                       this text\n",
-          prog, what);
-  if (sweep)
-    fprintf(to,
-            "  --sep=X[,X...]               initial separations [the defaults, near contact to ~5 L]\n"
-            "  --jobs=J                     worker processes [2]\n"
-            "  --retry-failed               run again points recorded as failed\n"
-            "  --fresh                      discard earlier results first\n"
-            "Interrupted sweeps resume when run again with the same --out-dir. Points are\n"
-            "keyed by layout, field, coupling, level, tol and separation: use another\n"
-            "--out-dir when changing --pre, --window or --start.\n");
-  else
-    fprintf(to, "  --sep=X                      initial separation\n"
-                "  --snapshots=K                states over the period [8]\n");
-}
-
-static int cli_bad(const char *prog, const char *opt, const char *val) {
-  fprintf(stderr, "%s: invalid value '%s' for --%s (see --help)\n", prog, val, opt);
-  return 2;
-}
-
-int pair_cli_parse(int argc, char **argv, const char *prog, int sweep, pair_cli *o) {
+int pair_cli_parse(int argc, char **argv, const char *prog, const char *what, int sweep,
+                   pair_cli *o) {
   pair_config_default(&o->cfg);
   pair_point_default(&o->proto);
   o->n_sep = 0;
@@ -876,119 +841,59 @@ int pair_cli_parse(int argc, char **argv, const char *prog, int sweep, pair_cli 
   o->plot = 1;
   o->snapshots = 8;
   o->trace = 0;
-  static const struct option longopts[] = {{"level", required_argument, 0, 'l'},
-                                           {"tol", required_argument, 0, 't'},
-                                           {"pre", required_argument, 0, 'p'},
-                                           {"window", required_argument, 0, 'w'},
-                                           {"start", required_argument, 0, 's'},
-                                           {"out-dir", required_argument, 0, 'o'},
-                                           {"gp", required_argument, 0, 'g'},
-                                           {"no-plot", no_argument, 0, 'P'},
-                                           {"quiet", no_argument, 0, 'q'},
-                                           {"sep", required_argument, 0, 'd'},
-                                           {"jobs", required_argument, 0, 'j'},
-                                           {"retry-failed", no_argument, 0, 'r'},
-                                           {"fresh", no_argument, 0, 'F'},
-                                           {"snapshots", required_argument, 0, 'k'},
-                                           {"trace", no_argument, 0, 'T'},
-                                           {"help", no_argument, 0, 'H'},
-                                           {0, 0, 0, 0}};
-  optind = 1;
-  opterr = 0;
-  int ch;
-  while ((ch = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
-    const char *a = optarg;
-    int k;
-    switch (ch) {
-      case 'l':
-        for (k = 1; k <= 3 && strcmp(a, level_names[k]); k++) {
-        }
-        if (k > 3) return cli_bad(prog, "level", a);
-        o->cfg.level = (ms_fcm_level)k;
-        break;
-      case 't':
-        if (!ex_parse_double(a, &o->cfg.tol) || !(o->cfg.tol > 0) || !(o->cfg.tol < 1e-2))
-          return cli_bad(prog, "tol", a);
-        break;
-      case 'p':
-        if (!ex_parse_int(a, &o->proto.pre_periods) || o->proto.pre_periods < 0 ||
-            o->proto.pre_periods > 100)
-          return cli_bad(prog, "pre", a);
-        break;
-      case 'w':
-        if (!ex_parse_int(a, &o->proto.window) || o->proto.window < 2 || o->proto.window % 2 ||
-            o->proto.window > 100)
-          return cli_bad(prog, "window", a);
-        break;
-      case 's':
-        if (!strcmp(a, "warm"))
-          o->proto.straight = 0;
-        else if (!strcmp(a, "straight"))
-          o->proto.straight = 1;
-        else
-          return cli_bad(prog, "start", a);
-        break;
-      case 'o':
-        o->out_dir = a;
-        break;
-      case 'g':
-        o->gp = a;
-        break;
-      case 'P':
-        o->plot = 0;
-        break;
-      case 'q':
-        o->quiet = 1;
-        break;
-      case 'd': {
-        char buf[1024];
-        if (strlen(a) >= sizeof buf) return cli_bad(prog, "sep", a);
-        strcpy(buf, a);
-        o->n_sep = 0;
-        for (char *save = NULL, *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-          double x;
-          if (!ex_parse_double(t, &x) || !(x > 0) || o->n_sep == sizeof o->sep / sizeof o->sep[0])
-            return cli_bad(prog, "sep", a);
-          o->sep[o->n_sep++] = x;
-        }
-        if (o->n_sep == 0 || (!sweep && o->n_sep != 1)) return cli_bad(prog, "sep", a);
-        break;
-      }
-      case 'j':
-        if (!sweep || !ex_parse_int(a, &o->jobs) || o->jobs < 1 || o->jobs > 64)
-          return cli_bad(prog, "jobs", a);
-        break;
-      case 'r':
-        o->retry_failed = 1;
-        break;
-      case 'F':
-        o->fresh = 1;
-        break;
-      case 'k':
-        if (sweep || !ex_parse_int(a, &o->snapshots) || o->snapshots < 1 || o->snapshots > 64)
-          return cli_bad(prog, "snapshots", a);
-        break;
-      case 'T':
-        o->trace = 1;
-        o->proto.trace = stderr;
-        break;
-      case 'H':
-        return 1;
-      default:
-        fprintf(stderr, "%s: unknown option or missing value in '%s' (see --help)\n", prog,
-                argv[optind - 1]);
-        return 2;
-    }
-  }
-  if (optind < argc) {
-    fprintf(stderr, "%s: unexpected argument '%s' (see --help)\n", prog, argv[optind]);
-    return 2;
-  }
-  if (o->proto.straight && o->proto.pre_periods < 1) {
-    fprintf(stderr, "%s: --start=straight needs --pre >= 1 (the straight start's transient)\n",
-            prog);
-    return 2;
-  }
+  static const ex_choice starts[] = {{"straight", 1}, {"warm", 0}, {NULL, 0}};
+  int level = o->cfg.level, no_plot = 0;
+  const ex_opt common[] = {
+      {"level", EX_CHOICE, &level, .choices = ex_level_choices, .help = "FCM multipoles"},
+      {"tol", EX_DOUBLE, &o->cfg.tol, .help = "adaptive step tolerance", .min = 0, .max = 1e-2,
+       .bounds = EX_GT_MIN | EX_LT_MAX},
+      {"pre", EX_INT, &o->proto.pre_periods, .help = "field periods before the window", .min = 0,
+       .max = 100, .bounds = EX_GE_MIN | EX_LE_MAX},
+      {"window", EX_INT, &o->proto.window,
+       .help = "window, in periods of the relative motion, even", .min = 2, .max = 100,
+       .bounds = EX_GE_MIN | EX_LE_MAX, .multiple_of = 2},
+      {"start", EX_CHOICE, &o->proto.straight, .choices = starts,
+       .help = "start straight at t = 0, or both on the isolated\n"
+               "swimmer's periodic orbit"},
+      {"out-dir", EX_STRING, &o->out_dir, .arg = "DIR", .help = "where CSVs and PNGs go"},
+      {"gp", EX_STRING, &o->gp, .help = "gnuplot script", .deflt = "docs/figures/<figure>.gp"},
+      {"no-plot", EX_FLAG, &no_plot, .help = "do not run gnuplot"},
+      {"quiet", EX_FLAG, &o->quiet, .help = "no progress on stderr"},
+      {"trace", EX_FLAG, &o->trace, .help = "one line per field period on stderr"}};
+  const ex_opt for_sweep[] = {
+      {"sep", EX_DOUBLES, o->sep, .count = &o->n_sep,
+       .max_count = sizeof o->sep / sizeof o->sep[0], .distinct = 1, .help = "initial separations",
+       .deflt = "the defaults, near contact to ~5 L", EX_POSITIVE},
+      {"jobs", EX_INT, &o->jobs, .help = "worker processes", .min = 1, .max = 64,
+       .bounds = EX_GE_MIN | EX_LE_MAX},
+      {"retry-failed", EX_FLAG, &o->retry_failed, .help = "run again points recorded as failed"},
+      {"fresh", EX_FLAG, &o->fresh, .help = "discard earlier results first"}};
+  const ex_opt for_snapshots[] = {
+      {"sep", EX_DOUBLES, o->sep, .count = &o->n_sep, .max_count = 1, .arg = "X",
+       .help = "initial separation", .deflt = "the figure's", EX_POSITIVE},
+      {"snapshots", EX_INT, &o->snapshots, .help = "states over the period", .min = 1, .max = 64,
+       .bounds = EX_GE_MIN | EX_LE_MAX}};
+  enum { N_COMMON = sizeof common / sizeof common[0] };
+  ex_opt opts[N_COMMON + 5];
+  memcpy(opts, common, sizeof common);
+  size_t n_extra = sweep ? sizeof for_sweep / sizeof for_sweep[0]
+                         : sizeof for_snapshots / sizeof for_snapshots[0];
+  memcpy(opts + N_COMMON, sweep ? for_sweep : for_snapshots, n_extra * sizeof(ex_opt));
+  opts[N_COMMON + n_extra] = (ex_opt)EX_OPT_END;
+  const ex_cli cli = {
+      prog, what, opts,
+      sweep ? "Interrupted sweeps resume when run again with the same --out-dir. Points are\n"
+              "keyed by layout, field, coupling, level, tol and separation: use another\n"
+              "--out-dir when changing --pre, --window or --start."
+            : NULL};
+  int r = ex_cli_parse(&cli, argc, argv);
+  if (r != EX_CLI_RUN) return r;
+  o->cfg.level = (ms_fcm_level)level;
+  o->plot = !no_plot;
+  if (o->trace) o->proto.trace = stderr;
+  if (o->proto.straight && o->proto.pre_periods < 1)
+    return ex_cli_error(&cli, "--start=straight needs --pre >= 1 (the straight start's "
+                              "transient)");
   /* sorted, so that each curve's points are in order in the CSV */
   for (size_t i = 1; i < o->n_sep; i++)
     for (size_t j = i; j > 0 && o->sep[j - 1] > o->sep[j]; j--) {
@@ -996,7 +901,7 @@ int pair_cli_parse(int argc, char **argv, const char *prog, int sweep, pair_cli 
       o->sep[j] = o->sep[j - 1];
       o->sep[j - 1] = t;
     }
-  return 0;
+  return EX_CLI_RUN;
 }
 
 int pair_plot(const char *prog, const char *script, const char *csv, const char *out_dir,
@@ -1111,9 +1016,8 @@ int pair_snapshot_main(int argc, char **argv, const char *prog, const char *name
                        const char *what, pair_layout layout, ms_field_kind field,
                        double default_sep) {
   pair_cli o;
-  int pr = pair_cli_parse(argc, argv, prog, 0, &o);
-  if (pr == 1) pair_cli_usage(stdout, prog, what, 0);
-  if (pr) return pr == 1 ? 0 : pr;
+  int pr = pair_cli_parse(argc, argv, prog, what, 0, &o);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   double w0 = ex_now();
   pair_isolated iso;
   if (pair_fig_isolated(&o, field, &iso) != MS_OK) return 1;

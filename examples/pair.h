@@ -207,10 +207,11 @@ typedef struct pair_cli {
   int retry_failed, fresh, plot, quiet;
 } pair_cli;
 
-/* Parses the common options (see pair_cli_usage). Returns 0 to run, 1 if
- * --help was printed, 2 for a bad option (message printed). */
-int pair_cli_parse(int argc, char **argv, const char *prog, int sweep, pair_cli *o);
-void pair_cli_usage(FILE *to, const char *prog, const char *what, int sweep);
+/* Parses the options common to the sweep programs (sweep = 1) or to the
+ * snapshot programs (sweep = 0); `what` heads --help. Returns EX_CLI_RUN,
+ * EX_CLI_DONE (help printed) or EX_CLI_BAD (message printed). */
+int pair_cli_parse(int argc, char **argv, const char *prog, const char *what, int sweep,
+                   pair_cli *o);
 
 /* A figure program's isolated swimmer: runs it and prints its key = value
  * lines (U_inf, the period means, the predictions' coefficients) with the

@@ -11,7 +11,6 @@
  * stability_map.png into --out-dir (default docs/figures). */
 #include "support.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -51,27 +50,22 @@ int main(int argc, char **argv) {
   const char *out_dir = "docs/figures";
   int steps = 3000, plot = 1;
   double resolution = 0.02;
-  static const struct option opts[] = {{"out-dir", required_argument, 0, 'o'},
-                                       {"steps", required_argument, 0, 's'},
-                                       {"resolution", required_argument, 0, 'r'},
-                                       {"no-plot", no_argument, 0, 'n'},
-                                       {"help", no_argument, 0, 'h'},
-                                       {0, 0, 0, 0}};
-  int ch;
-  while ((ch = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-    if (ch == 'o') {
-      out_dir = optarg;
-    } else if (ch == 's' && ex_parse_int(optarg, &steps) && steps > 10) {
-    } else if (ch == 'r' && ex_parse_double(optarg, &resolution) && resolution > 0 &&
-               resolution < 1) {
-    } else if (ch == 'n') {
-      plot = 0;
-    } else {
-      fprintf(stderr,
-              "usage: stability_map [--out-dir=DIR] [--steps=K] [--resolution=X] [--no-plot]\n");
-      return ch == 'h' ? 0 : 2;
-    }
-  }
+  int no_plot = 0;
+  const ex_opt opts[] = {
+      {"out-dir", EX_STRING, &out_dir, .arg = "DIR", .help = "where the CSV and PNG go"},
+      {"steps", EX_INT, &steps, .help = "steps a stable step size must survive", .min = 10,
+       .bounds = EX_GT_MIN},
+      {"resolution", EX_DOUBLE, &resolution, .help = "relative width the bisection ends at",
+       .min = 0, .max = 1, .bounds = EX_GT_MIN | EX_LT_MAX},
+      {"no-plot", EX_FLAG, &no_plot, .help = "do not run gnuplot"},
+      EX_OPT_END};
+  const ex_cli cli = {"stability_map",
+                      "The explicit scheme's largest stable step against Sp, N and the tension\n"
+                      "penalty, beside the prediction (4/3) / lambda.",
+                      opts, NULL};
+  int pr = ex_cli_parse(&cli, argc, argv);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
+  plot = !no_plot;
   const point pts[] = {
       {"Sp", 2.0, 1, 15},     {"Sp", 3.0, 1, 15},      {"Sp", 4.5, 1, 15},
       {"Sp", 6.0, 1, 15},     {"Sp", 9.0, 1, 15},      {"N", 3.0, 1, 5},

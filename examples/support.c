@@ -50,20 +50,17 @@ int ex_plot(const char *dir, const char *script) {
   return 0;
 }
 
-int ex_parse_double(const char *s, double *out) {
-  char *end;
-  double v = strtod(s, &end);
-  if (end == s || *end != '\0' || !isfinite(v)) return 0;
-  *out = v;
-  return 1;
-}
+const ex_choice ex_field_choices[] = {
+    {"planar", MS_FIELD_PLANAR}, {"rotating", MS_FIELD_ROTATING}, {NULL, 0}};
+const ex_choice ex_level_choices[] = {
+    {"forces", MS_FCM_FORCES}, {"torques", MS_FCM_TORQUES}, {"full", MS_FCM_FULL}, {NULL, 0}};
+const ex_choice ex_backend_choices[] = {
+    {"unbounded", MS_FLUID_UNBOUNDED}, {"periodic", MS_FLUID_PERIODIC}, {NULL, 0}};
+const ex_choice ex_method_choices[] = {
+    {"implicit", MS_METHOD_IMPLICIT}, {"explicit", MS_METHOD_EXPLICIT}, {NULL, 0}};
 
-int ex_parse_int(const char *s, int *out) {
-  char *end;
-  long v = strtol(s, &end, 10);
-  if (end == s || *end != '\0' || v < -1000000000L || v > 1000000000L) return 0;
-  *out = (int)v;
-  return 1;
+const char *ex_level_name(ms_fcm_level level) {
+  return level == MS_FCM_FORCES ? "forces" : level == MS_FCM_TORQUES ? "torques" : "full";
 }
 
 static ms_status fail(const char *what, ms_status st, const char *detail) {

@@ -4,6 +4,8 @@
 #ifndef EXAMPLES_SUPPORT_H
 #define EXAMPLES_SUPPORT_H
 
+#include "options.h"
+
 #include <magswim/magswim.h>
 
 #include <stdio.h>
@@ -82,8 +84,12 @@ double ex_cpu(void);
  * on stderr (the CSV is there to plot later). */
 int ex_plot(const char *dir, const char *script);
 
-/* Parsers for option values: 1 on success. */
-int ex_parse_double(const char *s, double *out);
-int ex_parse_int(const char *s, int *out);
+/* Option choices (options.h) for the enums, values the enums' own, and
+ * the names they print as. */
+extern const ex_choice ex_field_choices[];   /* planar, rotating */
+extern const ex_choice ex_level_choices[];   /* forces, torques, full */
+extern const ex_choice ex_backend_choices[]; /* unbounded, periodic */
+extern const ex_choice ex_method_choices[];  /* implicit, explicit */
+const char *ex_level_name(ms_fcm_level level);
 
 #endif

@@ -4,194 +4,10 @@
  * with progress on stderr, and prints a summary of `key = value` lines.
  * V is the velocity of the tethered sphere's centre along -x, averaged over
  * one field period. */
-#include "support.h"
+#include "swim_options.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
-#include <string.h>
-
-typedef struct options {
-  ex_config c;
-  double converge;
-  int periods, min_periods, quiet, output_every;
-  const char *output;
-} options;
-
-static void usage(FILE *to) {
-  fprintf(
-      to,
-      "usage: swim [options]\n"
-      "Simulates one magnetic swimmer until its speed per field period converges.\n"
-      "  --field=planar|rotating     applied field, eq. (23) or (26) [planar]\n"
-      "  --level=forces|torques|full FCM multipoles kept [full]\n"
-      "  --backend=unbounded|periodic fluid domain [unbounded]\n"
-      "  --stepper=implicit|explicit time integration [implicit]\n"
-      "  --Mn=X --Sp=X --h0=X        magnetoelastic and sperm numbers, field ratio [10, 3, 1]\n"
-      "  --N=K                       beads in the filament [15]\n"
-      "  --R=X                       tethered sphere radius in bead radii [6]\n"
-      "  --dt=X                      time step in 1/omega [T/1000 implicit; required explicit]\n"
-      "  --penalty=X                 link tension penalty, multiple of the default [1]\n"
-      "  --periods=K                 largest number of field periods [12]\n"
-      "  --min-periods=K             periods before convergence is judged [3]\n"
-      "  --converge=X                stop when U changes by less than X relative [1e-4]\n"
-      "  --box=X                     periodic box side in bead radii [8 L]\n"
-      "  --grid-tol=X                periodic grid tolerance [1e-4]\n"
-      "  --output=FILE               trajectory as extended XYZ (OVITO, ParaView)\n"
-      "  --output-every=K            steps between trajectory frames [T / (20 dt)]\n"
-      "  --quiet                     no progress on stderr\n"
-      "  --help                      this text\n");
-}
-
-static int bad(const char *opt, const char *val) {
-  fprintf(stderr, "swim: invalid value '%s' for --%s (see --help)\n", val, opt);
-  return 2;
-}
-
-/* Matches a value against a list of names; the index or -1. */
-static int pick(const char *v, const char *const *names, int n) {
-  for (int i = 0; i < n; i++)
-    if (!strcmp(v, names[i])) return i;
-  return -1;
-}
-
-/* 0: run; 1: help printed; 2: bad options. */
-static int parse(int argc, char **argv, options *o) {
-  ex_config_default(&o->c);
-  o->converge = 1e-4;
-  o->periods = 12;
-  o->min_periods = 3;
-  o->quiet = 0;
-  o->output_every = 0;
-  o->output = NULL;
-  static const struct option longopts[] = {{"field", required_argument, 0, 'f'},
-                                           {"level", required_argument, 0, 'l'},
-                                           {"backend", required_argument, 0, 'b'},
-                                           {"stepper", required_argument, 0, 's'},
-                                           {"Mn", required_argument, 0, 'M'},
-                                           {"Sp", required_argument, 0, 'S'},
-                                           {"h0", required_argument, 0, 'h'},
-                                           {"N", required_argument, 0, 'N'},
-                                           {"R", required_argument, 0, 'R'},
-                                           {"dt", required_argument, 0, 'd'},
-                                           {"penalty", required_argument, 0, 'k'},
-      {"tol", required_argument, 0, 't'},
-                                           {"periods", required_argument, 0, 'p'},
-                                           {"min-periods", required_argument, 0, 'm'},
-                                           {"converge", required_argument, 0, 'c'},
-                                           {"box", required_argument, 0, 'B'},
-                                           {"grid-tol", required_argument, 0, 'g'},
-                                           {"output", required_argument, 0, 'o'},
-                                           {"output-every", required_argument, 0, 'e'},
-                                           {"quiet", no_argument, 0, 'q'},
-                                           {"help", no_argument, 0, 'H'},
-                                           {0, 0, 0, 0}};
-  static const char *const fields[] = {"planar", "rotating"};
-  static const char *const levels[] = {"forces", "torques", "full"};
-  static const char *const backends[] = {"unbounded", "periodic"};
-  static const char *const steppers[] = {"implicit", "explicit"};
-  ex_config *c = &o->c;
-  int tol_given = 0;
-  optind = 1;
-  opterr = 0;
-  int ch, k;
-  while ((ch = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
-    const char *a = optarg;
-    switch (ch) {
-      case 'f':
-        if ((k = pick(a, fields, 2)) < 0) return bad("field", a);
-        c->field = k ? MS_FIELD_ROTATING : MS_FIELD_PLANAR;
-        break;
-      case 'l':
-        if ((k = pick(a, levels, 3)) < 0) return bad("level", a);
-        c->level = (ms_fcm_level)(k + 1);
-        break;
-      case 'b':
-        if ((k = pick(a, backends, 2)) < 0) return bad("backend", a);
-        c->backend = k ? MS_FLUID_PERIODIC : MS_FLUID_UNBOUNDED;
-        break;
-      case 's':
-        if ((k = pick(a, steppers, 2)) < 0) return bad("stepper", a);
-        c->method = k ? MS_METHOD_EXPLICIT : MS_METHOD_IMPLICIT;
-        break;
-      case 'M':
-        if (!ex_parse_double(a, &c->Mn) || !(c->Mn > 0)) return bad("Mn", a);
-        break;
-      case 'S':
-        if (!ex_parse_double(a, &c->Sp) || !(c->Sp > 0)) return bad("Sp", a);
-        break;
-      case 'h':
-        if (!ex_parse_double(a, &c->h0) || !(c->h0 >= 0)) return bad("h0", a);
-        break;
-      case 'R':
-        if (!ex_parse_double(a, &c->R) || !(c->R > 0)) return bad("R", a);
-        break;
-      case 'd':
-        if (!ex_parse_double(a, &c->dt) || !(c->dt > 0)) return bad("dt", a);
-        break;
-      case 'k':
-        if (!ex_parse_double(a, &c->penalty_scale) || !(c->penalty_scale > 0))
-          return bad("penalty", a);
-        break;
-      case 't':
-      if (!ex_parse_double(a, &c->tol) || !(c->tol >= 0)) return bad("tol", a);
-      tol_given = 1;
-      break;
-    case 'B':
-        if (!ex_parse_double(a, &c->box) || !(c->box > 0)) return bad("box", a);
-        break;
-      case 'g':
-        if (!ex_parse_double(a, &c->grid_tol) || !(c->grid_tol > 0)) return bad("grid-tol", a);
-        break;
-      case 'c':
-        if (!ex_parse_double(a, &o->converge) || !(o->converge > 0)) return bad("converge", a);
-        break;
-      case 'N':
-        if (!ex_parse_int(a, &c->N) || c->N < 1 || c->N > MS_MAX_BEADS) return bad("N", a);
-        break;
-      case 'p':
-        if (!ex_parse_int(a, &o->periods) || o->periods < 1) return bad("periods", a);
-        break;
-      case 'm':
-        if (!ex_parse_int(a, &o->min_periods) || o->min_periods < 2) return bad("min-periods", a);
-        break;
-      case 'e':
-        if (!ex_parse_int(a, &o->output_every) || o->output_every < 1)
-          return bad("output-every", a);
-        break;
-      case 'o':
-        o->output = a;
-        break;
-      case 'q':
-        o->quiet = 1;
-        break;
-      case 'H':
-        usage(stdout);
-        return 1;
-      default:
-        fprintf(stderr, "swim: unknown option or missing value in '%s' (see --help)\n",
-                argv[optind - 1]);
-        return 2;
-    }
-  }
-  if (optind < argc) {
-    fprintf(stderr, "swim: unexpected argument '%s' (see --help)\n", argv[optind]);
-    return 2;
-  }
-  /* adaptive by default: 3e-5 keeps U within 0.04 % of its converged value at
-   * every level and field (docs/swim.md), with about 350 steps per period */
-  if (!tol_given) c->tol = (c->method == MS_METHOD_IMPLICIT && c->dt == 0) ? 3e-5 : 0.0;
-  if (c->method == MS_METHOD_EXPLICIT && c->tol > 0) {
-    fprintf(stderr, "swim: --tol needs the implicit stepper\n");
-    return 2;
-  }
-  if (c->method == MS_METHOD_EXPLICIT && c->dt == 0) {
-    fprintf(stderr,
-            "swim: --stepper=explicit needs --dt (stable below about 3e-7 at the defaults)\n");
-    return 2;
-  }
-  return 0;
-}
 
 typedef struct trajectory {
   FILE *f;
@@ -221,9 +37,9 @@ static void frame_hook(ex_sim *s, uint64_t steps, void *user) {
 }
 
 int main(int argc, char **argv) {
-  options o;
-  int pr = parse(argc, argv, &o);
-  if (pr) return pr == 1 ? 0 : pr;
+  swim_options o;
+  int pr = swim_parse(argc, argv, &o);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   ex_sim s;
   trajectory tr = {0};
   int rc = 1;

@@ -5,33 +5,43 @@ cmocka_dep = dependency('cmocka')
 test_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP', 'OPENBLAS_NUM_THREADS' : '1',
                         'OMP_NUM_THREADS' : '1', 'OMP_WAIT_POLICY' : 'passive'})
 
-# Unit test programs (default suite). A unit's test is built once its file exists.
+# Unit test programs (default suite), one source each.
 foreach t : ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',
              'fcm_unbounded', 'fcm_levels', 'fcm_spectral', 'farfield', 'stepper',
-             'checkpoint', 'swim_short', 'farfield_swimmer', 'sweep', 'fluid_messages', 'pair',
-             'parallel', 'units']
-  src = 'test_' + t + '.c'
-  if fs.is_file(src)
-    exe = executable('test_' + t, src, dependencies : [magswim_static_dep, cmocka_dep])
-    test(t, exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
-  endif
+             'farfield_swimmer', 'fluid_messages', 'pair', 'parallel', 'units']
+  exe = executable('test_' + t, 'test_' + t + '.c',
+                   dependencies : [magswim_static_dep, cmocka_dep])
+  test(t, exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
 endforeach
 
 # Long validations: `meson test --suite slow`; excluded from the default run.
-foreach t : ['fcm_spectral_slow', 'stepper_slow', 'swim_slow']
-  src = 'test_' + t + '.c'
-  if fs.is_file(src)
-    exe = executable('test_' + t, src, dependencies : [magswim_static_dep, cmocka_dep])
-    test(t, exe, suite : ['slow'], protocol : 'tap', env : test_env, timeout : 3600)
-  endif
+foreach t : ['fcm_spectral_slow']
+  exe = executable('test_' + t, 'test_' + t + '.c',
+                   dependencies : [magswim_static_dep, cmocka_dep])
+  test(t, exe, suite : ['slow'], protocol : 'tap', env : test_env, timeout : 3600)
 endforeach
 
 add_test_setup('default', exclude_suites : ['slow'], is_default : true)
 
 # Threads: concurrent scenes against sequential ones (needs pthreads).
-if fs.is_file('test_threads.c')
-  exe = executable('test_threads', 'test_threads.c',
-    dependencies : [magswim_static_dep, cmocka_dep, dependency('threads')])
-  test('threads', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
+exe = executable('test_threads', 'test_threads.c',
+  dependencies : [magswim_static_dep, cmocka_dep, dependency('threads')])
+test('threads', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
+
+# The examples' support library: its sweeps and option parser, linked, and
+# the programs' command lines run for real.
+if get_option('examples')
+  foreach t : ['sweep', 'options']
+    exe = executable('test_' + t, 'test_' + t + '.c',
+                     dependencies : [ex_support_dep, magswim_static_dep, cmocka_dep])
+    test(t, exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
+  endforeach
+  python = find_program('python3')
+  progs = []
+  foreach name, exe : ex_programs
+    progs += exe
+  endforeach
+  test('cli', python, args : [files('cli_check.py')] + progs,
+       suite : ['unit'], env : test_env, timeout : 300)
 endif
 subdir('fuzz')

@@ -3,20 +3,27 @@
  * stopping the sweep, resume from a journal (including a torn last line),
  * Ctrl-C keeping what finished, concurrent appends never mixing, refusals.
  * The points here are instant functions, so the whole program takes about a
- * second. tests/meson.build builds one source per test, so the sweep's
- * source is compiled into this program directly. */
-#include "../examples/sweep.c"
+ * second. The sweep comes from the examples' support library, linked. */
+#include "sweep.h"
 
 #include <magswim/status.h>
 
 #include "ms_test.h"
 
+#include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 /* %.10g keeps ten significant digits: a value read back is within half a
  * unit of the tenth digit, 5e-10 relative; 1e-9 leaves a factor 2. */

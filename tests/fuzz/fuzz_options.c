@@ -1,39 +1,22 @@
-/* Fuzz target: the option parsing of the examples. examples/swim.c is
- * compiled in whole, its main() renamed, so its own static parse() is what
- * runs: no copy of the parser, and swim.c is unchanged. The input is split
- * at NUL bytes into argv[1..] (at most 32 arguments). The first byte picks
- * the mode: even runs parse(); odd feeds one string to the shared value
- * parsers ex_parse_double() and ex_parse_int() of examples/support.c.
+/* Fuzz target: the option parsing of the examples. swim_parse() of the
+ * examples' support library (examples/swim_options.c) is the parser swim
+ * runs, on the table parser of examples/options.c. The input is split at
+ * NUL bytes into argv[1..] (at most 32 arguments). The first byte picks the
+ * mode: even runs swim_parse(); odd feeds one string to the shared value
+ * parsers ex_parse_double() and ex_parse_int().
  *
- * Invariants: parse() returns 0, 1 or 2; when it accepts, the values it
- * accepted are in the ranges its --help states (so they reach the library
- * only as valid parameters or a clean refusal); the value parsers accept
- * only finite numbers and ints within +-1e9. */
+ * Invariants: swim_parse() returns 0, 1 or 2; when it accepts, the values
+ * it accepted are in the ranges its --help states (so they reach the
+ * library only as valid parameters or a clean refusal); the value parsers
+ * accept only finite numbers and ints within +-1e9. */
 #include "fuzz.h"
 
+#include "swim_options.h"
+
 #include <fcntl.h>
-#include <getopt.h>
 #include <unistd.h>
 
-#define main swim_main
-#include "../../examples/swim.c"
-#undef main
-
-/* glibc's getopt keeps its scan position between calls and resets it only
- * when optind is 0; swim.c's parse() (run once per process in swim) sets
- * optind = 1. Without this reset a parse that stopped inside a cluster such
- * as "-xy" would resume, on the next input, in the freed argv of the last. */
-static void reset_getopt(void) {
-  static char arg0[] = "swim";
-  char *argv[] = {arg0, NULL};
-  static const struct option none[] = {{0, 0, 0, 0}};
-  optind = 0;
-  opterr = 0;
-  while (getopt_long(1, argv, "", none, NULL) != -1) {
-  }
-}
-
-/* parse() prints usage and complaints: they go to /dev/null while it runs
+/* swim_parse() prints usage and complaints: they go to /dev/null while it runs
  * (unless MS_FUZZ_VERBOSE=1, e.g. to read a crash report of a replayed
  * input), and the fuzzer's and sanitizers' own reports stay visible. */
 static int devnull = -1;
@@ -46,7 +29,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
   return 0;
 }
 
-static int quiet_parse(int argc, char **argv, options *o) {
+static int quiet_parse(int argc, char **argv, swim_options *o) {
   int saved[2] = {-1, -1};
   if (devnull >= 0) {
     fflush(stdout);
@@ -56,7 +39,7 @@ static int quiet_parse(int argc, char **argv, options *o) {
     dup2(devnull, 1);
     dup2(devnull, 2);
   }
-  int r = parse(argc, argv, o);
+  int r = swim_parse(argc, argv, o);
   if (devnull >= 0) {
     fflush(stdout);
     fflush(stderr);
@@ -94,8 +77,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     k += strlen(text + k) + 1;
   }
   argv[argc] = NULL;
-  options o;
-  reset_getopt();
+  swim_options o;
   int r = quiet_parse(argc, argv, &o);
   FZ_REQUIRE(r == 0 || r == 1 || r == 2, "parse returned %d", r);
   if (r == 0) {

@@ -8,12 +8,12 @@ fuzz_targets = {
   'checkpoint' : files('fuzz_checkpoint.c'),
   'params' : files('fuzz_params.c'),
 }
-# The options target compiles examples/swim.c in and links the examples'
-# support library (examples/meson.build), so it needs the examples.
+# The options target links the examples' support library
+# (examples/meson.build), so it needs the examples.
 if get_option('examples')
   fuzz_targets += {'options' : files('fuzz_options.c')}
 endif
-fuzz_links = {'options' : get_option('examples') ? [ex_support] : []}
+fuzz_deps = {'options' : get_option('examples') ? [ex_support_dep] : []}
 fuzz_env = environment({'OPENBLAS_NUM_THREADS' : '1'})
 libfuzzer_ok = cc.get_id() == 'clang' and cc.links('''
     #include <stddef.h>
@@ -27,15 +27,14 @@ foreach t, src : fuzz_targets
       inputs += meson.current_source_dir() / d / t
     endif
   endforeach
-  links = fuzz_links.get(t, [])
-  exe = executable('replay_' + t, src, 'replay.c', dependencies : magswim_static_dep,
-                   link_with : links)
+  deps = [magswim_static_dep] + fuzz_deps.get(t, [])
+  exe = executable('replay_' + t, src, 'replay.c', dependencies : deps)
   if inputs.length() > 0
     test('fuzz_replay_' + t, exe, args : inputs, suite : ['unit', 'fuzz-replay'],
          env : fuzz_env, timeout : 300)
   endif
   if libfuzzer_ok
-    executable('fuzz_' + t, src, dependencies : magswim_static_dep, link_with : links,
+    executable('fuzz_' + t, src, dependencies : deps,
                c_args : ['-fsanitize=fuzzer'], link_args : ['-fsanitize=fuzzer'],
                build_by_default : false)
   endif
