@@ -43,5 +43,8 @@ if get_option('examples')
   endforeach
   test('cli', python, args : [files('cli_check.py')] + progs,
        suite : ['unit'], env : test_env, timeout : 300)
+  # the numbers the pages show beside commands, run and compared (about 30 s)
+  test('doc_check', python, args : [files('doc_check.py'), meson.project_source_root()] + progs,
+       suite : ['unit', 'doc'], env : test_env, timeout : 1800)
 endif
 subdir('fuzz')
