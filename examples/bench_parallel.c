@@ -90,6 +90,7 @@ static int pair_create(pair_scene *p) {
   ms_fluid_params_default(&qp);
   ms_stepper_params tp;
   ms_stepper_params_default(&tp);
+  tp.tol = 0; /* fixed steps of T/1000, as docs/performance.md measured */
   return ms_field_create(&fp, &p->field) != MS_OK ||
          ms_fluid_create_for_swimmers(&qp, p->sw, 2, &p->fluid) != MS_OK ||
          ms_stepper_create(&tp, p->sw, 2, p->field, p->fluid, &p->st) != MS_OK;

@@ -113,6 +113,7 @@ static double pair_ratio(double h, ex_sim *one, int rounds, double *one_per, dou
   ms_stepper *st = NULL;
   ms_stepper_params tp;
   ms_stepper_params_default(&tp);
+  tp.tol = 0; /* fixed T/1000, as the single swimmer (ex_config) */
   double best_one[QUARTERS], best_pair[QUARTERS];
   for (int q = 0; q < QUARTERS; q++) best_one[q] = best_pair[q] = INFINITY;
   int ok = ms_fluid_create_for_swimmers(&qp, sw, 2, &fl) == MS_OK &&

@@ -96,6 +96,7 @@ class Scene {
     check(ms_stepper_params_default(&tp), "stepper defaults");
     period_ = ms_field_period(field_.get());
     tp.dt = period_ / 200;
+    tp.tol = 0;  // fixed steps of dt
     ms_stepper *t = nullptr;
     st = ms_stepper_create(&tp, list, 1, field_.get(), fluid_.get(), &t);
     if (st != MS_OK) {

@@ -21,7 +21,10 @@ ms_status ms_stepper_params_default(ms_stepper_params *p) {
   p->magnetic_cross_coupling = 1;
   p->newton_tol = 0.0; /* automatic: MS_NEWTON_TOL_FIXED or MS_NEWTON_TOL_ADAPTIVE x tol */
   p->newton_max_iter = 10;
-  p->tol = 0.0;
+  /* adaptive steps at the tolerance docs/choosing.md recommends: on the
+   * paper's swimmer 356 steps a period for U within 3.5e-4, against 1000
+   * fixed steps of T/1000 */
+  p->tol = 3e-5;
   return MS_OK;
 }
 
@@ -48,9 +51,8 @@ static ms_status check_params(const ms_stepper_params *p, char *msg) {
                     p->newton_tol);
   if (!(p->tol >= 0 && p->tol < 1e-2))
     return ms__fail(msg, MS_ERR_INVALID, "tol = %g must be in [0, 1e-2) (0: fixed steps)", p->tol);
-  if (p->tol > 0 && p->method == MS_METHOD_EXPLICIT)
-    return ms__fail(msg, MS_ERR_INVALID, "adaptive steps (tol > 0) need the implicit method");
-  if (p->tol > 0 && p->newton_tol > 0 && !(p->newton_tol < 0.1 * p->tol))
+  /* tol, like newton_tol, is the implicit method's: the explicit one ignores it */
+  if (p->method == MS_METHOD_IMPLICIT && p->tol > 0 && p->newton_tol > 0 && !(p->newton_tol < 0.1 * p->tol))
     return ms__fail(msg, MS_ERR_INVALID,
                     "newton_tol = %g must be below a tenth of tol = %g, or the error estimate "
                     "measures the Newton iteration",
@@ -220,6 +222,7 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
   ms_stepper *s = calloc(1, sizeof *s);
   if (!s) return MS_ERR_NOMEM;
   s->p = *p;
+  if (s->p.method == MS_METHOD_EXPLICIT) s->p.tol = 0.0; /* fixed steps of dt */
   if (s->p.newton_tol == 0)
     s->p.newton_tol = s->p.tol > 0 ? MS_NEWTON_TOL_ADAPTIVE * s->p.tol : MS_NEWTON_TOL_FIXED;
   s->nswim = nswim;

@@ -31,7 +31,7 @@ typedef struct scene {
   double *pos, *force, *torque, *moment, *S;
 } scene;
 
-/* Builds the scene and runs it with the default implicit stepper (T / 1000)
+/* Builds the scene and runs it with the default stepper (implicit, adaptive)
  * to t_pre: past the straight start's fast initial layer (rates near
  * 100 omega, test_stepper.c) and into the beating, so the state sampled is
  * bent and its G^T has every component the field allows. */

@@ -88,6 +88,7 @@ static void scene_make(scene *s, int N, double R, ms_method m) {
   assert_status(ms_stepper_params_default(&tp), MS_OK);
   tp.method = m;
   tp.dt = m == MS_METHOD_EXPLICIT ? 5e-4 : 2 * M_PI / 200;
+  tp.tol = 0; /* fixed steps of dt */
   assert_status(ms_stepper_create(&tp, &s->sw, 1, s->field, s->fluid, &s->st), MS_OK);
   s->np = ms_swimmer_n_particles(s->sw);
 }
@@ -990,6 +991,7 @@ static void test_field_callback_failure(void **state) {
     ms_stepper_params tp;
     ms_stepper_params_default(&tp);
     tp.dt = 0.05;
+    tp.tol = 0; /* fixed steps of dt */
     assert_status(ms_stepper_create(&tp, &w, 1, f, q, &st), MS_OK);
     assert_status(ms_stepper_advance(st, 0.25), MS_OK);
     size_t len;

@@ -60,6 +60,7 @@ static void pair_make(pair *p, ms_field_kind kind, int consecutive, double sep, 
   ms_stepper_params tp;
   ms_stepper_params_default(&tp);
   tp.dt = p->T / steps;
+  tp.tol = 0; /* fixed steps of dt */
   tp.magnetic_cross_coupling = coupling;
   assert_status(ms_stepper_create(&tp, p->sw, 2, p->field, p->fluid, &p->st), MS_OK);
   p->np = ms_swimmer_n_particles(p->sw[0]);
@@ -176,6 +177,7 @@ static void isolated_stresslet(ms_field_kind kind, double GS[9]) {
   ms_stepper_params_default(&tp);
   const double T = ms_field_period(field);
   tp.dt = T / 400;
+  tp.tol = 0; /* fixed steps of dt */
   assert_status(ms_stepper_create(&tp, &sw, 1, field, fluid, &st), MS_OK);
   assert_status(ms_stepper_advance(st, 3 * T), MS_OK);
   const size_t np = ms_swimmer_n_particles(sw);

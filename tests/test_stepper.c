@@ -47,6 +47,7 @@ static void scene_make_ex(scene *s, int N, double Mn, double Sp, ms_field_kind k
   assert_status(ms_fluid_create_for_swimmers(&qp, &s->sw, 1, &s->fluid), MS_OK);
   ms_stepper_params tp;
   ms_stepper_params_default(&tp);
+  tp.tol = 0; /* fixed steps of dt */
   if (t_pre > 0) {
     tp.dt = t_pre / 300;
     assert_status(ms_stepper_create(&tp, &s->sw, 1, s->field, s->fluid, &s->st), MS_OK);
@@ -416,6 +417,42 @@ static void test_adaptive_tolerance(void **state) {
   scene_free(&ref);
 }
 
+/* The defaults are the recommended settings (docs/choosing.md): adaptive
+ * implicit steps at tol = 3e-5, the first of dt = T/1000; the controller
+ * then changes the step. The explicit method with the same defaults and a
+ * dt takes fixed steps of dt (it ignores tol). */
+static void test_defaults_adaptive(void **state) {
+  (void)state;
+  ms_stepper_params tp;
+  assert_status(ms_stepper_params_default(&tp), MS_OK);
+  assert_true(tp.method == MS_METHOD_IMPLICIT);
+  assert_close(tp.tol, 3e-5, 0.0, 0.0);
+  assert_close(tp.dt, 0.0, 0.0, 0.0);
+  scene s;
+  scene_make(&s, 3, MS_FIELD_PLANAR, MS_FCM_TORQUES, MS_METHOD_IMPLICIT, 0.0, 0);
+  ms_stepper_destroy(s.st);
+  assert_status(ms_stepper_create(&tp, &s.sw, 1, s.field, s.fluid, &s.st), MS_OK);
+  double T = ms_field_period(s.field);
+  assert_close(ms_stepper_dt(s.st), T / 1000, 1e-15, 0.0);
+  /* the start (no error estimate yet) keeps the step of dt */
+  assert_status(ms_stepper_step(s.st), MS_OK);
+  assert_close(ms_stepper_time(s.st), T / 1000, 1e-12, 0.0);
+  /* from the third step on the controller sets it, 0.9 (tol / err)^(1/3)
+   * times the last: fixed steps would keep T/1000 exactly */
+  for (int k = 0; k < 5; k++) assert_status(ms_stepper_step(s.st), MS_OK);
+  assert_true(ms_stepper_dt(s.st) != T / 1000);
+  ms_stepper_destroy(s.st);
+  tp.method = MS_METHOD_EXPLICIT;
+  tp.dt = 1e-5;
+  assert_status(ms_stepper_params_check(&tp, NULL, 0), MS_OK);
+  assert_status(ms_stepper_create(&tp, &s.sw, 1, s.field, s.fluid, &s.st), MS_OK);
+  double t0 = ms_stepper_time(s.st);
+  for (int k = 0; k < 3; k++) assert_status(ms_stepper_step(s.st), MS_OK);
+  assert_close(ms_stepper_time(s.st), t0 + 3e-5, 1e-12, 0.0);
+  assert_close(ms_stepper_dt(s.st), 1e-5, 0.0, 0.0);
+  scene_free(&s);
+}
+
 /* The explicit scheme is stable for h lambda in (-4/3, 0): 10 % inside the
  * limit (4/3) / lambda from ms_stepper_stiffness it runs 3000 steps, 10 %
  * outside it fails within them. A mode amplified by |rho| = 1.17 per step
@@ -515,6 +552,7 @@ static void test_soft_penalty_reported(void **state) {
     ms_stepper_params_default(&tp);
     tp.method = m ? MS_METHOD_IMPLICIT : MS_METHOD_EXPLICIT;
     tp.dt = m ? 2 * M_PI / 1000 : 1e-5;
+    tp.tol = 0; /* fixed steps of dt */
     tp.penalty_scale = 1e-3;
     ms_stepper_destroy(s.st);
     assert_status(ms_stepper_create(&tp, &s.sw, 1, s.field, s.fluid, &s.st), MS_OK);
@@ -561,6 +599,7 @@ static void test_contact_reported(void **state) {
     ms_stepper_params_default(&tp);
     tp.method = m ? MS_METHOD_IMPLICIT : MS_METHOD_EXPLICIT;
     tp.dt = m ? 1e-3 : 1e-5;
+    tp.tol = 0; /* fixed steps of dt */
     ms_stepper *st;
     assert_status(ms_stepper_create(&tp, sw, 2, f, fl, &st), MS_OK);
     assert_status(step_to_failure(st, sw, 2, 200000), MS_ERR_OVERLAP);
@@ -585,6 +624,7 @@ int main(void) {
       cmocka_unit_test(test_absurd_step_reported),
       cmocka_unit_test(test_adaptive_tolerance),
       cmocka_unit_test(test_newton_tol_auto),
+      cmocka_unit_test(test_defaults_adaptive),
       cmocka_unit_test(test_explicit_limit_from_stiffness),
       cmocka_unit_test(test_soft_penalty_reported),
       cmocka_unit_test(test_contact_reported),

@@ -80,6 +80,7 @@ static ms_status job_create(job *j) {
   ms_stepper_params_default(&tp);
   tp.method = j->method;
   tp.dt = j->method == MS_METHOD_EXPLICIT ? 5e-4 : 2 * M_PI / 200;
+  tp.tol = 0; /* fixed steps of dt */
   return ms_stepper_create(&tp, &j->sw, 1, j->field, j->fluid, &j->st);
 }
 

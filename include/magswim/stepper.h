@@ -11,8 +11,9 @@
  * - MS_METHOD_IMPLICIT (default): BDF2, started with one backward-Euler
  *   step, solved by a modified Newton iteration in which the link forces and
  *   the magnetic forces are implicit and the mobility is frozen over the step
- *   at the state extrapolated to the new time (second order overall). The
- *   step is set by accuracy (hundreds to thousands of steps per period).
+ *   at the state extrapolated to the new time (second order overall). By
+ *   default the steps are adaptive (ms_stepper_params::tol = 3e-5): a few
+ *   hundred per period, set by accuracy.
  * - MS_METHOD_EXPLICIT: the paper's explicit stiffly stable second-order
  *   scheme (its ref. [22]), started with one Euler step. Stable only for
  *   steps below the stiffest link mode's time scale (about 3e-7 of a period
@@ -50,9 +51,11 @@ typedef enum ms_method {
 /** Stepper parameters. Fill with ms_stepper_params_default() first. */
 typedef struct ms_stepper_params {
   ms_method method;        /**< Default MS_METHOD_IMPLICIT. */
-  double dt;               /**< time step, > 0. 0 (the default) means: implicit,
-                                one field period / 1000; explicit has no default
-                                and refuses 0. */
+  double dt;               /**< time step, > 0: the step of fixed steps (tol = 0),
+                                the first step of adaptive ones. 0 (the default)
+                                means one field period / 1000 for the implicit
+                                method; the explicit method has no default and
+                                refuses 0. */
   double t0;               /**< initial time, finite. Default 0. */
   double length_tol;       /**< largest relative link length error |D.t0 - l| / l
                                 an accepted state may have, in (0, 0.5).
@@ -70,12 +73,16 @@ typedef struct ms_stepper_params {
   int newton_max_iter;     /**< implicit: iterations before the Jacobian is
                                 rebuilt and, failing again, the step is refused
                                 with MS_ERR_NOCONV; in [2, 200]. Default 10. */
-  double tol;              /**< implicit: 0 (default) for steps of dt; > 0 for
-                                adaptive steps whose estimated local error
-                                (largest over positions in bead radii and
-                                rotations in radians) stays below tol, dt then
-                                being the first step; in [0, 1e-2), and a
-                                nonzero newton_tol must be below tol / 10. */
+  double tol;              /**< implicit: > 0 for adaptive steps whose estimated
+                                local error (largest over positions in bead radii
+                                and rotations in radians) stays below tol, dt then
+                                being the first step; 0 for fixed steps of dt.
+                                In [0, 1e-2), and a nonzero newton_tol must be
+                                below tol / 10. Default 3e-5, the recommended
+                                setting (docs/choosing.md: U within 3.5e-4 in
+                                about a third of the steps of fixed T/1000). The
+                                explicit method takes fixed steps of dt and
+                                ignores tol, as it ignores newton_tol. */
 } ms_stepper_params;
 
 /** Opaque stepper handle. */
@@ -120,12 +127,16 @@ MS_API ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const
 MS_API void ms_stepper_destroy(ms_stepper *s);
 
 /**
- * @brief Advances the time by dt.
- * The explicit method takes one step. The implicit method takes one step
- * when its Newton iteration converges; an attempt that fails (no
- * convergence, a non-finite or too stretched or touching trial state) is
- * retried at half the size, and the pieces grow back by factors of two, down
- * to dt / 4096 (counted by ms_stepper_rejected_steps()).
+ * @brief Takes one step: of dt with fixed steps, of the controller's size
+ *        (ms_stepper_dt()) with adaptive ones.
+ * The explicit method takes one step of dt. The implicit method with fixed
+ * steps (tol = 0) advances by dt in one step when its Newton iteration
+ * converges; an attempt that fails (no convergence, a non-finite or too
+ * stretched or touching trial state) is retried at half the size, and the
+ * pieces grow back by factors of two, down to dt / 4096. With adaptive steps
+ * (tol > 0, the default) an attempt whose error estimate exceeds tol, or that
+ * fails, is retried smaller, down to 1e-12 field periods. Retries are counted
+ * by ms_stepper_rejected_steps().
  * @return MS_OK; MS_ERR_UNSTABLE (non-finite state), MS_ERR_LENGTH,
  *         MS_ERR_OVERLAP, MS_ERR_NOCONV, MS_ERR_CALLBACK (field callback),
  *         MS_ERR_LINALG; on failure the state is the last accepted one and
@@ -134,8 +145,9 @@ MS_API void ms_stepper_destroy(ms_stepper *s);
 MS_API ms_status ms_stepper_step(ms_stepper *s);
 
 /**
- * @brief Steps until the time reaches t_end (the last step is shortened to
- *        land on t_end exactly when needed; the step size then returns to dt).
+ * @brief Steps until the time reaches t_end, landing on it exactly: with fixed
+ *        steps the last step is shortened when needed and the step size then
+ *        returns to dt; adaptive steps never overshoot t_end.
  * @return as ms_stepper_step(); MS_ERR_INVALID if t_end is before the current time.
  */
 MS_API ms_status ms_stepper_advance(ms_stepper *s, double t_end);
@@ -151,7 +163,7 @@ MS_API uint64_t ms_stepper_steps(const ms_stepper *s);
 MS_API uint64_t ms_stepper_rhs_evals(const ms_stepper *s);
 /** @brief Newton matrix factorisations so far (0 for the explicit method). */
 MS_API uint64_t ms_stepper_jacobian_builds(const ms_stepper *s);
-/** @brief Implicit step attempts that failed and were retried at half the size. */
+/** @brief Implicit step attempts that failed or (adaptive steps) exceeded tol, and were retried smaller. */
 MS_API uint64_t ms_stepper_rejected_steps(const ms_stepper *s);
 /** @brief Largest relative link length error seen on accepted states. */
 MS_API double ms_stepper_max_length_error(const ms_stepper *s);

@@ -47,6 +47,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
   ms_stepper_params tp;
   ms_stepper_params_default(&tp);
   tp.dt = 2 * M_PI / 200;
+  tp.tol = 0; /* fixed steps: the state the corpus seeds were written from */
   if (ms_stepper_create(&tp, &sw, 1, field, fluid, &st) != MS_OK) fail_init("stepper");
   /* a few steps, so the history, warm starts and Jacobian are non-trivial */
   if (ms_stepper_advance(st, 0.2) != MS_OK) fail_init("advance");
