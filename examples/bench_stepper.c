@@ -231,6 +231,7 @@ int main(int argc, char **argv) {
     ms_stepper_params tp;
     ms_stepper_params_default(&tp);
     tp.dt = tq.T / 4000;
+    tp.tol = 0; /* the fixed fine reference */
     tp.t0 = t0;
     if (ms_fluid_create_for_swimmers(&qp, &tq.sw, 1, &ifl) != MS_OK ||
         ms_stepper_create(&tp, &tq.sw, 1, tq.field, ifl, &ist) != MS_OK ||
