@@ -14,7 +14,7 @@
  *          error found over random pairs and triples (in units of grid_tol),
  *          and the cost of one solve of an N = 1000 suspension.
  *   closed a pair in growing boxes against the unbounded closed form of
- *          MODEL.md 5a shifted by Hasimoto's -c/(6 pi eta L): agreement to
+ *          docs/model.md#closed-forms shifted by Hasimoto's -c/(6 pi eta L): agreement to
  *          the O(r^2/L^3) image remainder.
  *   scale  time per solve against N (radius 1, volume fraction 0.1), split
  *          into spreading, transforms and integration.

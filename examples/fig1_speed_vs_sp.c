@@ -1,6 +1,6 @@
 /* The paper's Fig. 1: scaled speed U = V / (L omega) of one swimmer against
  * the sperm number Sp (25), planar field (23) with Mn = 16 (24), h0 = 1.16,
- * R/L = 0.129, N = 15 (not stated in the paper; MODEL.md), one curve with
+ * R/L = 0.129, N = 15 (not stated in the paper; docs/model.md#parameters), one curve with
  * FCM monopoles only and one with the full model (forces, torques and
  * stresslets, eqs. 12-18). Each point is run from the straight start until
  * U per field period changes by less than --converge (ex_sim_converge), on

@@ -5,7 +5,7 @@
  * Fig. 4(b): the precession U_perp and the repulsion U_par against h with
  * the far-field laws (28) and (29); Fig. 5: the same on log-log axes. The
  * pair turns about x, so each point is averaged over whole periods of the
- * motion relative to the pair, 2 pi / (omega - dtheta/dt) (MODEL.md s. 8).
+ * motion relative to the pair, 2 pi / (omega - dtheta/dt) (docs/model.md#pairs).
  * Writes <out-dir>/fig4.csv (resumable sweep, pair.h), fig4.png, fig5.png. */
 #include "pair.h"
 

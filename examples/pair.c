@@ -574,7 +574,7 @@ static ms_status check_point(const pair_config *c, const pair_isolated *iso,
 /* The window: `window` periods of the motion relative to the pair. Side by
  * side in the rotating field the pair turns, and the state seen from the
  * pair repeats when the relative phase omega t - theta has advanced by
- * 2 pi (MODEL.md s. 8): the window ends are found on the tracked phase.
+ * 2 pi (docs/model.md#pairs): the window ends are found on the tracked phase.
  * Elsewhere the pair does not turn (planar side by side exactly, by the
  * mirror symmetry z -> -z that swaps the swimmers) and the window is whole
  * field periods. */

@@ -4,7 +4,7 @@
  * and the parallel sweeps over the separation that Figs. 2, 4, 5, 7 and 8
  * are drawn from. Public API only (through support.h and sweep.h).
  *
- * Conventions (MODEL.md s. 8, farfield.h):
+ * Conventions (docs/model.md#pairs, farfield.h):
  * - Swimmer 0 is the one at lower z (side by side, separation (0, 0, h)) or
  *   the front one (one behind the other, separation (d, 0, 0): the pair
  *   swims towards -x, so the swimmer at smaller x leads).

@@ -1,5 +1,5 @@
 /* Linearised elastic links between beads: the paper's eqs. (6)-(11) in the
- * form MODEL.md s. 4 works out, their exact Jacobian, and diagnostics.
+ * form docs/model.md#links works out, their exact Jacobian, and diagnostics.
  * docs/elastica.md derives every formula used here.
  *
  * A link runs from particle i (frame t0, p0, q0, radius a_i) at s = 0 to

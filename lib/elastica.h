@@ -1,4 +1,4 @@
-/* Linearised elastic links between beads (eqs. 6-11, MODEL.md s. 4).
+/* Linearised elastic links between beads (eqs. 6-11, docs/model.md#links).
  * Internal interface called by the stepper; tests link it directly.
  * The model, its conventions and its limits are in docs/elastica.md. */
 #ifndef MS_ELASTICA_H

@@ -1,4 +1,4 @@
-/* FCM pair couplings from one master function (eqs. 12-18, MODEL.md s. 5a).
+/* FCM pair couplings from one master function (eqs. 12-18, docs/model.md#closed-forms).
  *
  * Every coupling between two Gaussian envelopes is a derivative of
  *   psi_s(r) = -(s/8pi) P(r/s),  P(x) = (x + 1/x) erf(x/sqrt2) + q exp(-x^2/2),

@@ -1,4 +1,4 @@
-/* FCM pair couplings in an unbounded fluid (eqs. 12-18, MODEL.md s. 5a),
+/* FCM pair couplings in an unbounded fluid (eqs. 12-18, docs/model.md#closed-forms),
  * all derived from one master function psi_s(r), the Gaussian-smoothed
  * -r/(8 pi) whose (grad grad - I lap) is the doubly averaged Oseen tensor.
  *

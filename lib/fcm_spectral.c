@@ -1,4 +1,4 @@
-/* Periodic spectral FCM backend (MODEL.md s. 5b; the paper's eqs. 12-18).
+/* Periodic spectral FCM backend (docs/model.md#periodic; the paper's eqs. 12-18).
  *
  * One pass: spread the force density (12) on a uniform grid with truncated
  * Gaussians (14)-(15), r2c FFT, Stokes solve u_k = (I - kk/k^2) f_k/(eta k^2)
@@ -404,7 +404,7 @@ ms_status ms__spectral_create_ex(const ms_fluid_params *p, size_t n, const doubl
     }
   }
   /* CG preconditioner: the inverse of the self strain mobility 3/(20 pi eta a^3)
-   * (MODEL.md 5a), so particles of different radii are balanced. */
+   * (docs/model.md#closed-forms), so particles of different radii are balanced. */
   for (size_t i = 0; i < n; i++)
     s->pre[i] = 20 * M_PI * s->eta * radii[i] * radii[i] * radii[i] / 3;
 

@@ -1,4 +1,4 @@
-/* Periodic spectral FCM backend (MODEL.md s. 5b): Gaussian spreading on a
+/* Periodic spectral FCM backend (docs/model.md#periodic): Gaussian spreading on a
  * uniform grid, FFTW r2c/c2r transforms planned once, Stokes solve in Fourier
  * space, interpolation back. Internal; lib/fluid.c dispatches to it. */
 #ifndef MS_FCM_SPECTRAL_H

@@ -1,5 +1,5 @@
 /* Unbounded FCM backend: pair sums of the couplings of fcm_kernels.c
- * (eqs. 12-18, MODEL.md s. 5a). Each unordered pair is evaluated once and
+ * (eqs. 12-18, docs/model.md#closed-forms). Each unordered pair is evaluated once and
  * applied both ways through the symmetry block(j <- i) = block(i <- j)^T of
  * the grand mobility in the (V, Omega, -E) / (F, tau, S) pairing.
  *

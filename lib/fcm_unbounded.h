@@ -1,4 +1,4 @@
-/* Unbounded FCM backend (MODEL.md s. 5a): pair sums of the closed-form
+/* Unbounded FCM backend (docs/model.md#closed-forms): pair sums of the closed-form
  * couplings of fcm_kernels.h, each pair evaluated once and applied in both
  * directions. Internal; lib/fluid.c dispatches to it.
  *

@@ -1,4 +1,4 @@
-/* Mutually induced point dipoles and their forces (eqs. 3-5, MODEL.md s. 3).
+/* Mutually induced point dipoles and their forces (eqs. 3-5, docs/model.md#magnetics).
  *
  * Eqs. (3)-(4) for the magnetic beads read m = alpha (H + T m), with
  * alpha_n = (4/3) pi chi_n a_n^3 and T the dipole-dipole blocks
@@ -458,7 +458,7 @@ static void force_tile(void *ctx, size_t i0, size_t i1, size_t j0, size_t j1) {
 }
 
 /* Force on bead i from bead j, eq. (5) with m held fixed, added to fi and
- * subtracted from fj (Newton's third law, MODEL.md s. 3). */
+ * subtracted from fj (Newton's third law, docs/model.md#magnetics). */
 static void pair_forces(const ms__mag *m, const double *mu, double mu0, double *f) {
   for (size_t b = 0; b < m->nblk; b++) {
     size_t s = m->blk[b], e = m->blk[b + 1];
@@ -488,7 +488,7 @@ ms_status ms__mag_forces(ms__mag *m, const double *pos, const double H[3], doubl
   const size_t nm = m->nm;
   for (size_t i = 0; i < nm; i++)
     for (int k = 0; k < 3; k++) m->x[3 * i + k] = pos[3 * m->idx[i] + k];
-  /* Point dipoles of touching beads are outside the model (MODEL.md s. 3);
+  /* Point dipoles of touching beads are outside the model (docs/model.md#magnetics);
    * only pairs that interact are checked. */
   for (size_t b = 0; b < m->nblk; b++)
     for (size_t i = m->blk[b]; i < m->blk[b + 1]; i++)

@@ -1,4 +1,4 @@
-/* Mutually induced point dipoles and their forces (eqs. 3-5, MODEL.md s. 3).
+/* Mutually induced point dipoles and their forces (eqs. 3-5, docs/model.md#magnetics).
  * Internal interface called by the stepper; tests link it directly. */
 #ifndef MS_MAGNETICS_H
 #define MS_MAGNETICS_H

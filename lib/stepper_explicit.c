@@ -1,5 +1,5 @@
 /* The paper's explicit stiffly stable second-order scheme (its ref. [22];
- * MODEL.md s. 7): for dy/dt = f,
+ * docs/model.md#integration): for dy/dt = f,
  *   y^{k+1} = (4 y^k - y^{k-1})/3 + (2h/3)(2 f^k - f^{k-1}),
  * written here for a step ratio w = h_k / h_{k-1} (w = 1 gives the above):
  *   y^{k+1} = [(1+w) y^k - w^2/(1+w) y^{k-1} + h((1+w) f^k - w f^{k-1})] (1+w)/(1+2w).

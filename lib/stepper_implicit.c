@@ -1,4 +1,4 @@
-/* BDF2 with a Newton iteration (MODEL.md s. 7, the implicit road).
+/* BDF2 with a Newton iteration (docs/model.md#integration, docs/stepper.md).
  *
  * Unknowns are the increments of the step, u_i = (dY_i, phi_i) per particle:
  * Y_i <- Y_i + dY_i and every axis of particle i rotated by the rotation

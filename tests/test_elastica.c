@@ -1,4 +1,4 @@
-/* Elastic links (eqs. 6-11, MODEL.md s. 4): analytic limits, invariances,
+/* Elastic links (eqs. 6-11, docs/model.md#links): analytic limits, invariances,
  * balance, energy consistency, the exact Jacobian, diagnostics and input
  * validation. Moduli and radii are deliberately not 1 (kappa = 2.385,
  * C = 1.7, beads a = 1, the tethered sphere R = 6). */
@@ -75,7 +75,7 @@ typedef struct chain {
   ms__link links[MAXP];
 } chain;
 
-/* The swimmer's straight start (MODEL.md s. 2): nb beads of radius a,
+/* The swimmer's straight start (docs/model.md#geometry): nb beads of radius a,
  * centres 2a + l apart along t, a sphere of radius R at a + l + R beyond the
  * last bead, all frames equal to `frame`, bead 0 at `origin`. */
 static void straight_chain(chain *c, size_t nb, const double frame[9], const double origin[3]) {
@@ -140,7 +140,7 @@ static void place_link(chain *c, double ai, double aj, const double frame[9], co
 
 static double shear_k(void) { return 12 * KAPPA / (LINK * LINK * LINK); }
 
-/* ---------- MODEL.md s. 4 written out literally, as a reference ---------- */
+/* ------- docs/model.md#links written out literally, as a reference ------- */
 
 /* The model in its vector form (t0 x F, M(l) = M(0) + F x D), independent of
  * the library's frame-component shortcuts. Also returns the elastic energy
@@ -394,7 +394,7 @@ static void test_lateral_offset(void **state) {
         assert_close(f[6 + k], -lam * e[k], 0, tolF);
         assert_close(f[3 + k], (BEAD + LINK / 2) * lam * ax[k], 0, tolT);
         assert_close(f[9 + k], (SPHERE + LINK / 2) * lam * ax[k], 0, tolT);
-        assert_close(f[9 + k], ref[9 + k], 0, tolT); /* MODEL's -M(l) + a_j t_j x F */
+        assert_close(f[9 + k], ref[9 + k], 0, tolT); /* model.md's -M(l) + a_j t_j x F */
       }
       /* classical clamped-guided beam: end moment 6 kappa delta / l^2 */
       double M0 = dot(f + 3, ax) - BEAD * lam;
@@ -405,7 +405,7 @@ static void test_lateral_offset(void **state) {
   }
 }
 
-/* The library's frame-component forms agree with MODEL.md's vector forms
+/* The library's frame-component forms agree with docs/model.md's vector forms
  * (t0 x F, M(l) = M(0) + F x D, tau_j = -M(l) + a_j t_j x F) for random
  * deformed links. */
 static void test_matches_model_formulas(void **state) {

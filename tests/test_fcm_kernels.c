@@ -1,6 +1,6 @@
 /* FCM pair couplings (lib/fcm_kernels.c): self limits, finite-difference
  * checks of every derived coupling against the function it derives from,
- * far-field limits, the MODEL.md closed forms, the grand-mobility symmetry
+ * far-field limits, the closed forms of docs/model.md, the grand-mobility symmetry
  * and the Taylor switch. */
 #include "ms_test.h"
 
@@ -84,7 +84,7 @@ static void test_self_limit(void **state) {
   }
 }
 
-/* MODEL.md 5a closed forms A, B, C, A', B' at r/s >= 1.3, where they lose at
+/* docs/model.md#closed-forms: A, B, C, A', B' at r/s >= 1.3, where they lose at
  * most a factor (s/r)^2 ~ 0.6 of digits to cancellation: the generic
  * assembly agrees to 1e-12 relative to the block size. Unequal radii, so that
  * the four widths all differ. */

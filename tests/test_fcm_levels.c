@@ -34,7 +34,7 @@ static double max_abs(const double *v, size_t m) {
 static const double Einf[9] = {0.31, -0.42, 0.15, -0.42, -0.57, 0.22, 0.15, 0.22, 0.26};
 
 /* A rigid sphere held in the uniform strain Einf (no force, no torque):
- * (16) gives S = (20/3) pi eta a^3 Einf (MODEL.md's sign), V = Einf Y and
+ * (16) gives S = (20/3) pi eta a^3 Einf (docs/model.md#closed-forms's sign), V = Einf Y and
  * Omega = 0; a 5 x 5 diagonal solve, so round-off: 1e-13. Below FULL the
  * stresslet is zero and the sphere is only advected. The disturbance far
  * away is the rigid sphere's -(5/2) a^3 x (x.Einf.x) / r^5 up to the

@@ -8,7 +8,7 @@
  * - the periodic FCM mobility of any configuration by direct lattice sums
  *   over wavevectors (no grid, no truncation; the Gaussians make the sum
  *   converge to round-off by |k| = 7/sigma_X), below: lattice_apply();
- * - the unbounded closed forms of MODEL.md 5a for the approach to the
+ * - the unbounded closed forms of docs/model.md#closed-forms for the approach to the
  *   unbounded fluid as the box grows.
  * The rule behind grid_tol bounds each entry of the grand mobility relative
  * to the self term of its block (1/(6 pi eta a_min) etc.); the tests check
@@ -167,7 +167,7 @@ static void random_config(ms_rng *r, size_t n, const double box[3], double *Y, d
   }
 }
 
-/* MODEL.md 5a: unbounded translation-from-force pair mobility. */
+/* docs/model.md#closed-forms: unbounded translation-from-force pair mobility. */
 static void unbounded_tt(const double r[3], double s2, double eta, double M[9]) {
   double d = ms__norm3(r), s = sqrt(s2), E = erf(d / (sqrt(2.0) * s)),
          G = exp(-d * d / (2 * s2)), q = sqrt(2 / M_PI);
@@ -588,7 +588,7 @@ static void test_rectangular_box(void **state) {
 /* The discrete grand mobility, written as (V, Omega, -E) against
  * (F, tau, S), is J^T L J with L the (symmetric positive semi-definite)
  * spectral Stokes solve and J the spreading: symmetric to round-off and
- * positive semi-definite, for any radii and positions (MODEL.md 5a). Round
+ * positive semi-definite, for any radii and positions (docs/model.md#closed-forms). Round
  * off: each entry is a sum of ~1e5 grid terms, error ~1e-13 of the largest
  * entry. */
 static void test_grand_mobility_gram(void **state) {

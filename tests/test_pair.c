@@ -277,7 +277,7 @@ typedef struct coupling_eval {
   size_t np;
 } coupling_eval;
 
-/* Force of dipole mq at Y_q on dipole mn at Y_n, MODEL.md s. 3 from (5). */
+/* Force of dipole mq at Y_q on dipole mn at Y_n, docs/model.md#magnetics, from (5). */
 static void dipole_force(const double mn[3], const double mq[3], const double r[3], double F[3]) {
   double d = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]), e[3] = {r[0] / d, r[1] / d, r[2] / d};
   double me = mn[0] * e[0] + mn[1] * e[1] + mn[2] * e[2];

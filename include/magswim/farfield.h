@@ -137,8 +137,8 @@ MS_API ms_status ms_farfield_flow(const double GS[9], const double GA[9], double
  *        swimmer induces at the other one, a distance h away along z,
  *        v = -3 <G^S_33> / (8 pi eta h^2).
  * This is (A4) at x = (0, 0, h), component z. It is also each swimmer's
- * share of dh/dt (the other swimmer moves by -v), i.e. MODEL.md's U_par
- * times L omega. Positive means the pair moves apart.
+ * share of dh/dt (the other swimmer moves by -v), i.e. U_par of
+ * docs/model.md (Pairs) times L omega. Positive means the pair moves apart.
  * @param GS  9 doubles: the period-averaged stresslet (its symmetric
  *            traceless part is used: G^S_33 = G_33 - G_kk / 3).
  * @param eta viscosity, finite and > 0.
@@ -154,8 +154,8 @@ MS_API ms_status ms_farfield_repulsion(const double GS[9], double eta, double h,
  *        by the rotlet of the swimmer's torque about x.
  * Sign: this is a y-component. The separation angle theta in the yz plane
  * (from y towards z, the sense the field (26) turns for omega > 0) changes
- * at h dtheta/dt = -2 v for the pair, so the precession speed of MODEL.md's
- * U_perp (each swimmer's half, positive in the field's sense) is -v / (L omega).
+ * at h dtheta/dt = -2 v for the pair, so the precession speed U_perp of
+ * docs/model.md (Pairs; each swimmer's half, positive in the field's sense) is -v / (L omega).
  * @param GA  9 doubles: the period-averaged antisymmetric part (its
  *            antisymmetric part is used: G^A_23 = (G_23 - G_32) / 2).
  * @param eta viscosity, finite and > 0.

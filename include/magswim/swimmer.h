@@ -82,8 +82,9 @@ MS_API ms_status ms_dimensionless_default(ms_dimensionless *d);
 MS_API ms_status ms_swimmer_params_check(const ms_swimmer_params *p, char *msg, size_t msglen);
 
 /**
- * @brief Physical parameters from dimensionless ones (MODEL: K_b = 4 pi eta omega L^4 / Sp^4,
- *        kappa = l K_b / (2a + l), H0 from (24), R = (R/L) L, C = (C/kappa) kappa).
+ * @brief Physical parameters from dimensionless ones (docs/model.md, Parameters:
+ *        K_b = 4 pi eta omega L^4 / Sp^4, kappa = l K_b / (2a + l), H0 from (24),
+ *        R = (R/L) L, C = (C/kappa) kappa).
  * @param d     the dimensionless description; validated (MS_ERR_INVALID, MS_ERR_NONFINITE).
  * @param sw    out: all fields written.
  * @param field out, may be NULL: H0, h0, omega and mu0 written; kind, phase,
