@@ -48,3 +48,7 @@ if get_option('examples')
        suite : ['unit', 'doc'], env : test_env, timeout : 1800)
 endif
 subdir('fuzz')
+
+# Docs cite only the repository, and every relative link and #anchor in docs/ resolves.
+test('docs_links', find_program('python3'),
+     args : [files('check_docs.py'), meson.project_source_root()], suite : ['docs'])
