@@ -42,6 +42,7 @@ subdir('pkgconfig')
 if get_option('default_library') != 'static'
   subdir('cmake')
 endif
+subdir('python')
 subdir('docs')
 subdir('examples')
 if get_option('tests')

@@ -52,3 +52,4 @@ subdir('fuzz')
 # Docs cite only the repository, and every relative link and #anchor in docs/ resolves.
 test('docs_links', find_program('python3'),
      args : [files('check_docs.py'), meson.project_source_root()], suite : ['docs'])
+subdir('python')

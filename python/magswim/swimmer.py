@@ -1,0 +1,205 @@
+"""A magnetic swimmer: N beads and a tethered sphere (include/magswim/swimmer.h)."""
+
+import ctypes
+
+import numpy as np
+
+from ._arrays import as_input, output, ptr
+from ._library import c_char_p, c_double, c_double_p, c_int, c_size_t, c_void_p, declare
+from ._params import Params
+from .errors import Status, check
+from .field import FieldKind, FieldParams
+
+
+class SwimmerParams(Params):
+    """ms_swimmer_params: n_beads, bead_radius, link_length, sphere_radius,
+    chi, kappa, twist_modulus (units of the caller)."""
+    _fields_ = [("n_beads", c_int), ("bead_radius", c_double), ("link_length", c_double),
+                ("sphere_radius", c_double), ("chi", c_double), ("kappa", c_double),
+                ("twist_modulus", c_double)]
+
+    def derived(self):
+        """(L, K_b): the filament length N(2a + l) - l and the effective
+        bending modulus (2a + l) kappa / l."""
+        L, K_b = c_double(), c_double()
+        check(_derived(ctypes.byref(self), ctypes.byref(L), ctypes.byref(K_b)), self.check)
+        return L.value, K_b.value
+
+
+class Dimensionless(Params):
+    """ms_dimensionless: Mn (24), Sp (25), h0, C_over_kappa, R_over_L, n_beads,
+    bead_radius, link_length, chi, viscosity, mu0, omega. Defaults: the paper's
+    interaction-study swimmer."""
+    _fields_ = [("Mn", c_double), ("Sp", c_double), ("h0", c_double),
+                ("C_over_kappa", c_double), ("R_over_L", c_double), ("n_beads", c_int),
+                ("bead_radius", c_double), ("link_length", c_double), ("chi", c_double),
+                ("viscosity", c_double), ("mu0", c_double), ("omega", c_double)]
+
+    def to_params(self, field=None):
+        """(SwimmerParams, FieldParams) of this description. field: a
+        FieldParams whose kind and phase are kept (default planar), or a
+        FieldKind or its name."""
+        if field is None or isinstance(field, (str, int)):
+            kind = FieldKind.PLANAR if field is None else field
+            field = FieldParams(kind=kind)
+        else:
+            field = field.copy()
+        sw = SwimmerParams()
+        check(_to_params(ctypes.byref(self), ctypes.byref(sw), ctypes.byref(field)),
+              lambda: _dimensionless_message(self))
+        return sw, field
+
+    @classmethod
+    def from_params(cls, swimmer, field, viscosity=1.0):
+        """The dimensionless numbers of a swimmer in a field and a fluid of
+        viscosity eta."""
+        d = cls()
+        check(_from_params(ctypes.byref(swimmer), ctypes.byref(field), float(viscosity),
+                           ctypes.byref(d)),
+              lambda: swimmer.check() or field.check() or
+              "viscosity must be > 0 and chi in (0, 6)")
+        return d
+
+
+_P = ctypes.POINTER
+SwimmerParams._default = declare("ms_swimmer_params_default", c_int, _P(SwimmerParams))
+SwimmerParams._check = declare("ms_swimmer_params_check", c_int, _P(SwimmerParams), c_char_p,
+                               c_size_t)
+Dimensionless._default = declare("ms_dimensionless_default", c_int, _P(Dimensionless))
+_derived = declare("ms_swimmer_params_derived", c_int, _P(SwimmerParams), c_double_p,
+                   c_double_p)
+_to_params = declare("ms_dimensionless_to_params", c_int, _P(Dimensionless),
+                     _P(SwimmerParams), _P(FieldParams))
+_from_params = declare("ms_dimensionless_from_params", c_int, _P(SwimmerParams),
+                       _P(FieldParams), c_double, _P(Dimensionless))
+_create = declare("ms_swimmer_create", c_int, _P(SwimmerParams), _P(c_void_p))
+_destroy = declare("ms_swimmer_destroy", None, c_void_p)
+_get_params = declare("ms_swimmer_get_params", c_int, c_void_p, _P(SwimmerParams))
+_n_particles = declare("ms_swimmer_n_particles", c_size_t, c_void_p)
+_place = declare("ms_swimmer_place", c_int, c_void_p, c_double_p, c_double_p)
+_get_positions = declare("ms_swimmer_get_positions", c_int, c_void_p, c_double_p, c_size_t)
+_set_positions = declare("ms_swimmer_set_positions", c_int, c_void_p, c_double_p, c_size_t)
+_get_axes = declare("ms_swimmer_get_axes", c_int, c_void_p, c_double_p, c_size_t)
+_set_axes = declare("ms_swimmer_set_axes", c_int, c_void_p, c_double_p, c_size_t)
+_sphere_centre = declare("ms_swimmer_sphere_centre", c_int, c_void_p, c_double_p)
+
+
+def _dimensionless_message(d):
+    # ms_dimensionless has no check function of its own: name the culprit
+    # from the documented ranges.
+    for name, ok in (("Mn", d.Mn > 0), ("Sp", d.Sp > 0), ("h0", d.h0 >= 0),
+                     ("C_over_kappa", d.C_over_kappa >= 0), ("R_over_L", d.R_over_L > 0),
+                     ("chi", 0 < d.chi < 6), ("viscosity", d.viscosity > 0),
+                     ("mu0", d.mu0 > 0), ("omega", d.omega > 0)):
+        if not ok:
+            return f"{name} = {getattr(d, name)!r} is outside its range"
+    return ""
+
+
+class Swimmer:
+    """A swimmer in the straight configuration: `Swimmer(params=None, **changes)`.
+
+    Particles 0..N-1 are the beads, N the tethered sphere. Positions are
+    arrays of shape (N + 1, 3), axes (N + 1, 3, 3) with rows t, p, q.
+    A stepper that moves the swimmer writes its state back after every step.
+    """
+
+    def __init__(self, params=None, **changes):
+        p = (params.copy() if params is not None else SwimmerParams()).update(**changes)
+        h = c_void_p()
+        check(_create(ctypes.byref(p), ctypes.byref(h)), p.check)
+        self._h = h
+        self.n_particles = _n_particles(h)
+        self._params = p
+
+    def __del__(self):
+        h = getattr(self, "_h", None)
+        if h is not None and h.value and _destroy is not None:
+            _destroy(h)
+            self._h = None
+
+    @property
+    def handle(self):
+        """The ms_swimmer * of this swimmer."""
+        return self._h
+
+    @property
+    def params(self):
+        """The creation parameters (a copy)."""
+        p = SwimmerParams()
+        check(_get_params(self._h, ctypes.byref(p)))
+        return p
+
+    @property
+    def length(self):
+        """The filament length L = N(2a + l) - l."""
+        return self._params.derived()[0]
+
+    @property
+    def radii(self):
+        """The N + 1 particle radii: the beads', then the sphere's."""
+        r = np.full(self.n_particles, self._params.bead_radius)
+        r[-1] = self._params.sphere_radius
+        return r
+
+    def place(self, sphere_centre=(0.0, 0.0, 0.0), frame=np.eye(3)):
+        """The straight configuration with the sphere at sphere_centre and
+        the chain along -e1 of frame (rows e1, e2, e3, orthonormal)."""
+        c = as_input(sphere_centre, 3, "sphere_centre")
+        f = as_input(frame, 9, "frame")
+        check(_place(self._h, ptr(c), ptr(f)), "the frame must be orthonormal and right-handed"
+              " to 1e-9 and every value finite")
+
+    def get_positions(self, out=None):
+        """The particle centres, (N + 1, 3); into `out` if given."""
+        a = output(out, (self.n_particles, 3), "positions")
+        check(_get_positions(self._h, ptr(a), a.size))
+        return a
+
+    def set_positions(self, positions):
+        """Replaces the centres ((N + 1) x 3 values); refused (MS_ERR_OVERLAP)
+        when two particles touch."""
+        a = as_input(positions, 3 * self.n_particles, "positions")
+        st = _set_positions(self._h, ptr(a), a.size)
+        check(st, lambda: _touching(a.reshape(-1, 3), self.radii)
+              if st == Status.ERR_OVERLAP else "positions must be finite")
+
+    positions = property(get_positions, set_positions,
+                         doc="The particle centres, an (N + 1, 3) array (a copy).")
+
+    def get_axes(self, out=None):
+        """The body axes (t, p, q) of every particle, (N + 1, 3, 3); into `out` if given."""
+        a = output(out, (self.n_particles, 3, 3), "axes")
+        check(_get_axes(self._h, ptr(a), a.size))
+        return a
+
+    def set_axes(self, axes):
+        """Replaces the axes ((N + 1) x 9 values, each frame orthonormal and
+        right-handed to 1e-9)."""
+        a = as_input(axes, 9 * self.n_particles, "axes")
+        check(_set_axes(self._h, ptr(a), a.size),
+              "every frame must be orthonormal and right-handed to 1e-9, every value finite")
+
+    axes = property(get_axes, set_axes, doc="The body axes, an (N + 1, 3, 3) array (a copy).")
+
+    @property
+    def sphere_centre(self):
+        """The centre of the tethered sphere (whose motion defines the speed)."""
+        c = np.empty(3)
+        check(_sphere_centre(self._h, ptr(c)))
+        return c
+
+    def __repr__(self):
+        return f"Swimmer({self._params!r})"
+
+
+def _touching(pos, radii):
+    n = len(radii)
+    for i in range(n):
+        d = np.linalg.norm(pos[i + 1:] - pos[i], axis=1)
+        hit = np.nonzero(d <= radii[i + 1:] + radii[i])[0]
+        if hit.size:
+            j = i + 1 + hit[0]
+            return f"particles {i} and {j} touch (centres {d[hit[0]]:.6g} apart)"
+    return "two particles touch"
+
