@@ -5,6 +5,7 @@
 
 #include "fcm_kernels.h"
 #include "fcm_unbounded.h"
+#include "fcm_wall.h"
 #ifdef MS_HAVE_SPECTRAL
 #include "fcm_spectral.h"
 #endif
@@ -17,7 +18,8 @@ struct ms_fluid {
   ms_fluid_params p; /* as created, grid and support as chosen */
   size_t n;
   double *radii;
-  ms__unbounded *ub;
+  ms__unbounded *ub; /* also the wall backend's direct part */
+  int wall;          /* MS_FLUID_WALL: ub plus the images of fcm_wall.c */
 #ifdef MS_HAVE_SPECTRAL
   ms__spectral *sp;
 #endif
@@ -55,12 +57,17 @@ static ms_status check_params(const ms_fluid_params *p, char *msg) {
   if (!isfinite(p->viscosity)) return ms__fail(msg, MS_ERR_NONFINITE, "viscosity is not finite");
   if (!(p->viscosity > 0))
     return ms__fail(msg, MS_ERR_INVALID, "viscosity = %g must be > 0", p->viscosity);
-  if (p->backend != MS_FLUID_UNBOUNDED && p->backend != MS_FLUID_PERIODIC)
-    return ms__fail(msg, MS_ERR_INVALID, "backend = %d is neither UNBOUNDED (0) nor PERIODIC (1)",
-                    (int)p->backend);
+  if (p->backend != MS_FLUID_UNBOUNDED && p->backend != MS_FLUID_PERIODIC &&
+      p->backend != MS_FLUID_WALL)
+    return ms__fail(msg, MS_ERR_INVALID,
+                    "backend = %d is not UNBOUNDED (0), PERIODIC (1) or WALL (2)", (int)p->backend);
   if (p->level != MS_FCM_FORCES && p->level != MS_FCM_TORQUES && p->level != MS_FCM_FULL)
     return ms__fail(msg, MS_ERR_INVALID, "level = %d is not FORCES (1), TORQUES (2) or FULL (3)",
                     (int)p->level);
+  if (p->backend == MS_FLUID_WALL && p->level == MS_FCM_FULL)
+    return ms__fail(msg, MS_ERR_INVALID,
+                    "the wall backend has no full level (its stresslet images are not built): "
+                    "level must be FORCES (1) or TORQUES (2)");
   if (!isfinite(p->stresslet_tol))
     return ms__fail(msg, MS_ERR_NONFINITE, "stresslet_tol is not finite");
   if (!(p->stresslet_tol > 0 && p->stresslet_tol < 1))
@@ -178,7 +185,8 @@ static ms_status create(const ms_fluid_params *p, size_t n, const double *radii,
     return MS_ERR_NOMEM;
   }
   memcpy(f->radii, radii, n * sizeof(double));
-  if (p->backend == MS_FLUID_UNBOUNDED) {
+  if (p->backend == MS_FLUID_UNBOUNDED || p->backend == MS_FLUID_WALL) {
+    f->wall = p->backend == MS_FLUID_WALL;
     st = ms__unbounded_create(p, n, radii, &f->ub, f->msg);
   } else {
 #ifdef MS_HAVE_SPECTRAL
@@ -256,6 +264,15 @@ static ms_status check_finite(ms_fluid *f, const double *v, size_t len, const ch
   return MS_OK;
 }
 
+/* The wall's images hold for particles at least their radius above it. */
+static ms_status wall_heights(ms_fluid *f, const double *pos) {
+  size_t i = ms__wall_check_heights(f->n, pos, f->radii);
+  if (i == f->n) return MS_OK;
+  return ms__fail(f->msg, MS_ERR_OVERLAP,
+                  "particle %zu is closer to the wall than its radius (centre at z = %.9g, radius %g)",
+                  i, pos[3 * i + 2], f->radii[i]);
+}
+
 /* One backend solve into the trial buffers t_vel, t_rot, t_s5 / t_S9 with
  * the last stresslets as warm start. Touches no committed state. */
 static ms_status backend_solve(ms_fluid *f, const double *pos, const double *force,
@@ -263,9 +280,13 @@ static ms_status backend_solve(ms_fluid *f, const double *pos, const double *for
   const size_t n = f->n;
   ms_status st;
   if (f->ub) {
+    if (f->wall && (st = wall_heights(f, pos)) != MS_OK) return st;
     memcpy(f->t_s5, f->s5, 5 * n * sizeof(double));
     st = ms__unbounded_solve(f->ub, pos, force, torque, Einf, f->t_s5, f->t_vel, f->t_rot, f->msg);
     if (st != MS_OK) return st;
+    if (f->wall)
+      ms__wall_add_velocities(n, pos, f->radii, f->p.viscosity, f->p.level, force, torque,
+                              f->t_vel, f->t_rot);
     for (size_t i = 0; i < n; i++) ms__fcm_5_to_sym(f->t_s5 + 5 * i, f->t_S9 + 9 * i);
     return MS_OK;
   }
@@ -341,7 +362,7 @@ ms_status ms__fluid_solve_strain(ms_fluid *f, const double *pos, const double *f
                                  const double *torque, const double *Einf, double *vel,
                                  double *rot) {
   if (!f) return MS_ERR_NULL;
-  if (!f->ub)
+  if (!f->ub || f->wall)
     return ms__fail(f->msg, MS_ERR_STATE, "imposed strain: unbounded backend only");
   if (Einf) {
     double big = 0.0;
@@ -373,16 +394,25 @@ ms_status ms_fluid_velocity_at(const ms_fluid *f, size_t m, const double *points
   if (!f->ub || !f->solved) return MS_ERR_STATE;
   for (size_t k = 0; k < 3 * m; k++)
     if (!isfinite(points[k])) return MS_ERR_NONFINITE;
+  if (f->wall)
+    for (size_t p = 0; p < m; p++)
+      if (points[3 * p + 2] < 0) return MS_ERR_INVALID; /* below the wall: no fluid */
   /* Validate the whole result before writing any of it (overflow for
    * absurdly distant points), then write: outputs untouched on failure. */
   for (size_t p = 0; p < m; p++) {
     double v[3];
     ms__unbounded_velocity_at(f->ub, f->pos0, f->force0, f->has_torque0 ? f->torque0 : NULL,
                               f->s5, f->Einf0, 1, points + 3 * p, v);
+    if (f->wall)
+      ms__wall_add_flow(f->n, f->pos0, f->radii, f->p.viscosity, f->p.level, f->force0,
+                        f->has_torque0 ? f->torque0 : NULL, 1, points + 3 * p, v);
     if (!ms__finite3(v)) return MS_ERR_NONFINITE;
   }
   ms__unbounded_velocity_at(f->ub, f->pos0, f->force0, f->has_torque0 ? f->torque0 : NULL, f->s5,
                             f->Einf0, m, points, u);
+  if (f->wall)
+    ms__wall_add_flow(f->n, f->pos0, f->radii, f->p.viscosity, f->p.level, f->force0,
+                      f->has_torque0 ? f->torque0 : NULL, m, points, u);
   return MS_OK;
 }
 
@@ -445,7 +475,10 @@ ms_status ms__fluid_mobility_matrix(ms_fluid *f, const double *pos, double *M) {
   ms_status st = check_finite(f, pos, 3 * n, "position");
   if (st != MS_OK) return st;
   if (f->ub && ms__unbounded_has_dense(f->ub)) {
+    if (f->wall && (st = wall_heights(f, pos)) != MS_OK) return st;
     st = ms__unbounded_mobility(f->ub, pos, M, f->msg);
+    if (st == MS_OK && f->wall)
+      ms__wall_add_mobility(n, pos, f->radii, f->p.viscosity, f->p.level, M);
   } else {
     /* Column by column from unit solves (6n solves); the trial buffers keep
      * the committed state intact, the warm start is the last stresslets. */

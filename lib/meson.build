@@ -8,6 +8,7 @@ foreach u : ['magnetics', 'elastica', 'fcm_kernels', 'fcm_unbounded', 'fcm_spect
     ms_sources += files(u + '.c')
   endif
 endforeach
+ms_sources += files('fcm_wall.c')
 
 ms_c_args = ['-DMS_BUILDING_LIBRARY']
 if fs.is_file('fcm_spectral.c')

@@ -4,6 +4,7 @@
 #include "stepper_internal.h"
 
 #include "elastica.h"
+#include "fcm_wall.h"
 #include "fluid_internal.h"
 #include "swimmer_internal.h"
 
@@ -314,7 +315,7 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
     }
   }
   if (st == MS_OK && p->method == MS_METHOD_IMPLICIT &&
-      ms__fluid_backend(fluid) != MS_FLUID_UNBOUNDED) {
+      ms__fluid_backend(fluid) == MS_FLUID_PERIODIC) {
     ms_fluid_params jp;
     ms_fluid_params_default(&jp);
     jp.viscosity = ms__fluid_viscosity(fluid);
@@ -331,6 +332,7 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
     return MS_ERR_NOMEM;
   }
   gather_state(s);
+  s->wall_check = ms__fluid_backend(fluid) == MS_FLUID_WALL;
   s->period = ms_field_period(field);
   s->t = p->t0;
   s->dt = p->dt > 0 ? p->dt : s->period / 1000.0;
@@ -395,6 +397,10 @@ static ms_status check_state(ms_stepper *s, const double *pos, const double *axe
                     "(step too large or penalty too soft)",
                     len_err, s->p.length_tol, s->t);
   size_t i, j;
+  if (s->wall_check && (i = ms__wall_check_heights(s->np, pos, s->scene.radius)) < s->np)
+    return ms__fail(s->msg, MS_ERR_OVERLAP,
+                    "particle %zu touches the wall (centre at z = %.6g, radius %g) after t = %.17g",
+                    i, pos[3 * i + 2], s->scene.radius[i], s->t);
   if (ms__find_overlap(s->np, pos, s->scene.radius, 0, s->np, &i, &j)) {
     double d[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
                    pos[3 * i + 2] - pos[3 * j + 2]};

@@ -430,8 +430,8 @@ static ms_status attempt(ms_stepper *s, double h, double tol, double *err) {
   int quadratic = predictor(s, h, first);
   /* mobility frozen at the state extrapolated to tn (the current one at the start) */
   ms__implicit_trial_state(s, s->inc, first ? 0.0 : r, s->xpos, s->xaxes);
-  /* the Newton matrix's mobility: exact for the unbounded fluid; for others
-   * the unbounded one, which differs from theirs by the smooth image flows
+  /* the Newton matrix's mobility: exact for the unbounded and wall fluids;
+   * for the periodic one the unbounded one, which differs from theirs by the smooth image flows
    * and leaves the iteration a contraction (the residual is exact) */
   ms_fluid *mf = s->jfluid ? s->jfluid : s->fluid;
   double c0 = ms__clock();

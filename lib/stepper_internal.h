@@ -51,6 +51,7 @@ struct ms_stepper {
    * frozen state (matrix-free), the Newton matrix uses the unbounded
    * mobility of this auxiliary fluid instead */
   ms_fluid *jfluid;
+  int wall_check; /* a wall fluid: every centre stays at least its radius above z = 0 */
   size_t np;
   double min_radius;
   double period;
@@ -99,7 +100,7 @@ ms_status ms__stepper_forces(ms_stepper *s, const double *pos, const double *axe
                              double *len_err);
 
 /* Checks a candidate state: finite, length error within tolerance, no
- * touching particles. Sets the message on failure. */
+ * touching particles, none touching a wall. Sets the message on failure. */
 ms_status ms__stepper_check_state(ms_stepper *s, const double *pos, const double *axes,
                                   double len_err);
 

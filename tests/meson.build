@@ -14,6 +14,10 @@ foreach t : ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels
   test(t, exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
 endforeach
 
+# The wall backend's tests (listed explicitly).
+exe = executable('test_fcm_wall', 'test_fcm_wall.c', dependencies : [magswim_static_dep, cmocka_dep])
+test('fcm_wall', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
+
 # Long validations: `meson test --suite slow`; excluded from the default run.
 foreach t : ['fcm_spectral_slow']
   exe = executable('test_' + t, 'test_' + t + '.c',

@@ -656,7 +656,7 @@ static void test_fluid_misuse(void **state) {
     ms_status want;
   } cases[] = {
       {0, NAN, MS_ERR_NONFINITE}, {0, 0.0, MS_ERR_INVALID},   {0, -1.0, MS_ERR_INVALID},
-      {1, 2, MS_ERR_INVALID},     {1, -1, MS_ERR_INVALID},    {2, 0, MS_ERR_INVALID},
+      {1, 3, MS_ERR_INVALID},     {1, -1, MS_ERR_INVALID},    {2, 0, MS_ERR_INVALID},
       {2, 4, MS_ERR_INVALID},     {3, NAN, MS_ERR_NONFINITE}, {3, 0.0, MS_ERR_INVALID},
       {3, 1.0, MS_ERR_INVALID},   {4, 0, MS_ERR_INVALID},     {4, -5, MS_ERR_INVALID},
       {5, NAN, MS_ERR_NONFINITE}, {5, -1.0, MS_ERR_INVALID},  {6, NAN, MS_ERR_NONFINITE},

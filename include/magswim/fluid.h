@@ -12,6 +12,17 @@
  *   and FFTW transforms. The zero Fourier mode is removed: the net force on
  *   the box is balanced by a uniform pressure gradient, and velocities are
  *   relative to the mean fluid velocity, which is zero.
+ * - MS_FLUID_WALL: the unbounded fluid above a no-slip plane wall z = 0
+ *   (docs/wall.md): the unbounded couplings plus the wall's image system
+ *   (Blake's for forces, and that of the rotlet), seen by each particle
+ *   through its envelopes' Faxen forms. Levels FORCES and TORQUES only (the
+ *   full level is refused: the stresslets' images are not built). Every
+ *   particle must be at least its radius above the wall (centre z >= a):
+ *   solves and mobilities refuse others with MS_ERR_OVERLAP, and the
+ *   stepper stops before one gets there. The wall is non-magnetic. The
+ *   mobility is symmetric at TORQUES and positive definite for particles
+ *   that neither touch each other nor come closer to the wall than their
+ *   radius (docs/wall.md says what is known for overlapping ones).
  * Three fidelity levels (model no more than the scene needs):
  * - MS_FCM_FORCES: monopoles only; the rotation rate is half the
  *   Xi-averaged vorticity plus the particle's own torque / (8 pi eta a^3).
@@ -37,7 +48,8 @@ MS_BEGIN_DECLS
 /** Where the fluid is. */
 typedef enum ms_fluid_backend {
   MS_FLUID_UNBOUNDED = 0, /**< unbounded, fluid at rest at infinity. */
-  MS_FLUID_PERIODIC = 1   /**< triply periodic box. */
+  MS_FLUID_PERIODIC = 1,  /**< triply periodic box. */
+  MS_FLUID_WALL = 2       /**< unbounded above a no-slip wall z = 0 (FORCES, TORQUES). */
 } ms_fluid_backend;
 
 /** Which FCM multipoles are kept. */
@@ -148,6 +160,7 @@ MS_API ms_status ms_fluid_get_params(const ms_fluid *f, ms_fluid_params *out);
  * @param vel    out: 3n velocities (17).
  * @param rot    out: 3n rotation rates (18).
  * @return MS_OK; MS_ERR_NULL; MS_ERR_NONFINITE for non-finite input;
+ *         MS_ERR_OVERLAP (wall) for a particle closer to the wall than its radius;
  *         MS_ERR_NOCONV if an iterative stresslet solve does not converge;
  *         MS_ERR_LINALG if a dense one fails. Outputs untouched on failure.
  * Overlapping particles are allowed (FCM is regular at contact), but two
@@ -169,12 +182,14 @@ MS_API ms_status ms_fluid_solve(ms_fluid *f, const double *pos, const double *fo
 MS_API ms_status ms_fluid_stresslets(const ms_fluid *f, double *S, size_t len);
 
 /**
- * @brief The fluid velocity u(x) of the last solve at m points (unbounded only).
+ * @brief The fluid velocity u(x) of the last solve at m points (unbounded and
+ *        wall backends; for the wall, points at z >= 0: MS_ERR_INVALID below).
  * @param f      the solver.
  * @param m      number of points (0: nothing to do).
  * @param points 3m coordinates.
  * @param u      out: 3m velocity components.
- * @return MS_OK; MS_ERR_STATE before the first solve or for the periodic backend.
+ * @return MS_OK; MS_ERR_STATE before the first solve or for the periodic backend;
+ *         MS_ERR_INVALID for a point below the wall.
  */
 MS_API ms_status ms_fluid_velocity_at(const ms_fluid *f, size_t m, const double *points,
                                       double *u);
