@@ -269,8 +269,9 @@ static ms_status wall_heights(ms_fluid *f, const double *pos) {
   size_t i = ms__wall_check_heights(f->n, pos, f->radii);
   if (i == f->n) return MS_OK;
   return ms__fail(f->msg, MS_ERR_OVERLAP,
-                  "particle %zu is closer to the wall than its radius (centre at z = %.9g, radius %g)",
-                  i, pos[3 * i + 2], f->radii[i]);
+                  "particle %zu is closer to the wall than its radius (centre at z = %.9g, radius "
+                  "%g: %.3g too low)",
+                  i, pos[3 * i + 2], f->radii[i], f->radii[i] - pos[3 * i + 2]);
 }
 
 /* One backend solve into the trial buffers t_vel, t_rot, t_s5 / t_S9 with

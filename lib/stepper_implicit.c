@@ -559,8 +559,12 @@ ms_status ms__step_adaptive(ms_stepper *s, double h_limit) {
     double f = step_factor(err, tol);
     h *= st == MS_OK ? (f < 0.9 ? f : 0.9) : 0.25;
     if (h < h_min) {
+      /* keep the last attempt's reason (a particle at a wall, say) */
+      char why[MS_MSG_LEN];
+      snprintf(why, sizeof why, "%s", st == MS_OK ? "" : s->msg);
       return ms__fail(s->msg, st == MS_OK ? MS_ERR_NOCONV : st,
-                      "adaptive step fell below %.3g at t = %.17g (tol = %.3g)", h_min, s->t, tol);
+                      "adaptive step fell below %.3g at t = %.17g (tol = %.3g)%s%.120s", h_min,
+                      s->t, tol, why[0] ? ": " : "", why);
     }
   }
 }
