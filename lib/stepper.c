@@ -207,21 +207,43 @@ static double *alloc_doubles(size_t n, int *fail) {
   return p;
 }
 
-ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
-                            size_t nswim, const ms_field *field, ms_fluid *fluid,
-                            ms_stepper **out) {
+/* Which swimmer particle i of the scene belongs to, and its place in it. */
+static void describe_particle(const ms_stepper *s, size_t i, char *buf, size_t len) {
+  size_t k = 0;
+  while (k + 1 < s->nswim && i >= s->scene.first[k + 1]) k++;
+  size_t local = i - s->scene.first[k], n = s->scene.first[k + 1] - s->scene.first[k];
+  if (local + 1 == n)
+    snprintf(buf, len, "%zu (swimmer %zu's sphere)", i, k);
+  else
+    snprintf(buf, len, "%zu (swimmer %zu's bead %zu)", i, k, local);
+}
+
+/* Creation failures: the message goes to the caller's buffer, the stepper is freed. */
+static ms_status create_fail(ms_stepper *s, ms_status st, char *msg) {
+  if (s && s->msg[0] && !msg[0]) ms__copy_msg(msg, MS_MSG_LEN, s->msg);
+  ms_stepper_destroy(s);
+  if (!msg[0]) ms__fail(msg, st, "stepper create: %s", ms_strerror(st));
+  return st;
+}
+
+static ms_status create(const ms_stepper_params *p, ms_swimmer *const *swimmers, size_t nswim,
+                        const ms_field *field, ms_fluid *fluid, ms_stepper **out, char *msg) {
   if (out) *out = NULL;
-  if (!p || !swimmers || !field || !fluid || !out) return MS_ERR_NULL;
-  ms_status st = check_params(p, NULL);
+  if (!p || !swimmers || !field || !fluid || !out)
+    return ms__fail(msg, MS_ERR_NULL, "stepper create: %s is NULL",
+                    !p ? "params" : !swimmers ? "swimmers" : !field ? "field" : !fluid ? "fluid" : "out");
+  ms_status st = check_params(p, msg);
   if (st != MS_OK) return st;
-  if (nswim == 0) return MS_ERR_INVALID;
+  if (nswim == 0) return ms__fail(msg, MS_ERR_INVALID, "stepper create: no swimmers (nswim = 0)");
   for (size_t k = 0; k < nswim; k++) {
-    if (!swimmers[k]) return MS_ERR_NULL;
+    if (!swimmers[k]) return ms__fail(msg, MS_ERR_NULL, "stepper create: swimmer %zu is NULL", k);
     for (size_t j = 0; j < k; j++)
-      if (swimmers[j] == swimmers[k]) return MS_ERR_INVALID; /* one swimmer listed twice */
+      if (swimmers[j] == swimmers[k])
+        return ms__fail(msg, MS_ERR_INVALID, "stepper create: swimmers %zu and %zu are the same one",
+                        j, k);
   }
   ms_stepper *s = calloc(1, sizeof *s);
-  if (!s) return MS_ERR_NOMEM;
+  if (!s) return ms__fail(msg, MS_ERR_NOMEM, "stepper create: out of memory");
   s->p = *p;
   if (s->p.method == MS_METHOD_EXPLICIT) s->p.tol = 0.0; /* fixed steps of dt */
   if (s->p.newton_tol == 0)
@@ -230,24 +252,21 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
   s->field = field;
   s->fluid = fluid;
   s->swimmers = malloc(nswim * sizeof *s->swimmers);
-  if (!s->swimmers) {
-    ms_stepper_destroy(s);
-    return MS_ERR_NOMEM;
-  }
+  if (!s->swimmers) return create_fail(s, MS_ERR_NOMEM, msg);
   memcpy(s->swimmers, swimmers, nswim * sizeof *s->swimmers);
   st = build_scene(s, swimmers);
-  if (st != MS_OK) {
-    ms_stepper_destroy(s);
-    return st;
-  }
+  if (st != MS_OK) return create_fail(s, st, msg);
   /* the fluid must have been made for exactly these particles: same count,
    * same radii in the same order (its envelopes and grid depend on them) */
   const double *fr = ms__fluid_radii(fluid);
   int same = ms_fluid_n_particles(fluid) == s->np && fr != NULL;
   for (size_t i = 0; same && i < s->np; i++) same = fr[i] == s->scene.radius[i];
   if (!same) {
-    ms_stepper_destroy(s);
-    return MS_ERR_SIZE;
+    ms__fail(s->msg, MS_ERR_SIZE,
+             "stepper create: the fluid was made for %zu particles, not for the swimmers' %zu "
+             "of these radii (ms_fluid_create_for_swimmers)",
+             ms_fluid_n_particles(fluid), s->np);
+    return create_fail(s, MS_ERR_SIZE, msg);
   }
   size_t np = s->np, nd = s->ndof;
   int fail = 0;
@@ -297,10 +316,7 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
     s->u_try = alloc_doubles(nd, &fail);
     s->res_try = alloc_doubles(nd, &fail);
   }
-  if (fail) {
-    ms_stepper_destroy(s);
-    return MS_ERR_NOMEM;
-  }
+  if (fail) return create_fail(s, MS_ERR_NOMEM, msg);
   ms__mag_params mp;
   ms__mag_params_default(&mp);
   mp.cross_coupling = p->magnetic_cross_coupling;
@@ -323,14 +339,12 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
     st = ms_fluid_create(&jp, np, ms__fluid_radii(fluid), &s->jfluid);
   }
   if (st != MS_OK) {
-    ms_stepper_destroy(s);
-    return st;
+    ms__fail(s->msg, st, "stepper create: the magnetic or auxiliary fluid workspace: %s",
+             ms_strerror(st));
+    return create_fail(s, st, msg);
   }
   s->snapshot = malloc(ms__stepper_snapshot_size(s));
-  if (!s->snapshot) {
-    ms_stepper_destroy(s);
-    return MS_ERR_NOMEM;
-  }
+  if (!s->snapshot) return create_fail(s, MS_ERR_NOMEM, msg);
   gather_state(s);
   s->wall_check = ms__fluid_backend(fluid) == MS_FLUID_WALL;
   s->period = ms_field_period(field);
@@ -341,13 +355,25 @@ ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimm
   double len_err = ms__elastica_length_error(s->scene.nlinks, s->scene.links, s->pos, s->axes,
                                              s->scene.radius);
   st = ms__stepper_check_state(s, s->pos, s->axes, len_err);
-  if (st != MS_OK) {
-    ms_stepper_destroy(s);
-    return st;
-  }
+  if (st != MS_OK) return create_fail(s, st, msg);
   s->max_len_err = len_err;
   *out = s;
   return MS_OK;
+}
+
+ms_status ms_stepper_create_ex(const ms_stepper_params *p, ms_swimmer *const *swimmers,
+                               size_t nswim, const ms_field *field, ms_fluid *fluid,
+                               ms_stepper **out, char *msg, size_t msglen) {
+  char buf[MS_MSG_LEN] = "";
+  ms_status st = create(p, swimmers, nswim, field, fluid, out, buf);
+  ms__copy_msg(msg, msglen, st == MS_OK ? "" : buf);
+  return st;
+}
+
+ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
+                            size_t nswim, const ms_field *field, ms_fluid *fluid,
+                            ms_stepper **out) {
+  return ms_stepper_create_ex(p, swimmers, nswim, field, fluid, out, NULL, 0);
 }
 
 ms_status ms__stepper_forces(ms_stepper *s, const double *pos, const double *axes, double t,
@@ -404,9 +430,12 @@ static ms_status check_state(ms_stepper *s, const double *pos, const double *axe
   if (ms__find_overlap(s->np, pos, s->scene.radius, 0, s->np, &i, &j)) {
     double d[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
                    pos[3 * i + 2] - pos[3 * j + 2]};
+    char pi[64], pj[64];
+    describe_particle(s, i, pi, sizeof pi);
+    describe_particle(s, j, pj, sizeof pj);
     return ms__fail(s->msg, MS_ERR_OVERLAP,
-                    "particles %zu and %zu touch (distance %.6g, radii %g + %g) after t = %.17g",
-                    i, j, ms__norm3(d), s->scene.radius[i], s->scene.radius[j], s->t);
+                    "particles %s and %s touch (distance %.6g, radii %g + %g) after t = %.17g",
+                    pi, pj, ms__norm3(d), s->scene.radius[i], s->scene.radius[j], s->t);
   }
   return MS_OK;
 }

@@ -179,7 +179,9 @@ static ms_status magnetic_jacobian(ms_stepper *s, double tn) {
           st = ms__mag_forces(m, s->tpos + off, H, s->mu0, s->fd_minus + off);
         }
         s->tpos[3 * i + k] = keep;
-        if (st != MS_OK) return ms__fail(s->msg, st, "magnetic Jacobian: %s", ms__mag_error(m));
+        if (st != MS_OK)
+          return ms__fail(s->msg, st, "magnetic Jacobian of swimmer %zu (its own numbering): %s", g,
+                          ms__mag_error(m));
         double *col = s->Kmag + (6 * i + k) * nd;
         for (size_t q = i0; q < i1; q++)
           for (int c = 0; c < 3; c++)

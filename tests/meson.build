@@ -8,7 +8,8 @@ test_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP', 'OPENBLAS_NUM_THREADS' 
 # Unit test programs (default suite), one source each.
 foreach t : ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',
              'fcm_unbounded', 'fcm_levels', 'fcm_spectral', 'farfield', 'stepper',
-             'farfield_swimmer', 'fluid_messages', 'pair', 'parallel', 'units']
+             'farfield_swimmer', 'fluid_messages', 'pair', 'parallel', 'units',
+             'reliability']
   exe = executable('test_' + t, 'test_' + t + '.c',
                    dependencies : [magswim_static_dep, cmocka_dep])
   test(t, exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)

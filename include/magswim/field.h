@@ -36,7 +36,10 @@ typedef enum ms_field_kind {
  * @param user  the pointer given in ms_field_params::user.
  * @return MS_OK, or any other status to stop the caller (it is reported as
  *         MS_ERR_CALLBACK). The callback must be safe to call from whichever
- *         thread evaluates the field.
+ *         thread evaluates the field. It must return: it must not throw a C++
+ *         exception (unwinding through the library's C frames aborts or
+ *         leaks) and must not longjmp out; report trouble by returning a
+ *         failure, which the caller then sees with the state it had.
  */
 typedef ms_status (*ms_field_fn)(double t, double H[3], void *user);
 

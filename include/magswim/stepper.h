@@ -94,6 +94,9 @@ typedef struct ms_stepper ms_stepper;
  * @param user  ms_stepper_set_progress's pointer.
  * @return MS_OK to continue; anything else stops the advance, which then
  *         returns MS_ERR_CALLBACK with the state at time t kept.
+ * The callback must return: it must not throw a C++ exception (unwinding
+ * through the library's C frames aborts or leaks) and must not longjmp out.
+ * To stop a run, return a failure.
  */
 typedef ms_status (*ms_progress_fn)(double t, double t_end, uint64_t steps, void *user);
 
@@ -117,11 +120,29 @@ MS_API ms_status ms_stepper_params_check(const ms_stepper_params *p, char *msg, 
  * @return MS_OK; MS_ERR_NULL, MS_ERR_INVALID, MS_ERR_NONFINITE, MS_ERR_SIZE,
  *         MS_ERR_OVERLAP if particles of different swimmers touch,
  *         MS_ERR_LENGTH if the start already breaks length_tol, MS_ERR_NOMEM.
- *         ms_stepper_params_check() explains a parameter failure in words.
+ *         ms_stepper_create_ex() says in words what failed.
  */
 MS_API ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
                                    size_t nswim, const ms_field *field, ms_fluid *fluid,
                                    ms_stepper **out);
+
+/**
+ * @brief ms_stepper_create() that also says why it failed.
+ * @param p        parameters, as for ms_stepper_create().
+ * @param swimmers the swimmers, as for ms_stepper_create().
+ * @param nswim    their number, as for ms_stepper_create().
+ * @param field    the field, as for ms_stepper_create().
+ * @param fluid    the fluid, as for ms_stepper_create().
+ * @param out      receives the handle, NULL on failure.
+ * @param msg      out, may be NULL: one line ("" on success), e.g. which
+ *                 parameter is out of range, or which two particles touch,
+ *                 by their index in the scene and in their swimmer.
+ * @param msglen   size of msg in bytes (the text is truncated to fit).
+ * @return as ms_stepper_create().
+ */
+MS_API ms_status ms_stepper_create_ex(const ms_stepper_params *p, ms_swimmer *const *swimmers,
+                                      size_t nswim, const ms_field *field, ms_fluid *fluid,
+                                      ms_stepper **out, char *msg, size_t msglen);
 
 /** @brief Frees a stepper; NULL is a no-op. The borrowed objects are not touched. */
 MS_API void ms_stepper_destroy(ms_stepper *s);
