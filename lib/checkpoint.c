@@ -178,6 +178,11 @@ static ms_status plausible(ms_stepper *s) {
       !isfinite(s->last_h) || !(s->last_h2 >= 0) || !isfinite(s->last_h2) ||
       !(s->h_next > 0) || !isfinite(s->h_next))
     return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds an impossible time or step size");
+  if (!ms__time_resolves(s->t, s->p.tol > 0 ? s->h_next : s->dt))
+    return ms__fail(s->msg, MS_ERR_FORMAT,
+                    "checkpoint time t = %.17g is more than 2^32 steps of %g from 0: the time "
+                    "cannot follow such steps",
+                    s->t, s->p.tol > 0 ? s->h_next : s->dt);
   if (s->have_kmag != 0 && s->have_kmag != 1) return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint flag out of range");
   if (s->hist < 0 || s->hist > 2) return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint history length out of range");
   if (!(s->max_len_err >= 0) || !(s->max_rotation >= 0) || !(s->max_tension >= 0))

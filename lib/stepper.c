@@ -58,6 +58,12 @@ static ms_status check_params(const ms_stepper_params *p, char *msg) {
                     "newton_tol = %g must be below a tenth of tol = %g, or the error estimate "
                     "measures the Newton iteration",
                     p->newton_tol, p->tol);
+  if (p->dt > 0 && !ms__time_resolves(p->t0, p->dt))
+    return ms__fail(msg, MS_ERR_INVALID,
+                    "t0 = %.17g is more than 2^32 steps of dt = %g from 0: the time (a double) "
+                    "cannot follow such steps; start the clock near 0 (the field's phase sets "
+                    "the origin)",
+                    p->t0, p->dt);
   if (p->newton_max_iter < 2 || p->newton_max_iter > 200)
     return ms__fail(msg, MS_ERR_INVALID, "newton_max_iter = %d must be in [2, 200]",
                     p->newton_max_iter);
@@ -351,6 +357,14 @@ static ms_status create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
   s->t = p->t0;
   s->dt = p->dt > 0 ? p->dt : s->period / 1000.0;
   s->h_next = s->dt;
+  if (!ms__time_resolves(s->t, s->dt)) {
+    ms__fail(s->msg, MS_ERR_INVALID,
+             "t0 = %.17g is more than 2^32 default steps (T / 1000 = %g) from 0: the time (a "
+             "double) cannot follow such steps; start the clock near 0 (the field's phase sets "
+             "the origin)",
+             s->t, s->dt);
+    return create_fail(s, MS_ERR_INVALID, msg);
+  }
   /* the start must already be a valid state */
   double len_err = ms__elastica_length_error(s->scene.nlinks, s->scene.links, s->pos, s->axes,
                                              s->scene.radius);
@@ -487,9 +501,23 @@ void ms__rotate_frame(const double phi[3], const double in[9], double out[9]) {
   ms__orthonormalise(out);
 }
 
+/* Fixed steps of dt from time t: refused where the time cannot follow them. */
+static ms_status check_time(ms_stepper *s, double t, const char *what) {
+  if (ms__time_resolves(t, s->dt)) return MS_OK;
+  return ms__fail(s->msg, MS_ERR_INVALID,
+                  "%s = %.17g is more than 2^32 steps of dt = %g from 0: the time (a double) "
+                  "cannot follow such steps; start the clock near 0 (the field's phase sets "
+                  "the origin)",
+                  what, t, s->dt);
+}
+
 ms_status ms_stepper_step(ms_stepper *s) {
   if (!s) return MS_ERR_NULL;
   s->msg[0] = '\0';
+  if (s->p.tol == 0) {
+    ms_status st = check_time(s, s->t + s->dt, "the time after the step");
+    if (st != MS_OK) return st;
+  }
   double c0 = ms__clock();
   ms_status st = s->p.method == MS_METHOD_EXPLICIT ? ms__step_explicit(s, s->dt)
                   : s->p.tol > 0                   ? ms__step_adaptive(s, INFINITY)
@@ -505,6 +533,10 @@ ms_status ms_stepper_advance(ms_stepper *s, double t_end) {
     return ms__fail(s->msg, MS_ERR_INVALID, "t_end = %.17g is before the current time %.17g",
                     t_end, s->t);
   s->msg[0] = '\0';
+  if (s->p.tol == 0) {
+    ms_status st = check_time(s, t_end, "t_end");
+    if (st != MS_OK) return st;
+  }
   /* Steps of dt, except that a remainder between dt and 2 dt is split into
    * two equal steps, so consecutive steps never differ by more than a factor
    * of two (variable-step BDF2 is zero-stable below 1 + sqrt 2). A remainder

@@ -544,8 +544,16 @@ static double step_factor(double err, double tol) {
 
 ms_status ms__step_adaptive(ms_stepper *s, double h_limit) {
   double tol = s->p.tol, err;
+  if (!ms__time_resolves(s->t, s->h_next))
+    return ms__fail(s->msg, MS_ERR_STATE,
+                    "the time t = %.17g is more than 2^32 adaptive steps of %g from 0: the time "
+                    "(a double) cannot follow such steps; start the clock near 0 (the field's "
+                    "phase sets the origin)",
+                    s->t, s->h_next);
   double h = s->h_next < h_limit ? s->h_next : h_limit;
-  const double h_min = 1e-12 * s->period;
+  /* the smallest step: a 1e-12 of a period, and one the time can follow */
+  double h_min = 1e-12 * s->period;
+  if (fabs(s->t) / MS_TIME_STEPS_MAX > h_min) h_min = fabs(s->t) / MS_TIME_STEPS_MAX;
   /* every attempt is a whole step, taken or not: nothing to roll back */
   while (1) {
     ms_status st = attempt(s, h, tol, &err);

@@ -32,6 +32,19 @@ static inline double ms__clock(void) {
 #define MS_NEWTON_TOL_FIXED 1e-10
 #define MS_NEWTON_TOL_ADAPTIVE 1e-3
 
+/* The time is a double: a step h taken at time t moves it by
+ * fl(t + h) - t, which differs from h by up to 2^-53 |t|, and by nothing at
+ * all once |t| > 2^53 h. Steps are therefore refused where |t| exceeds
+ * 2^32 of them: below that the time rounds each step by less than 2^-21
+ * (5e-7) of itself, so the clock the field sees and the integrated state
+ * stay in step. (2^32 steps of any size are more than any run takes; a run
+ * that starts at a large time starts its clock at 0 instead, the field's
+ * phase carrying the origin.) */
+#define MS_TIME_STEPS_MAX 4294967296.0
+static inline int ms__time_resolves(double t, double h) {
+  return h > 0 && fabs(t) <= MS_TIME_STEPS_MAX * h;
+}
+
 struct ms_stepper {
   ms_stepper_params p;
   char msg[MS_MSG_LEN];

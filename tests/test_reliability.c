@@ -85,14 +85,14 @@ static ms_status scene_try(scene *s, const scene_opts *o, char *msg, size_t msgl
   return ms_stepper_create_ex(&tp, &s->sw, 1, s->field, s->fluid, &s->st, msg, msglen);
 }
 
-static inline void scene_make(scene *s, const scene_opts *o) {
+static void scene_make(scene *s, const scene_opts *o) {
   char msg[256];
   ms_status st = scene_try(s, o, msg, sizeof msg);
   if (st != MS_OK) print_error("scene: %s\n", msg);
   assert_status(st, MS_OK);
 }
 
-static inline void scene_free(scene *s) {
+static void scene_free(scene *s) {
   ms_stepper_destroy(s->st);
   ms_fluid_destroy(s->fluid);
   ms_field_destroy(s->field);
@@ -100,7 +100,7 @@ static inline void scene_free(scene *s) {
   memset(s, 0, sizeof *s);
 }
 
-static inline unsigned char *state_bytes(const ms_stepper *st, size_t *len) {
+static unsigned char *state_bytes(const ms_stepper *st, size_t *len) {
   *len = ms_stepper_state_size(st);
   unsigned char *b = malloc(*len);
   assert_non_null(b);
@@ -178,9 +178,110 @@ static void test_create_names_overlapping_pair(void **state) {
   ms_swimmer_destroy(two[1]);
 }
 
+/* FNV-1a, the checkpoint checksum, so that a test can forge a checkpoint
+ * whose checksum is right and whose content is not. */
+static uint64_t fnv1a(const unsigned char *p, size_t n) {
+  uint64_t h = 14695981039346656037ULL;
+  for (size_t i = 0; i < n; i++) {
+    h ^= p[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+/* Replaces the one occurrence of the double `was` in a saved state by
+ * `now` and fixes the checksum (the last 8 bytes). */
+static void forge_double(unsigned char *b, size_t len, double was, double now) {
+  size_t at = 0;
+  int found = 0;
+  for (size_t i = 32; i + 8 <= len - 8; i++)
+    if (memcmp(b + i, &was, 8) == 0) {
+      at = i;
+      found++;
+    }
+  assert_int_equal(found, 1);
+  memcpy(b + at, &now, 8);
+  uint64_t sum = fnv1a(b, len - 8);
+  memcpy(b + len - 8, &sum, 8);
+}
+
+/* Once |t| / dt passed about 2^52, t + h no longer moved the time:
+ * ms_stepper_step returned MS_OK with the time frozen and
+ * ms_stepper_advance(t0 + 1) never returned, for both methods. Now a time
+ * more than 2^32 steps from 0 is refused with a message, at create, at
+ * advance and at restore; the alarm turns a hang into a failure. */
+static void test_large_time_refused(void **state) {
+  (void)state;
+  alarm(60); /* the whole test takes well under a second */
+  const double t0s[3] = {1e15, 1e17, 1e20};
+  for (int m = 0; m < 3; m++) {
+    for (int k = 0; k < 3; k++) {
+      scene_opts o;
+      opts_default(&o);
+      o.method = m == 1 ? MS_METHOD_EXPLICIT : MS_METHOD_IMPLICIT;
+      o.dt = m == 1 ? 5e-4 : 0.0; /* implicit: the default step */
+      o.tol = m == 2 ? 1e-4 : 0.0;
+      o.t0 = t0s[k];
+      scene s;
+      char msg[256] = "";
+      ms_status st = scene_try(&s, &o, msg, sizeof msg);
+      if (st == MS_OK) {
+        /* before the fix: never returns (the alarm ends the test) */
+        st = ms_stepper_advance(s.st, t0s[k] + 1);
+        snprintf(msg, sizeof msg, "%s", ms_stepper_last_error(s.st));
+      }
+      assert_status(st, MS_ERR_INVALID);
+      assert_contains(msg, "t0 = ");
+      assert_contains(msg, "2^32");
+      scene_free(&s);
+    }
+  }
+  /* just inside the limit the step works and moves the time by dt to
+   * 2^-21 of it; a target beyond the limit is refused before any step */
+  scene_opts o;
+  opts_default(&o);
+  o.dt = 0.01;
+  o.t0 = 0x1p31 * o.dt;
+  scene s;
+  scene_make(&s, &o);
+  assert_status(ms_stepper_step(s.st), MS_OK);
+  assert_close(ms_stepper_time(s.st) - o.t0, o.dt, 0x1p-21, 0);
+  double t = ms_stepper_time(s.st);
+  assert_status(ms_stepper_advance(s.st, 0x1p33 * o.dt), MS_ERR_INVALID);
+  assert_contains(ms_stepper_last_error(s.st), "t_end");
+  assert_true(ms_stepper_time(s.st) == t);
+  scene_free(&s);
+
+  /* a checkpoint forged to t = 1e300 reached the same frozen state */
+  opts_default(&o);
+  scene_make(&s, &o);
+  assert_status(ms_stepper_advance(s.st, 0.25), MS_OK);
+  size_t len;
+  unsigned char *ck = state_bytes(s.st, &len);
+  unsigned char *keep = state_bytes(s.st, &len);
+  forge_double(ck, len, 0.25, 1e300);
+  ms_status st = ms_stepper_restore(s.st, ck, len);
+  if (st == MS_OK) {
+    /* what happened before the fix: the steps succeed, the time stays */
+    t = ms_stepper_time(s.st);
+    st = ms_stepper_step(s.st);
+    assert_true(st != MS_OK || ms_stepper_time(s.st) > t);
+  }
+  assert_status(st, MS_ERR_FORMAT);
+  assert_contains(ms_stepper_last_error(s.st), "t = 1.0000000000000001e+300");
+  unsigned char *now = state_bytes(s.st, &len);
+  assert_memory_equal(now, keep, len);
+  free(now);
+  free(keep);
+  free(ck);
+  scene_free(&s);
+  alarm(0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_create_names_overlapping_pair),
+      cmocka_unit_test(test_large_time_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

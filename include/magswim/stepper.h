@@ -56,7 +56,10 @@ typedef struct ms_stepper_params {
                                 means one field period / 1000 for the implicit
                                 method; the explicit method has no default and
                                 refuses 0. */
-  double t0;               /**< initial time, finite. Default 0. */
+  double t0;               /**< initial time, finite, |t0| at most 2^32 steps dt
+                                (the time is a double: far from 0 it cannot
+                                follow small steps; start the clock near 0, the
+                                field's phase setting the origin). Default 0. */
   double length_tol;       /**< largest relative link length error |D.t0 - l| / l
                                 an accepted state may have, in (0, 0.5).
                                 Default 1e-3 (the paper's bound). */
@@ -160,8 +163,11 @@ MS_API void ms_stepper_destroy(ms_stepper *s);
  * by ms_stepper_rejected_steps().
  * @return MS_OK; MS_ERR_UNSTABLE (non-finite state), MS_ERR_LENGTH,
  *         MS_ERR_OVERLAP, MS_ERR_NOCONV, MS_ERR_CALLBACK (field callback),
- *         MS_ERR_LINALG; on failure the state is the last accepted one and
- *         ms_stepper_last_error() explains.
+ *         MS_ERR_LINALG; MS_ERR_INVALID (fixed steps) or MS_ERR_STATE
+ *         (adaptive) when the time would be more than 2^32 steps from 0,
+ *         where a double no longer follows the steps (see t0); on failure
+ *         the state is the last accepted one and ms_stepper_last_error()
+ *         explains.
  */
 MS_API ms_status ms_stepper_step(ms_stepper *s);
 
@@ -169,7 +175,9 @@ MS_API ms_status ms_stepper_step(ms_stepper *s);
  * @brief Steps until the time reaches t_end, landing on it exactly: with fixed
  *        steps the last step is shortened when needed and the step size then
  *        returns to dt; adaptive steps never overshoot t_end.
- * @return as ms_stepper_step(); MS_ERR_INVALID if t_end is before the current time.
+ * @return as ms_stepper_step(); MS_ERR_INVALID if t_end is before the current
+ *         time, or (fixed steps) more than 2^32 steps dt from 0, refused
+ *         before any step.
  */
 MS_API ms_status ms_stepper_advance(ms_stepper *s, double t_end);
 
@@ -292,8 +300,9 @@ MS_API ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len);
  *        same scene (same particle count, radii, parameters and method).
  * @return MS_OK; MS_ERR_FORMAT for a buffer of the wrong length
  *         (truncated or longer), a corrupt or foreign one, or one whose
- *         content is impossible (non-finite state, non-positive step,
- *         non-orthonormal frames); nothing changes then. On success writes
+ *         content is impossible (non-finite state, non-positive step, a time
+ *         more than 2^32 steps from 0, non-orthonormal frames); nothing
+ *         changes then. On success writes
  *         the restored positions and axes into the swimmers.
  */
 MS_API ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len);
