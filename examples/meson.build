@@ -26,9 +26,16 @@ if get_option('examples')
     ex_programs += {e : executable(e, e + '.c', link_with : ex_cli,
                                    dependencies : magswim_static_dep, install : false)}
   endforeach
+  # The main job installed as the command magswim-swim (docs/swim.md); its
+  # rpath finds the library in the same prefix.
+  executable('magswim-swim', 'swim.c', dependencies : [ex_support_dep, magswim_dep],
+             install : true, install_rpath : get_option('prefix') / get_option('libdir'))
   # C++ use of the C API (RAII wrappers), built when a C++ compiler is available.
   if add_languages('cpp', required : false)
     executable('cxx_scene', 'cxx_scene.cpp', dependencies : magswim_dep,
                override_options : ['cpp_std=c++17'], install : false)
   endif
 endif
+# The examples' sources, as documentation: <datadir>/doc/magswim/examples.
+install_subdir('.', install_dir : get_option('datadir') / 'doc' / 'magswim' / 'examples',
+               strip_directory : true, exclude_files : ['meson.build'])

@@ -66,6 +66,8 @@ int main(int argc, char **argv) {
     goto done;
   double wall = ex_now() - t0;
   static const char *const lv[] = {"", "forces", "torques", "full"};
+  /* the scene is built in the paper's units; every number below is in them */
+  printf("units = lengths in bead radii a, times in 1/omega, viscosity eta, mu0: all 1\n");
   printf("field = %s\nlevel = %s\nbackend = %s\nstepper = %s\n",
          o.c.field == MS_FIELD_PLANAR ? "planar" : "rotating", lv[o.c.level],
          o.c.backend == MS_FLUID_UNBOUNDED ? "unbounded" : "periodic",
