@@ -121,7 +121,7 @@ static const char *choice_name(const ex_choice *c, int value) {
 
 /* A comma-separated list: every element present, valid and distinct. */
 static int list(const ex_cli *cli, const ex_opt *o, const char *val) {
-  char buf[LIST_TEXT_MAX], why[400];
+  char buf[LIST_TEXT_MAX], why[LIST_TEXT_MAX + 320];
   double nums[LIST_MAX];
   int picks[LIST_MAX];
   size_t n = 0, len = strlen(val);
