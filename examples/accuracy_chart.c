@@ -31,6 +31,7 @@
  * Writes accuracy_chart.csv (accuracy_chart_periodic.csv with --periodic)
  * and, with gnuplot, accuracy_chart.png into --out-dir (default
  * docs/figures). */
+#include "plot.h"
 #include "support.h"
 
 #include <math.h>
@@ -159,9 +160,18 @@ static const char *level_name(ms_fcm_level l) {
   return l == MS_FCM_FORCES ? "forces" : l == MS_FCM_TORQUES ? "torques" : "full";
 }
 
+/* gnuplot on DIR/accuracy_chart.gp, which reads its CSV from DIR and writes its PNG
+ * there. */
+static void plot_chart(const char *dir) {
+  char script[4096];
+  snprintf(script, sizeof script, "%s/accuracy_chart.gp", dir);
+  const ex_plot_var vars[] = {{"dir", dir, 0}, {NULL, NULL, 0}};
+  ex_plot("accuracy_chart", script, vars);
+}
+
 int main(int argc, char **argv) {
   const char *out_dir = "docs/figures";
-  int plot = 1, explicit_steps = 5000, periodic = 0, periodic_periods = 1, only = -1;
+  int explicit_steps = 5000, periodic = 0, periodic_periods = 1, only = -1;
   int no_plot = 0, only_given = 0;
   const ex_opt opts[] = {
       {"out-dir", EX_STRING, &out_dir, .arg = "DIR", .help = "where the CSV and PNG go"},
@@ -182,7 +192,6 @@ int main(int argc, char **argv) {
                       opts, NULL};
   int pr = ex_cli_parse(&cli, argc, argv);
   if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
-  plot = !no_plot;
   if (only_given) periodic = 1;
   const double T = 2 * M_PI;
   /* the reference and its check */
@@ -196,7 +205,7 @@ int main(int argc, char **argv) {
   printf("reference_relative_change = %.2e\n", fabs(U_chk - U_ref) / U_ref);
   if (periodic) {
     if (periodic_chart(out_dir, U_ref, periodic_periods, only)) return 1;
-    if (plot) ex_plot(out_dir, "accuracy_chart.gp");
+    if (!no_plot) plot_chart(out_dir);
     return 0;
   }
 
@@ -265,6 +274,6 @@ int main(int argc, char **argv) {
             level_name(levels[l]), c.dt, T / c.dt, per_period);
   }
   fclose(csv);
-  if (plot) ex_plot(out_dir, "accuracy_chart.gp");
+  if (!no_plot) plot_chart(out_dir);
   return 0;
 }

@@ -6,6 +6,7 @@
  * stepper. Each figure is timed over at least 0.2 s with CLOCK_MONOTONIC.
  * Output: `key = value` lines. Links the static library (internal entry
  * points). Usage: bench_fcm [min_seconds]. */
+#include "clock.h"
 #include "options.h"
 #include "threads.h"
 #include "fluid_internal.h"
@@ -15,13 +16,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* Chains along x, chain c offset by 20 c in y. */
 static void chains(int nchain, double *pos, double *radii) {
@@ -67,7 +61,7 @@ static int run(size_t n, const double *pos0, const double *radii, ms_fcm_level l
   /* the positions wander by 1e-4 between calls, as in a time step, so the
    * CG warm start is realistic rather than already converged */
   long calls = 0;
-  double iters = 0.0, t0 = now(), t = 0.0;
+  double iters = 0.0, t0 = ex_now(), t = 0.0;
   do {
     for (size_t k = 0; k < 3 * n; k++) pos[k] = pos0[k] + 1e-4 * sin(0.1 * (double)calls + (double)k);
     if (ms_fluid_solve(f, pos, F, T, V, O) != MS_OK) {
@@ -76,19 +70,19 @@ static int run(size_t n, const double *pos0, const double *radii, ms_fcm_level l
     }
     iters += ms__fluid_last_iterations(f);
     calls++;
-    t = now() - t0;
+    t = ex_now() - t0;
   } while (t < tmin);
   res->us_solve = 1e6 * t / (double)calls;
   res->iters = iters / (double)calls;
   calls = 0;
-  t0 = now();
+  t0 = ex_now();
   do {
     if (ms__fluid_mobility_matrix(f, pos, M) != MS_OK) {
       fprintf(stderr, "matrix failed: %s\n", ms_fluid_last_error(f));
       return 1;
     }
     calls++;
-    t = now() - t0;
+    t = ex_now() - t0;
   } while (t < tmin);
   res->us_matrix = 1e6 * t / (double)calls;
   free(pos);

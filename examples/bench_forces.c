@@ -7,6 +7,7 @@
  * timed as a stepper uses them: the field advances by T/400 between calls,
  * so the iterative solver's warm start sees a realistic change. Sections
  * follow one another in main; each prints its own keys. */
+#include "clock.h"
 #include "options.h"
 #include "threads.h"
 #include <magswim/magswim.h>
@@ -19,27 +20,20 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #define BENCH_MIN_SECONDS 0.2
-
-static double now_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* Calls fn(ctx) in growing batches until BENCH_MIN_SECONDS have passed;
  * returns microseconds per call (negative if fn failed) and the count. */
 static double bench_time_us(ms_status (*fn)(void *), void *ctx, long *reps) {
   long n = 0, batch = 1;
-  double t0 = now_seconds(), t = t0;
+  double t0 = ex_now(), t = t0;
   while (t - t0 < BENCH_MIN_SECONDS) {
     for (long i = 0; i < batch; i++)
       if (fn(ctx) != MS_OK) return -1.0;
     n += batch;
     batch *= 2;
-    t = now_seconds();
+    t = ex_now();
   }
   if (reps) *reps = n;
   return 1e6 * (t - t0) / (double)n;

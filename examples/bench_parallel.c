@@ -17,6 +17,7 @@
  * per thread count). Run with OPENBLAS_NUM_THREADS=1 (set here
  * too): OpenBLAS's threads would fight OpenMP's for the cores. */
 #include "fluid_internal.h"
+#include "clock.h"
 #include "options.h"
 
 #include <magswim/magswim.h>
@@ -26,18 +27,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
 void openblas_set_num_threads(int num_threads);
-
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static void threads(int k) {
 #ifdef _OPENMP
@@ -116,9 +110,9 @@ static int pair_steps(int warm, int block, int nblock, double t[2], double *med,
     double tb[2];
     for (int k = 0; k < 2 && ok; k++) {
       threads(k + 1);
-      double t0 = now();
+      double t0 = ex_now();
       for (int i = 0; i < block && ok; i++) ok = ms_stepper_step(p[k].st) == MS_OK;
-      tb[k] = (now() - t0) / block;
+      tb[k] = (ex_now() - t0) / block;
       t[k] = fmin(t[k], tb[k]);
     }
     ratio[b] = tb[0] / tb[1];
@@ -152,13 +146,13 @@ typedef struct solve_case {
 
 static double time_calls(solve_case *c, double tmin) {
   long calls = 0;
-  double t0 = now(), t;
+  double t0 = ex_now(), t;
   do {
     ms_status st = c->M ? ms__fluid_mobility_matrix(c->f, c->pos, c->M)
                         : ms_fluid_solve(c->f, c->pos, c->F, c->T, c->V, c->O);
     if (st != MS_OK) return NAN;
     calls++;
-    t = now() - t0;
+    t = ex_now() - t0;
   } while (t < tmin);
   return t / (double)calls;
 }

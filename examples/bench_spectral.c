@@ -23,6 +23,7 @@
  *          one, forces and torques levels: where the grid starts to pay.
  * Links the static library (internal entry points). Single-threaded.
  * The lattice sums below are the same independent reference as the tests'. */
+#include "clock.h"
 #include "options.h"
 #include "threads.h"
 #include "fcm_spectral.h"
@@ -33,21 +34,6 @@
 #include <string.h>
 
 #include "../tests/lattice_sums.h"
-#include <time.h>
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* CPU time of the process: on a shared machine it ignores time spent
- * preempted (everything here is single-threaded). */
-static double cpu_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* deterministic uniform in [0, 1) (64-bit LCG, top 53 bits) */
 static double urand(unsigned long long *s) {
@@ -289,13 +275,13 @@ static int time_solves(ms__spectral *s, susp *u, int reps, double t[5], int *ite
     double a0, b0, c0, a1, b1, c1;
     ms__spectral_timings(s, &a0, &b0, &c0);
     memset(u->S, 0, 9 * u->n * sizeof(double)); /* cold CG start, every solve alike */
-    double t0 = now(), c0t = cpu_now();
+    double t0 = ex_now(), c0t = ex_cpu();
     if (ms__spectral_solve(s, u->Y, u->F, u->T, u->V, u->O, u->S, msg) != MS_OK) {
       printf("# solve failed: %s\n", msg);
       return 0;
     }
-    double dt = now() - t0;
-    t[4] = fmin(t[4], cpu_now() - c0t);
+    double dt = ex_now() - t0;
+    t[4] = fmin(t[4], ex_cpu() - c0t);
     ms__spectral_timings(s, &a1, &b1, &c1);
     if (dt < t[0]) {
       t[0] = dt;
@@ -415,9 +401,9 @@ static void scale(size_t nmax, unsigned flags) {
       ms__spectral_opts_default(&o);
       o.fftw_flags = flags;
       char msg[MS_MSG_LEN];
-      double tc = now();
+      double tc = ex_now();
       ms_status st = ms__spectral_create_ex(&p, n, u.rad, &o, &s, msg);
-      tc = now() - tc;
+      tc = ex_now() - tc;
       if (st != MS_OK) {
         printf("# scale: n = %zu: %s\n", n, msg);
         susp_free(&u);
@@ -467,9 +453,9 @@ static void cross(size_t nmax) {
         if (ms_fluid_solve(f, u.Y, u.F, u.T, u.V, u.O) != MS_OK) exit(3); /* warm-up */
         t[b] = INFINITY;
         for (int r = 0; r < reps; r++) {
-          double t0 = now();
+          double t0 = ex_now();
           if (ms_fluid_solve(f, u.Y, u.F, u.T, u.V, u.O) != MS_OK) exit(3);
-          t[b] = fmin(t[b], now() - t0);
+          t[b] = fmin(t[b], ex_now() - t0);
         }
         ms_fluid_destroy(f);
       }

@@ -8,6 +8,7 @@
  * <out-dir>/fig1.csv, prints the peak of each curve, and plots
  * <out-dir>/fig1.png with docs/figures/fig1.gp. */
 #include "support.h"
+#include "plot.h"
 #include "sweep.h"
 
 #include <errno.h>
@@ -15,7 +16,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #ifndef M_PI
@@ -231,34 +231,6 @@ static void report(const fig1 *f, const double *v, const int *status) {
   }
 }
 
-/* gnuplot, with the file names passed as gnuplot strings. */
-static int plot(const char *gp, const char *csv, const char *png) {
-  if (strchr(csv, '\'') || strchr(png, '\'')) {
-    fprintf(stderr, "fig1: not plotting: a quote in the output path\n");
-    return -1;
-  }
-  if (access(gp, R_OK) != 0) {
-    fprintf(stderr, "fig1: not plotting: cannot read %s (see --gp)\n", gp);
-    return -1;
-  }
-  char e[2 * 4096 + 32];
-  snprintf(e, sizeof e, "csv='%s'; out='%s'", csv, png);
-  fflush(stdout);
-  fflush(stderr);
-  pid_t pid = fork();
-  if (pid == 0) {
-    execlp("gnuplot", "gnuplot", "-e", e, gp, (char *)NULL);
-    fprintf(stderr, "fig1: cannot run gnuplot: %s\n", strerror(errno));
-    _exit(127);
-  }
-  int ws;
-  if (pid < 0 || waitpid(pid, &ws, 0) != pid || !WIFEXITED(ws) || WEXITSTATUS(ws) != 0) {
-    fprintf(stderr, "fig1: gnuplot failed; the CSV is complete\n");
-    return -1;
-  }
-  return 0;
-}
-
 int main(int argc, char **argv) {
   options o;
   int pr = parse(argc, argv, &o);
@@ -302,6 +274,7 @@ int main(int argc, char **argv) {
   printf("points = %zu\nfailed = %zu\nwall_s = %.1f\n", sum.total, sum.failed, sum.wall_s);
   free(v);
   free(status);
-  if (o.plot && plot(o.gp, csv, png) != 0) return 1;
+  const ex_plot_var vars[] = {{"csv", csv, 0}, {"out", png, 0}, {NULL, NULL, 0}};
+  if (o.plot && ex_plot("fig1", o.gp, vars) != 0) return 1;
   return sum.failed ? 3 : 0;
 }

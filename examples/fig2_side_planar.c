@@ -4,9 +4,9 @@
  * from the isolated swimmer's own period mean <G^S_33>. Also the two
  * speeds against the isolated U_inf (the paper: equal, at most about 3%
  * below U_inf). Writes <out-dir>/fig2.csv (a resumable sweep on worker
- * processes, pair.h) and fig2.png, and prints the comparison as
+ * processes, pair_sweep.h) and fig2.png, and prints the comparison as
  * key = value lines. */
-#include "pair.h"
+#include "pair_fig.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -94,8 +94,7 @@ int main(int argc, char **argv) {
          sum.wall_s, csv);
   int ret = sum.failed ? 3 : 0;
   if (o.plot) {
-    char gp[4200];
-    if (pair_plot(PROG, pair_fig_script(&o, NAME, gp, sizeof gp), csv, o.out_dir, "") != 0)
+    if (pair_fig_plot(&o, PROG, NAME, csv, NULL) != 0)
       ret = 1;
     else
       printf("png = %s/" NAME ".png\n", o.out_dir);

@@ -4,7 +4,7 @@
  * After the pre-run the pair is sampled at --snapshots equally spaced true
  * states; writes <out-dir>/fig3.csv (every particle's centre and radius)
  * and fig3.png. */
-#include "pair.h"
+#include "pair_fig.h"
 
 int main(int argc, char **argv) {
   /* sphere surfaces 2a apart at the start, as near contact as Figs. 4-5 begin */

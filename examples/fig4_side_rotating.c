@@ -6,8 +6,8 @@
  * the far-field laws (28) and (29); Fig. 5: the same on log-log axes. The
  * pair turns about x, so each point is averaged over whole periods of the
  * motion relative to the pair, 2 pi / (omega - dtheta/dt) (docs/model.md#pairs).
- * Writes <out-dir>/fig4.csv (resumable sweep, pair.h), fig4.png, fig5.png. */
-#include "pair.h"
+ * Writes <out-dir>/fig4.csv (resumable sweep, pair_sweep.h), fig4.png, fig5.png. */
+#include "pair_fig.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -123,8 +123,7 @@ int main(int argc, char **argv) {
          sum.wall_s, csv);
   int ret = sum.failed ? 3 : 0;
   if (o.plot) {
-    char gp[4200];
-    if (pair_plot(PROG, pair_fig_script(&o, NAME, gp, sizeof gp), csv, o.out_dir, "") != 0)
+    if (pair_fig_plot(&o, PROG, NAME, csv, NULL) != 0)
       ret = 1;
     else
       printf("png = %s/fig4.png %s/fig5.png\n", o.out_dir, o.out_dir);

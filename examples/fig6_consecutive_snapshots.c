@@ -3,7 +3,7 @@
  * period of (23). After the pre-run the pair is sampled at --snapshots
  * equally spaced true states; writes <out-dir>/fig6.csv (every particle's
  * centre and radius) and fig6.png. */
-#include "pair.h"
+#include "pair_fig.h"
 
 int main(int argc, char **argv) {
   /* the rear free end's surface 10a behind the front sphere's at the start

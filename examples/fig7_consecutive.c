@@ -6,8 +6,8 @@
  * their mean U_inf at nearly all d; within about 5% of U_inf for the
  * rotating field); Fig. 7(b): their difference on log-log axes with twice
  * |(30)| from the isolated swimmer's <G^S_11> (reached at about 2.5 L).
- * Writes <out-dir>/fig7.csv (resumable sweep, pair.h) and fig7.png. */
-#include "pair.h"
+ * Writes <out-dir>/fig7.csv (resumable sweep, pair_sweep.h) and fig7.png. */
+#include "pair_fig.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -94,8 +94,7 @@ int main(int argc, char **argv) {
          sum.failed, sum.wall_s, csv);
   int ret = sum.failed ? 3 : 0;
   if (o.plot) {
-    char gp[4200];
-    if (pair_plot(PROG, pair_fig_script(&o, NAME, gp, sizeof gp), csv, o.out_dir, "") != 0)
+    if (pair_fig_plot(&o, PROG, NAME, csv, NULL) != 0)
       ret = 1;
     else
       printf("png = %s/" NAME ".png\n", o.out_dir);

@@ -5,10 +5,10 @@
  * (b) the two speeds one behind the other (with fig7.csv). The paper: only
  * the near-contact side-by-side repulsion changes appreciably; the
  * consecutive speeds change only modestly. Writes <out-dir>/fig8.csv
- * (resumable sweep, pair.h) and fig8.png; the coupled runs are read from
+ * (resumable sweep, pair_sweep.h) and fig8.png; the coupled runs are read from
  * <out-dir>/fig2.csv and fig7.csv (run fig2_side_planar and fig7_consecutive
  * first), compared point by point at the same starting separation. */
-#include "pair.h"
+#include "pair_fig.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -114,9 +114,8 @@ int main(int argc, char **argv) {
          sum.wall_s, csv);
   int ret = sum.failed ? 3 : 0;
   if (o.plot) {
-    char gp[4200], extra[8600];
-    snprintf(extra, sizeof extra, "csv2='%s'; csv7='%s'", csv2, csv7);
-    if (pair_plot(PROG, pair_fig_script(&o, NAME, gp, sizeof gp), csv, o.out_dir, extra) != 0)
+    const ex_plot_var more[] = {{"csv2", csv2, 0}, {"csv7", csv7, 0}, {NULL, NULL, 0}};
+    if (pair_fig_plot(&o, PROG, NAME, csv, more) != 0)
       ret = 1;
     else
       printf("png = %s/" NAME ".png\n", o.out_dir);

@@ -1,17 +1,21 @@
 # The example programs are thin mains over one support library: the option
-# parser (options.c), the one-swimmer simulation (support.c), the sweeps
-# (sweep.c), the two-swimmer measurement (pair.c) and swim's command line.
+# parser (options.c), the plot launcher (plot.c) and the clocks (clock.c),
+# which the benchmarks link too (ex_common); the one-swimmer simulation (support.c), swim's command
+# line, the sweeps (sweep.c), the force-dipole figures (dipole.c) and the
+# two-swimmer measurement (pair_*.c).
 # The support library is compiled against the headers only: the programs
 # link the shared library exactly as a user's program would, the benchmarks
 # and the tests link the static one (internal timers and entry points).
 if get_option('examples')
   ex_headers_dep = magswim_dep.partial_dependency(compile_args : true, includes : true,
                                                   sources : true)
-  ex_cli = static_library('ex_cli', 'options.c', dependencies : ex_headers_dep)
+  ex_common = static_library('ex_common', ['options.c', 'plot.c', 'clock.c'],
+                              dependencies : ex_headers_dep)
   ex_support = static_library('ex_support',
-    ['support.c', 'sweep.c', 'pair.c', 'swim_options.c'],
-    link_with : ex_cli, dependencies : ex_headers_dep)
-  ex_support_dep = declare_dependency(link_with : [ex_support, ex_cli],
+    ['support.c', 'swim_options.c', 'sweep.c', 'dipole.c', 'pair_isolated.c', 'pair_track.c',
+     'pair_run.c', 'pair_sweep.c', 'pair_fig.c'],
+    link_with : ex_common, dependencies : ex_headers_dep)
+  ex_support_dep = declare_dependency(link_with : [ex_support, ex_common],
                                       include_directories : include_directories('.'))
   # name -> program, for the command-line and documentation checks (tests/)
   ex_programs = {}
@@ -23,7 +27,7 @@ if get_option('examples')
                                    install : false)}
   endforeach
   foreach e : ['bench_forces', 'bench_fcm', 'bench_spectral', 'bench_parallel']
-    ex_programs += {e : executable(e, e + '.c', link_with : ex_cli,
+    ex_programs += {e : executable(e, e + '.c', link_with : ex_common,
                                    dependencies : magswim_static_dep, install : false)}
   endforeach
   # The main job installed as the command magswim-swim (docs/swim.md); its

@@ -50,8 +50,7 @@ static const char *shown_name(const ex_opt *o, char *buf, size_t len) {
 
 static int refuse(const ex_cli *cli, const ex_opt *o, const char *val, const char *why) {
   char nm[128];
-  return ex_cli_error(cli, "invalid value '%s' for %s: %s", val, shown_name(o, nm, sizeof nm),
-                      why);
+  return ex_cli_error(cli, "invalid value '%s' for %s: %s", val, shown_name(o, nm, sizeof nm), why);
 }
 
 /* The bounds as text: "> 0", "in [1, 256]", "in (0, 1)". */
@@ -237,8 +236,8 @@ int ex_cli_parse(const ex_cli *cli, int argc, char **argv) {
       return EX_CLI_DONE;
     }
     const char *eq = strchr(a, '=');
-    const ex_opt *o = a[1] == '-' ? find_option(cli, a + 2, eq ? (size_t)(eq - a - 2) : strlen(a + 2))
-                                  : NULL;
+    const ex_opt *o =
+        a[1] == '-' ? find_option(cli, a + 2, eq ? (size_t)(eq - a - 2) : strlen(a + 2)) : NULL;
     if (!o) {
       char shown[128];
       snprintf(shown, sizeof shown, "%.*s", eq ? (int)(eq - a) : (int)strlen(a), a);
@@ -283,7 +282,8 @@ static void default_text(const ex_opt *o, char *buf, size_t len) {
     case EX_CHOICES:
       for (size_t k = 0; k < *o->count && n < len; k++) {
         if (o->type == EX_DOUBLES)
-          n += (size_t)snprintf(buf + n, len - n, "%s%g", k ? "," : "", ((const double *)o->dest)[k]);
+          n += (size_t)snprintf(buf + n, len - n, "%s%g", k ? "," : "",
+                                ((const double *)o->dest)[k]);
         else
           n += (size_t)snprintf(buf + n, len - n, "%s%s", k ? "," : "",
                                 choice_name(o->choices, ((const int *)o->dest)[k]));
@@ -332,8 +332,7 @@ static void left_text(const ex_opt *o, char *buf, size_t len) {
 }
 
 /* "  left   help [default]", help lines after the first indented to the column. */
-static void option_line(FILE *to, const char *left, const char *help, const char *dflt,
-                        int width) {
+static void option_line(FILE *to, const char *left, const char *help, const char *dflt, int width) {
   fprintf(to, "  %-*s ", width, left);
   if ((int)strlen(left) > width) fprintf(to, "\n  %-*s ", width, "");
   for (const char *c = help ? help : ""; *c; c++) {

@@ -42,33 +42,34 @@ typedef struct ex_choice {
 } ex_choice;
 
 typedef struct ex_opt {
-  const char *name;     /* without "--"; for a positional argument, its name in --help */
+  const char *name; /* without "--"; for a positional argument, its name in --help */
   ex_opt_type type;
-  void *dest;           /* where the value goes; holds the default before parsing */
-  const char *arg;      /* the value's name in --help ("X", "K", "FILE"); NULL: type's */
-  const char *help;     /* one line */
-  const char *deflt;    /* shown as the default instead of dest's value; "" shows none */
-  double min, max;      /* bounds (see above) */
+  void *dest;        /* where the value goes; holds the default before parsing */
+  const char *arg;   /* the value's name in --help ("X", "K", "FILE"); NULL: type's */
+  const char *help;  /* one line */
+  const char *deflt; /* shown as the default instead of dest's value; "" shows none */
+  double min, max;   /* bounds (see above) */
   unsigned bounds;
-  int multiple_of;      /* EX_INT: the value must be a multiple (e.g. 2: even); 0: any */
+  int multiple_of;          /* EX_INT: the value must be a multiple (e.g. 2: even); 0: any */
   const ex_choice *choices; /* EX_CHOICE, EX_CHOICES: ended by {NULL, 0} */
-  size_t *count;        /* lists: number of elements parsed (holds the default's) */
-  size_t max_count;     /* lists: most elements */
-  int distinct;         /* lists: 1 refuses an element given twice */
-  int *given;           /* if set: 1 when the option was on the command line */
-  int positional;       /* 1: a positional argument, taken in table order */
+  size_t *count;            /* lists: number of elements parsed (holds the default's) */
+  size_t max_count;         /* lists: most elements */
+  int distinct;             /* lists: 1 refuses an element given twice */
+  int *given;               /* if set: 1 when the option was on the command line */
+  int positional;           /* 1: a positional argument, taken in table order */
 } ex_opt;
 
 typedef struct ex_cli {
-  const char *prog;     /* name in messages and --help */
-  const char *summary;  /* lines printed under the usage line (may be NULL) */
-  const ex_opt *opts;   /* the table, ended by an entry whose name is NULL */
-  const char *epilog;   /* lines printed after the options (may be NULL) */
+  const char *prog;    /* name in messages and --help */
+  const char *summary; /* lines printed under the usage line (may be NULL) */
+  const ex_opt *opts;  /* the table, ended by an entry whose name is NULL */
+  const char *epilog;  /* lines printed after the options (may be NULL) */
 } ex_cli;
 
 /* Shorthands for table entries. */
 #define EX_POSITIVE .min = 0, .bounds = EX_GT_MIN
-#define EX_OPT_END {.name = NULL}
+#define EX_OPT_END \
+  { .name = NULL }
 
 /* Return codes of ex_cli_parse. */
 enum {
@@ -82,7 +83,9 @@ enum {
 int ex_cli_parse(const ex_cli *cli, int argc, char **argv);
 
 /* The exit status for a parse result other than EX_CLI_RUN. */
-static inline int ex_cli_exit(int parsed) { return parsed == EX_CLI_DONE ? 0 : 2; }
+static inline int ex_cli_exit(int parsed) {
+  return parsed == EX_CLI_DONE ? 0 : 2;
+}
 
 /* Prints the usage and the table with defaults. */
 void ex_cli_usage(const ex_cli *cli, FILE *to);

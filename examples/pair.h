@@ -1,8 +1,10 @@
 /* Two comoving swimmers (Keaveny & Maxey 2008, Sec. III B and III C):
  * the scene, the measurement of speeds, repulsion and precession over a
  * window of whole periods, the isolated swimmer they are compared with,
- * and the parallel sweeps over the separation that Figs. 2, 4, 5, 7 and 8
- * are drawn from. Public API only (through support.h and sweep.h).
+ * whose sweeps (pair_sweep.h) Figs. 2, 4, 5, 7 and 8 are drawn from. Public
+ * API only (through support.h). The isolated swimmer is in pair_isolated.c,
+ * the accumulation along accepted steps in pair_track.c, the runs and their
+ * windows in pair_run.c.
  *
  * Conventions (docs/model.md#pairs, farfield.h):
  * - Swimmer 0 is the one at lower z (side by side, separation (0, 0, h)) or
@@ -16,7 +18,6 @@
 #define EXAMPLES_PAIR_H
 
 #include "support.h"
-#include "sweep.h"
 
 #include <stddef.h>
 #include <stdint.h>
@@ -26,16 +27,14 @@ typedef enum pair_layout {
   PAIR_CONSECUTIVE = 1 /* separation (d, 0, 0), swimmer 0 in front */
 } pair_layout;
 
-/* The swimmer, fluid and stepper shared by the isolated run and the pair. */
+/* The swimmer, fluid and stepper shared by the isolated run and the pair
+ * (the field is the run's), and how the isolated run is judged. */
 typedef struct pair_config {
-  ms_fcm_level level; /* [full] */
-  double Mn, Sp, h0;  /* [10, 3, 1] */
-  int N;              /* [15] */
-  double R;           /* sphere radius in bead radii [6] */
-  double tol;         /* adaptive step tolerance [3e-5, examples/swim's default] */
+  ex_config swimmer;                    /* level, Mn, Sp, h0, N, R, tol: the examples' defaults with
+                                           adaptive steps at tol = 3e-5 (swim's default) */
   int iso_min_periods, iso_max_periods; /* isolated run to convergence [4, 12] */
-  double iso_converge; /* relative change of U per period that ends it [1e-4] */
-  int iso_samples;     /* equally spaced states for the period mean of G^T [200] */
+  double iso_converge;                  /* relative change of U per period that ends it [1e-4] */
+  int iso_samples;                      /* equally spaced states for the period mean of G^T [200] */
 } pair_config;
 
 void pair_config_default(pair_config *c);
@@ -77,17 +76,17 @@ double pair_pred_difference(const pair_isolated *iso, double s);
 /* How one pair is run. */
 typedef struct pair_point {
   pair_layout layout;
-  int coupling;       /* magnetic forces between beads of different swimmers [1] */
-  double sep0;        /* initial sphere-sphere distance (h or d) */
-  int straight;       /* 1: both start straight at t = 0 (placed with ms_swimmer_place);
-                         0: both start on the isolated orbit, at its time [1] */
-  int pre_periods;    /* field periods before the window [3] */
-  int window;         /* window length in periods of the motion relative to the
-                         pair, even [4]: field periods, except side by side in the
-                         rotating field, where the pair turns at dtheta/dt and the
-                         relative period is 2 pi / (omega - dtheta/dt) */
-  FILE *trace;        /* if set: one line per field period (time, separation,
-                         per-period speeds, repulsion, theta) [NULL] */
+  int coupling;    /* magnetic forces between beads of different swimmers [1] */
+  double sep0;     /* initial sphere-sphere distance (h or d) */
+  int straight;    /* 1: both start straight at t = 0 (placed with ms_swimmer_place);
+                      0: both start on the isolated orbit, at its time [1] */
+  int pre_periods; /* field periods before the window [3] */
+  int window;      /* window length in periods of the motion relative to the
+                      pair, even [4]: field periods, except side by side in the
+                      rotating field, where the pair turns at dtheta/dt and the
+                      relative period is 2 pi / (omega - dtheta/dt) */
+  FILE *trace;     /* if set: one line per field period (time, separation,
+                      per-period speeds, repulsion, theta) [NULL] */
 } pair_point;
 
 void pair_point_default(pair_point *p);
@@ -96,27 +95,27 @@ void pair_point_default(pair_point *p);
  * relative motion (speeds in L omega): difference quotients (displacement
  * over the window / window), and the same as Hann-weighted means (_hann),
  * which leak less from oscillations whose amplitude drifts with the
- * separation (pair.c, log_means). */
+ * separation (pair_run.c, log_means). */
 typedef struct pair_result {
-  double U[2];        /* speed along -x of each sphere */
-  double U_par;       /* repulsion: half the rate of change of the separation */
-  double U_away[2];   /* each swimmer's own displacement rate along the
-                         separation, away from the other (sum 2 U_par) */
-  double U_perp;      /* side by side: half the window mean of h dtheta/dt */
-  double U_tan[2];    /* each swimmer's own tangential rate in the yz plane,
-                         in the sense of increasing theta (sum 2 U_perp) */
+  double U[2];      /* speed along -x of each sphere */
+  double U_par;     /* repulsion: half the rate of change of the separation */
+  double U_away[2]; /* each swimmer's own displacement rate along the
+                       separation, away from the other (sum 2 U_par) */
+  double U_perp;    /* side by side: half the window mean of h dtheta/dt */
+  double U_tan[2];  /* each swimmer's own tangential rate in the yz plane,
+                       in the sense of increasing theta (sum 2 U_perp) */
   double U_hann[2], U_par_hann, U_perp_hann; /* Hann-weighted means over the window */
-  double lateral;     /* half the rate of the relative displacement normal to
-                         the initial separation: along x side by side (half
-                         the speed difference), in yz one behind the other */
+  double lateral;                            /* half the rate of the relative displacement normal to
+                                                the initial separation: along x side by side (half
+                                                the speed difference), in yz one behind the other */
   double sep_mid, sep_a, sep_b; /* separation at the middle, start, end of the window */
   double U_half[2], U_par_half, U_perp_half; /* the same over the first half-window */
-  double U_pre[2], U_par_pre;   /* the last pre-window field period (transient check) */
-  double window_T;    /* window length in field periods */
-  double turn;        /* theta(t_b) - theta(t_a) (side by side), radians */
-  double phase_miss;  /* relative phase advance over the window minus 2 pi window, radians */
-  double min_gap;     /* smallest surface gap between particles of different
-                         swimmers over all accepted states, in bead radii */
+  double U_pre[2], U_par_pre; /* the last pre-window field period (transient check) */
+  double window_T;            /* window length in field periods */
+  double turn;                /* theta(t_b) - theta(t_a) (side by side), radians */
+  double phase_miss; /* relative phase advance over the window minus 2 pi window, radians */
+  double min_gap;    /* smallest surface gap between particles of different
+                        swimmers over all accepted states, in bead radii */
   double max_length_error;
   uint64_t steps, rejected;
   double wall_s;
@@ -135,117 +134,6 @@ ms_status pair_run(const pair_config *c, const pair_isolated *iso, const pair_po
  * r receives the sampled period's measurement (a one-period window). */
 ms_status pair_snapshots(const pair_config *c, const pair_isolated *iso, const pair_point *p,
                          int n_snap, FILE *out, pair_result *r);
-
-/* --- sweeps ---------------------------------------------------------- */
-
-/* One point of a sweep. */
-typedef struct pair_item {
-  pair_layout layout;
-  ms_field_kind field;
-  int coupling;
-  double sep0;
-} pair_item;
-
-/* Values per point, in CSV column order (pair_sweep_header). */
-enum {
-  PV_SEP_MID, PV_U0, PV_U1, PV_UPAR, PV_UAWAY0, PV_UAWAY1, PV_UPERP, PV_UTAN0, PV_UTAN1,
-  PV_LATERAL, PV_U0_HALF, PV_U1_HALF, PV_UPAR_HALF, PV_UPERP_HALF, PV_U0_PRE, PV_U1_PRE,
-  PV_UPAR_PRE, PV_UINF, PV_PRED_PAR, PV_PRED_PERP, PV_PRED_DIFF, PV_WINDOW_T, PV_TURN,
-  PV_PHASE_MISS, PV_MIN_GAP, PV_SEP_A, PV_SEP_B, PV_STEPS, PV_REJECTED, PV_MAX_LEN_ERR,
-  PV_WALL, PV_U0_HANN, PV_U1_HANN, PV_UPAR_HANN, PV_UPERP_HANN, PV_N
-};
-
-/* The CSV header of every pair sweep (key columns, PV_N values, status). */
-extern const char pair_sweep_header[];
-
-typedef struct pair_sweep {
-  const pair_config *cfg;
-  const pair_isolated *iso[2]; /* indexed by ms_field_kind: planar, rotating */
-  const pair_item *items;
-  size_t n_items;
-  pair_point proto;            /* pre_periods, window, straight; layout, coupling
-                                  and sep0 come from each item */
-  const char *csv_path;
-  int jobs, retry_failed, quiet;
-} pair_sweep;
-
-/* Runs the sweep on worker processes (resumable, sweep.h) and loads it:
- * values has n_items * PV_N doubles, status n_items ints (0 ok). Returns
- * EX_SWEEP_DONE or another ex_sweep_execute / load code (EX_SWEEP_ERROR for
- * a load failure); the summary may be NULL. */
-int pair_sweep_run(const pair_sweep *s, double *values, int *status, ex_sweep_summary *sum);
-
-/* The default separations: side by side from sphere surfaces 0.5a apart
- * (h = 2R + 0.5) out to 7 L; one behind the other from the rear free end's
- * surface 1a behind the front sphere's (d = 2R + L + l + 1; 5a more in the
- * planar field, where the rear one closes in fast) out to 8 L; log-spaced at
- * large separation. Writes at most max values into out and returns their
- * number. */
-size_t pair_default_separations(const pair_config *c, pair_layout layout, ms_field_kind field,
-                                double *out, size_t max);
-
-/* --- the figure programs' shared command line -------------------------- */
-
-struct pair_cli;
-
-/* Writes the sweep items of one layout, field and coupling into out: one per
- * separation of --sep, or of pair_default_separations() without it. At most
- * max items; returns their number. */
-size_t pair_cli_items(const struct pair_cli *o, pair_layout layout, ms_field_kind field,
-                      int coupling, pair_item *out, size_t max);
-
-typedef struct pair_cli {
-  pair_config cfg;
-  pair_point proto;
-  double sep[64];
-  size_t n_sep;        /* 0: the defaults */
-  const char *out_dir; /* [docs/figures] */
-  const char *gp;      /* gnuplot script; NULL: the figure's own in docs/figures */
-  int jobs;            /* [2] */
-  int snapshots;       /* snapshot programs: states over the period [8] */
-  int trace;           /* --trace: per-period lines on stderr */
-  int retry_failed, fresh, plot, quiet;
-} pair_cli;
-
-/* Parses the options common to the sweep programs (sweep = 1) or to the
- * snapshot programs (sweep = 0); `what` heads --help. Returns EX_CLI_RUN,
- * EX_CLI_DONE (help printed) or EX_CLI_BAD (message printed). */
-int pair_cli_parse(int argc, char **argv, const char *prog, const char *what, int sweep,
-                   pair_cli *o);
-
-/* A figure program's isolated swimmer: runs it and prints its key = value
- * lines (U_inf, the period means, the predictions' coefficients) with the
- * field's name as prefix. */
-ms_status pair_fig_isolated(const pair_cli *o, ms_field_kind field, pair_isolated *iso);
-
-/* A figure program's sweep: csv = <out-dir>/<name>.csv (emptied first with
- * --fresh), runs it and loads the results into *values and *status
- * (allocated, the caller frees). Returns 0, or 1 (failure), 130 (interrupted). */
-int pair_fig_sweep(const pair_cli *o, const pair_isolated *iso_planar,
-                   const pair_isolated *iso_rotating, const pair_item *items, size_t n,
-                   const char *name, char *csv, size_t csvlen, double **values, int **status,
-                   ex_sweep_summary *sum);
-
-/* Loads the points of items from a pair sweep's CSV (another figure's);
- * values n * PV_N, status n (0 ok, 1 failed, -1 missing). Returns 0, or -1
- * if the file cannot be read or has another header. */
-int pair_load(const pair_cli *o, const pair_item *items, size_t n, const char *csv,
-              double *values, int *status);
-
-/* The whole of a snapshot program (Figs. 3 and 6): one pair at --sep
- * (default_sep), pre-run, then --snapshots states over one field period into
- * <out-dir>/<name>.csv, key = value lines on stdout, and the plot. */
-int pair_snapshot_main(int argc, char **argv, const char *prog, const char *name,
-                       const char *what, pair_layout layout, ms_field_kind field,
-                       double default_sep);
-
-/* The gnuplot script of a figure: --gp, else docs/figures/<name>.gp. */
-const char *pair_fig_script(const pair_cli *o, const char *name, char *buf, size_t len);
-
-/* Runs gnuplot on script with csv and outdir set, plus extra gnuplot
- * assignments (may be NULL or ""). Returns 0 on success. */
-int pair_plot(const char *prog, const char *script, const char *csv, const char *out_dir,
-              const char *extra);
 
 /* "planar" / "rotating", "side" / "consecutive". */
 const char *pair_field_name(ms_field_kind f);

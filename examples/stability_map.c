@@ -9,6 +9,7 @@
  * within the 1e-3 length tolerance; bisection on a log scale to --resolution
  * (default 2 %). Writes stability_map.csv and, with gnuplot,
  * stability_map.png into --out-dir (default docs/figures). */
+#include "plot.h"
 #include "support.h"
 
 #include <math.h>
@@ -46,9 +47,18 @@ static int stable(const point *pt, double dt, int steps) {
   return e == MS_OK;
 }
 
+/* gnuplot on DIR/stability_map.gp, which reads its CSV from DIR and writes its PNG
+ * there. */
+static void plot_chart(const char *dir) {
+  char script[4096];
+  snprintf(script, sizeof script, "%s/stability_map.gp", dir);
+  const ex_plot_var vars[] = {{"dir", dir, 0}, {NULL, NULL, 0}};
+  ex_plot("stability_map", script, vars);
+}
+
 int main(int argc, char **argv) {
   const char *out_dir = "docs/figures";
-  int steps = 3000, plot = 1;
+  int steps = 3000;
   double resolution = 0.02;
   int no_plot = 0;
   const ex_opt opts[] = {
@@ -65,7 +75,6 @@ int main(int argc, char **argv) {
                       opts, NULL};
   int pr = ex_cli_parse(&cli, argc, argv);
   if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
-  plot = !no_plot;
   const point pts[] = {
       {"Sp", 2.0, 1, 15},     {"Sp", 3.0, 1, 15},      {"Sp", 4.5, 1, 15},
       {"Sp", 6.0, 1, 15},     {"Sp", 9.0, 1, 15},      {"N", 3.0, 1, 5},
@@ -113,6 +122,6 @@ int main(int argc, char **argv) {
             pt->sweep, pt->Sp, pt->N, pt->penalty, rate, pred, lo, hi, i + 1, npts, ex_now() - t0);
   }
   fclose(csv);
-  if (plot) ex_plot(out_dir, "stability_map.gp");
+  if (!no_plot) plot_chart(out_dir);
   return 0;
 }

@@ -5,7 +5,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 void ex_config_default(ex_config *c) {
   *c = (ex_config){.field = MS_FIELD_PLANAR,
@@ -22,32 +21,6 @@ void ex_config_default(ex_config *c) {
                    .box = 0,
                    .grid_tol = 1e-4,
                    .penalty_scale = 1};
-}
-
-double ex_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-double ex_cpu(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-int ex_plot(const char *dir, const char *script) {
-  char cmd[4200];
-  if (strchr(dir, '\'') || strchr(dir, '"')) {
-    fprintf(stderr, "plot: directory name with quotes: not plotted\n");
-    return 1;
-  }
-  snprintf(cmd, sizeof cmd, "gnuplot -e \"dir='%s'\" '%s/%s'", dir, dir, script);
-  if (system(cmd) != 0) {
-    fprintf(stderr, "plot: gnuplot failed for %s/%s (the CSV is written)\n", dir, script);
-    return 1;
-  }
-  return 0;
 }
 
 const ex_choice ex_field_choices[] = {

@@ -4,6 +4,7 @@
 #ifndef EXAMPLES_SUPPORT_H
 #define EXAMPLES_SUPPORT_H
 
+#include "clock.h"
 #include "options.h"
 
 #include <magswim/magswim.h>
@@ -71,18 +72,6 @@ ms_status ex_sim_period(ex_sim *s, double *U);
  * whether it converged. Progress on stderr unless s->quiet. */
 ms_status ex_sim_converge(ex_sim *s, int min_periods, int max_periods, double tol, double *U,
                           double *U_prev, int *periods, int *converged);
-
-/* Wall-clock seconds (monotonic). */
-double ex_now(void);
-
-/* CPU seconds of this process: steadier than wall time on a shared machine,
- * so the benchmarks compare variants with it. */
-double ex_cpu(void);
-
-/* Runs gnuplot on dir/script with the variable dir set (scripts read their
- * CSVs from and write their PNGs into dir). 0 on success; on failure says so
- * on stderr (the CSV is there to plot later). */
-int ex_plot(const char *dir, const char *script);
 
 /* Option choices (options.h) for the enums, values the enums' own, and
  * the names they print as. */

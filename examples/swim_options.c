@@ -23,8 +23,9 @@ int swim_parse(int argc, char **argv, swim_options *o) {
        .help = "adaptive step tolerance (implicit); 0: fixed steps",
        .deflt = "3e-5; 0 with --dt or explicit", .min = 0, .max = 1e-2,
        .bounds = EX_GE_MIN | EX_LT_MAX},
-      {"dt", EX_DOUBLE, &c->dt, .help = "time step in 1/omega: fixed steps of dt (the first\n"
-                                        "step with --tol); required by the explicit stepper",
+      {"dt", EX_DOUBLE, &c->dt,
+       .help = "time step in 1/omega: fixed steps of dt (the first\n"
+               "step with --tol); required by the explicit stepper",
        .deflt = "none: adaptive", EX_POSITIVE},
       {"penalty", EX_DOUBLE, &c->penalty_scale,
        .help = "link tension penalty, multiple of the default", EX_POSITIVE},
@@ -32,8 +33,8 @@ int swim_parse(int argc, char **argv, swim_options *o) {
        .bounds = EX_GE_MIN},
       {"min-periods", EX_INT, &o->min_periods, .help = "periods before convergence is judged",
        .min = 2, .bounds = EX_GE_MIN},
-      {"converge", EX_DOUBLE, &o->converge,
-       .help = "stop when U changes by less than X relative", EX_POSITIVE},
+      {"converge", EX_DOUBLE, &o->converge, .help = "stop when U changes by less than X relative",
+       EX_POSITIVE},
       {"box", EX_DOUBLE, &c->box, .help = "periodic box side in bead radii", .deflt = "8 L",
        EX_POSITIVE},
       {"grid-tol", EX_DOUBLE, &c->grid_tol, .help = "periodic grid tolerance", EX_POSITIVE},
@@ -45,8 +46,9 @@ int swim_parse(int argc, char **argv, swim_options *o) {
        .deflt = "T / (20 first dt)", .min = 1, .bounds = EX_GE_MIN},
       {"quiet", EX_FLAG, &o->quiet, .help = "no progress on stderr"},
       EX_OPT_END};
-  const ex_cli cli = {"swim", "Simulates one magnetic swimmer until its speed per field period "
-                              "converges.",
+  const ex_cli cli = {"swim",
+                      "Simulates one magnetic swimmer until its speed per field period "
+                      "converges.",
                       opts, NULL};
   int r = ex_cli_parse(&cli, argc, argv);
   if (r != EX_CLI_RUN) return r;
@@ -60,7 +62,8 @@ int swim_parse(int argc, char **argv, swim_options *o) {
   if (c->method == MS_METHOD_EXPLICIT && c->tol > 0)
     return ex_cli_error(&cli, "--tol needs the implicit stepper");
   if (c->method == MS_METHOD_EXPLICIT && c->dt == 0)
-    return ex_cli_error(&cli, "--stepper=explicit needs --dt (stable below about 3e-7 at the "
-                              "defaults)");
+    return ex_cli_error(&cli,
+                        "--stepper=explicit needs --dt (stable below about 3e-7 at the "
+                        "defaults)");
   return EX_CLI_RUN;
 }

@@ -6,13 +6,13 @@
 #include "support.h"
 
 typedef struct swim_options {
-  ex_config c;         /* the swimmer, its fluid and its stepper */
-  double converge;     /* relative change of U per period that ends the run */
-  int periods;         /* most periods */
-  int min_periods;     /* periods before convergence is judged */
-  int quiet;           /* no progress on stderr */
-  int output_every;    /* steps between trajectory frames; 0: about 20 frames a period */
-  const char *output;  /* trajectory file, or NULL */
+  ex_config c;        /* the swimmer, its fluid and its stepper */
+  double converge;    /* relative change of U per period that ends the run */
+  int periods;        /* most periods */
+  int min_periods;    /* periods before convergence is judged */
+  int quiet;          /* no progress on stderr */
+  int output_every;   /* steps between trajectory frames; 0: about 20 frames a period */
+  const char *output; /* trajectory file, or NULL */
 } swim_options;
 
 /* Parses swim's command line into o (defaults first): EX_CLI_RUN,

@@ -77,8 +77,8 @@ static int parse_values(int argc, char **argv, void *user) {
       {"colour", EX_CHOICE, &v->pick, .choices = colours, .help = "one colour"},
       {"colours", EX_CHOICES, v->picks, .choices = colours, .count = &v->n_picks, .max_count = 3,
        .distinct = 1, .help = "some colours"},
-      {"list", EX_DOUBLES, v->list, .count = &v->n_list, .max_count = 4, .distinct = 1, .help = "numbers",
-       EX_POSITIVE},
+      {"list", EX_DOUBLES, v->list, .count = &v->n_list, .max_count = 4, .distinct = 1,
+       .help = "numbers", EX_POSITIVE},
       {"file", EX_STRING, &v->file, .help = "a file"},
       {"input", EX_STRING, &v->pos, .positional = 1, .help = "a positional argument"},
       EX_OPT_END};
@@ -87,12 +87,22 @@ static int parse_values(int argc, char **argv, void *user) {
 }
 
 static values defaults(void) {
-  values v = {.k = 8, .x = 2.385, .y = 0.5, .pick = 20, .list = {1.5, 2.5}, .n_list = 2,
-              .picks = {10}, .n_picks = 1, .file = "in.txt"};
+  values v = {.k = 8,
+              .x = 2.385,
+              .y = 0.5,
+              .pick = 20,
+              .list = {1.5, 2.5},
+              .n_list = 2,
+              .picks = {10},
+              .n_picks = 1,
+              .file = "in.txt"};
   return v;
 }
 
-#define ARGS(...) (char *[]){"prog", __VA_ARGS__, NULL}
+#define ARGS(...)             \
+  (char *[]) {                \
+    "prog", __VA_ARGS__, NULL \
+  }
 #define NARGS(...) (int)(sizeof((char *[]){"prog", __VA_ARGS__}) / sizeof(char *))
 
 /* Parses the arguments against the test table from its defaults. */
@@ -102,8 +112,8 @@ static values defaults(void) {
 static void assert_refused(const captured *c, const char *option, const char *value) {
   if (c->rc != EX_CLI_BAD || strstr(c->err, option) == NULL ||
       (value && strstr(c->err, value) == NULL) || c->out[0]) {
-    print_error("rc %d, stderr '%s', stdout '%s'; expected a refusal naming '%s' and '%s'\n",
-                c->rc, c->err, c->out, option, value ? value : "");
+    print_error("rc %d, stderr '%s', stdout '%s'; expected a refusal naming '%s' and '%s'\n", c->rc,
+                c->err, c->out, option, value ? value : "");
     fail();
   }
 }
@@ -168,8 +178,10 @@ static void test_unknown_and_stray(void **state) {
 static void test_numbers_refused(void **state) {
   (void)state;
   static const char *const bad_ints[][2] = {
-      {"--k=abc", "'abc'"}, {"--k=1.5", "'1.5'"},   {"--k=", "''"},        {"--k=0", "'0'"},
-      {"--k=66", "'66'"},   {"--k=7", "'7'"},       {"--k=12x", "'12x'"},  {"--k=99999999999", "'99999999999'"}};
+      {"--k=abc", "'abc'"}, {"--k=1.5", "'1.5'"},
+      {"--k=", "''"},       {"--k=0", "'0'"},
+      {"--k=66", "'66'"},   {"--k=7", "'7'"},
+      {"--k=12x", "'12x'"}, {"--k=99999999999", "'99999999999'"}};
   for (size_t i = 0; i < sizeof bad_ints / sizeof bad_ints[0]; i++) {
     values v = defaults();
     captured c = PARSE(v, (char *)bad_ints[i][0]);
@@ -177,8 +189,8 @@ static void test_numbers_refused(void **state) {
     assert_int_equal(v.k, 8); /* a refused value is not stored */
   }
   static const char *const bad_doubles[][2] = {
-      {"--x=0", "'0'"},     {"--x=-1", "'-1'"}, {"--x=nan", "'nan'"}, {"--x=inf", "'inf'"},
-      {"--x=1e999", "'1e999'"}, {"--y=1", "'1'"},  {"--y=-0.1", "'-0.1'"}, {"--x= ", "' '"}};
+      {"--x=0", "'0'"},         {"--x=-1", "'-1'"}, {"--x=nan", "'nan'"},   {"--x=inf", "'inf'"},
+      {"--x=1e999", "'1e999'"}, {"--y=1", "'1'"},   {"--y=-0.1", "'-0.1'"}, {"--x= ", "' '"}};
   for (size_t i = 0; i < sizeof bad_doubles / sizeof bad_doubles[0]; i++) {
     values v = defaults();
     captured c = PARSE(v, (char *)bad_doubles[i][0]);
@@ -193,10 +205,10 @@ static void test_numbers_refused(void **state) {
 
 static void test_lists_refused(void **state) {
   (void)state;
-  static const char *const bad[] = {"--list=1,,2", "--list=1,", "--list=,1", "--list=",
-                                    "--list=1,2,1", "--list=1,2,3,4,5", "--list=1,-2",
-                                    "--colours=red,,blue", "--colours=red,red",
-                                    "--colours=red,pink", "--colour=pink"};
+  static const char *const bad[] = {
+      "--list=1,,2",       "--list=1,",          "--list=,1",    "--list=",
+      "--list=1,2,1",      "--list=1,2,3,4,5",   "--list=1,-2",  "--colours=red,,blue",
+      "--colours=red,red", "--colours=red,pink", "--colour=pink"};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     values v = defaults();
     captured c = PARSE(v, (char *)bad[i]);
@@ -216,9 +228,9 @@ static void test_help_shows_defaults(void **state) {
   captured c = PARSE(v, "--help");
   assert_int_equal(c.rc, EX_CLI_DONE);
   assert_int_equal(ex_cli_exit(c.rc), 0);
-  static const char *const shown[] = {"--flag ", "--k=K", "[8]", "--x=X", "[2.385]", "[0.5]",
-                                      "--colour=red|green|blue", "[green]", "[red]",
-                                      "[1.5,2.5]", "[in.txt]", "input", "--version"};
+  static const char *const shown[] = {
+      "--flag ", "--k=K", "[8]",       "--x=X",    "[2.385]", "[0.5]",    "--colour=red|green|blue",
+      "[green]", "[red]", "[1.5,2.5]", "[in.txt]", "input",   "--version"};
   for (size_t i = 0; i < sizeof shown / sizeof shown[0]; i++)
     if (!strstr(c.out, shown[i])) {
       print_error("--help lacks '%s':\n%s\n", shown[i], c.out);
@@ -232,7 +244,9 @@ static void test_help_shows_defaults(void **state) {
   assert_non_null(strstr(c.out, MS_VERSION_STRING));
 }
 
-static int parse_swim(int argc, char **argv, void *user) { return swim_parse(argc, argv, user); }
+static int parse_swim(int argc, char **argv, void *user) {
+  return swim_parse(argc, argv, user);
+}
 
 #define SWIM(o, ...) run_captured(parse_swim, &(o), NARGS(__VA_ARGS__), ARGS(__VA_ARGS__))
 
@@ -266,11 +280,12 @@ static void test_swim_line(void **state) {
   /* --help names every option swim has, with the true defaults */
   c = SWIM(o, "--help");
   assert_int_equal(c.rc, EX_CLI_DONE);
-  static const char *const shown[] = {"--field=", "--level=", "--backend=", "--stepper=", "--Mn=",
-                                      "--Sp=", "--h0=", "--N=", "--R=", "--tol=X", "[3e-5",
-                                      "--dt=", "adaptive", "--penalty=", "--periods=", "[12]",
-                                      "--min-periods=", "--converge=", "--box=", "--grid-tol=",
-                                      "--output=", "--output-every=", "--quiet", "--version"};
+  static const char *const shown[] = {
+      "--field=",  "--level=",        "--backend=",  "--stepper=", "--Mn=",
+      "--Sp=",     "--h0=",           "--N=",        "--R=",       "--tol=X",
+      "[3e-5",     "--dt=",           "adaptive",    "--penalty=", "--periods=",
+      "[12]",      "--min-periods=",  "--converge=", "--box=",     "--grid-tol=",
+      "--output=", "--output-every=", "--quiet",     "--version"};
   for (size_t i = 0; i < sizeof shown / sizeof shown[0]; i++)
     if (!strstr(c.out, shown[i])) {
       print_error("swim --help lacks '%s':\n%s\n", shown[i], c.out);
