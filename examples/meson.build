@@ -1,8 +1,8 @@
 # The example programs are thin mains over one support library: the option
 # parser (options.c), the plot launcher (plot.c) and the clocks (clock.c),
-# which the benchmarks link too (ex_common); the one-swimmer simulation (support.c), swim's command
-# line, the sweeps (sweep.c), the force-dipole figures (dipole.c) and the
-# two-swimmer measurement (pair_*.c).
+# which the benchmarks link too (ex_common); the one-swimmer simulation
+# (support.c), swim's command line, the sweeps (sweep.c), the force-dipole
+# figures (dipole.c) and the two-swimmer measurement (pair_*.c).
 # The support library is compiled against the headers only: the programs
 # link the shared library exactly as a user's program would, the benchmarks
 # and the tests link the static one (internal timers and entry points).
