@@ -15,8 +15,10 @@
  * rotlet. Hence, with al = a^2 / (2 pi) and d/dy = -m d/dX + d_k3 d/dh,
  *   V <- F:   (1 + al_x lap_x)(1 + al_y lap_y) H
  *   Omega <- F: (1/2) curl_x (1 + al_y lap_y) H
+ *   V <- tau: (1/2) curl_y (1 + al_x lap_x) H
  *   Omega <- tau: (1/4) curl_x curl_y H
- * and V <- tau by reciprocity. The Laplacians in closed form (the source
+ * (reciprocity makes V <- tau the transpose of the reversed Omega <- F; the
+ * tests check it). The Laplacians in closed form (the source
  * dipole and the rotlet are harmonic):
  *   lap_x H = -2 D - 4 h m_l d_3 D,  lap_y H = -2 m_n m_l D - 4 x_3 m_l d_3 D,
  *   lap_x lap_y H = -8 m_l d_3 d_3 D. */
@@ -27,10 +29,6 @@
 static const double mref[3] = {1.0, 1.0, -1.0};
 
 static inline double kd(int a, int b) { return a == b ? 1.0 : 0.0; }
-
-static inline double eps3(int i, int j, int k) {
-  return (double)((i - j) * (j - k) * (k - i)) / 2.0;
-}
 
 /* Derivative tensors, up to the fourth, of a radial function with
  * f[n-1] = ((1/r) d/dr)^n f at x. */
@@ -54,19 +52,20 @@ static void radial_tensors(const double x[3], const double f[4], double T1[3], d
   }
 }
 
-/* The image of a source at height h seen at X = x - ybar: H, its X
- * derivatives dH[m][n][l] = d_m H_nl, ddH[k][m][n][l], the h derivative of
- * dH (hdH), and dD = d_m D_nl, ddD = d_k d_m D_nl for the Faxen terms. */
+/* The image of a source at height h seen at X = x - ybar: H, its h
+ * derivative hH, its X derivatives dH[m][n][l] = d_m H_nl, and for
+ * Omega <- tau ddH[k][m][n][l] (only m != n, k != l: the curls') and the h
+ * derivative of dH (hdH); for the Faxen terms D, dD = d_m D_nl and
+ * d3dD[m][n][l] = d_3 d_m D_nl. */
 typedef struct image {
-  double X[3], h, hx;
-  double D[9], dD[27], ddD[81];
-  double H[9], dH[27], ddH[81], hdH[27];
+  double h, hx;
+  double D[9], dD[27], d3dD[27];
+  double H[9], hH[9], dH[27], ddH[81], hdH[27];
 } image;
 
 static void image_eval(const double x[3], const double y[3], image *im) {
   const double X[3] = {x[0] - y[0], x[1] - y[1], x[2] + y[2]};
   const double h = y[2];
-  memcpy(im->X, X, sizeof X);
   im->h = h;
   im->hx = x[2];
   const double r2 = ms__dot3(X, X), r = sqrt(r2), ir = 1.0 / r, ir2 = ir * ir;
@@ -86,6 +85,7 @@ static void image_eval(const double x[3], const double y[3], image *im) {
       const double E = -(dl3 * p1[n] - dn3 * p1[l]);
       im->D[nl] = D;
       im->H[nl] = -S + 2.0 * h * h * ml * D - 2.0 * h * ml * (X3 * D + E);
+      im->hH[nl] = 4.0 * h * ml * D - 2.0 * ml * (X3 * D + E);
       for (int m = 0; m < 3; m++) {
         const double dm3 = kd(m, 2);
         const double dD = -p3[9 * n + 3 * l + m];
@@ -93,89 +93,84 @@ static void image_eval(const double x[3], const double y[3], image *im) {
         const double dE = -(dl3 * p2[3 * n + m] - dn3 * p2[3 * l + m]);
         const int mnl = 9 * m + nl;
         im->dD[mnl] = dD;
+        im->d3dD[mnl] = -p4[27 * n + 9 * l + 3 * m + 2];
         im->dH[mnl] = -dS + 2.0 * h * h * ml * dD - 2.0 * h * ml * (dm3 * D + X3 * dD) -
                       2.0 * h * ml * dE;
         im->hdH[mnl] = 4.0 * h * ml * dD - 2.0 * ml * (dm3 * D + X3 * dD + dE);
+        if (m == n) continue;
         for (int k = 0; k < 3; k++) {
+          if (k == l) continue;
           const double dk3 = kd(k, 2);
           const double ddD = -p4[27 * n + 9 * l + 3 * m + k];
           const double ddS = 2.0 * dnl * p2[3 * m + k] - q4[27 * n + 9 * l + 3 * m + k];
           const double ddE = -(dl3 * p3[9 * n + 3 * m + k] - dn3 * p3[9 * l + 3 * m + k]);
           const double dkD = -p3[9 * n + 3 * l + k];
-          const int kmnl = 27 * k + mnl;
-          im->ddD[kmnl] = ddD;
-          im->ddH[kmnl] = -ddS + 2.0 * h * h * ml * ddD -
-                          2.0 * h * ml * (dm3 * dkD + dk3 * dD + X3 * ddD) - 2.0 * h * ml * ddE;
+          im->ddH[27 * k + mnl] = -ddS + 2.0 * h * h * ml * ddD -
+                                  2.0 * h * ml * (dm3 * dkD + dk3 * dD + X3 * ddD) -
+                                  2.0 * h * ml * ddE;
         }
       }
     }
 }
 
-/* Omega at the receiver from a force at the source, (1/2) curl_x of
- * (1 + al_y lap_y) H, with lap_y H = -2 m_n m_l D - 4 x_3 m_l d_3 D:
- * W[3 i + l]. */
-static void rot_from_force(const image *im, double al_y, double W[9]) {
-  for (int i = 0; i < 3; i++)
-    for (int l = 0; l < 3; l++) {
-      double acc = 0.0;
-      for (int m = 0; m < 3; m++)
-        for (int n = 0; n < 3; n++) {
-          const double e = eps3(i, m, n);
-          if (e == 0.0) continue;
-          const int mnl = 9 * m + 3 * n + l;
-          const double lap_y = -2.0 * mref[n] * mref[l] * im->dD[mnl] -
-                               4.0 * mref[l] *
-                                   (kd(m, 2) * im->dD[18 + 3 * n + l] +
-                                    im->hx * im->ddD[27 * m + 18 + 3 * n + l]);
-          acc += e * (im->dH[mnl] + al_y * lap_y);
-        }
-      W[3 * i + l] = 0.5 * acc;
-    }
-}
+/* The nonzero Levi-Civita entries: eps(i, e1[i][s], e2[i][s]) = sg[s]. */
+static const int e1[3][2] = {{1, 2}, {2, 0}, {0, 1}};
+static const double sg[2] = {1.0, -1.0};
 
 void ms__wall_image_block(const double x[3], double ax, const double y[3], double ay, double eta,
                           double B[36]) {
   const double c = 1.0 / (8.0 * M_PI * eta);
   const double alx = ax * ax / (2.0 * M_PI), aly = ay * ay / (2.0 * M_PI);
-  image im, rev;
+  image im;
   image_eval(x, y, &im);
-  image_eval(y, x, &rev);
+  const double h = im.h, hx = im.hx;
   /* V <- F */
   for (int n = 0; n < 3; n++)
     for (int l = 0; l < 3; l++) {
       const int nl = 3 * n + l;
-      const double d3D = im.dD[18 + nl], d33D = im.ddD[54 + 18 + nl];
-      const double lap_x = -2.0 * im.D[nl] - 4.0 * im.h * mref[l] * d3D;
-      const double lap_y = -2.0 * mref[n] * mref[l] * im.D[nl] - 4.0 * im.hx * mref[l] * d3D;
+      const double d3D = im.dD[18 + nl], d33D = im.d3dD[18 + nl];
+      const double lap_x = -2.0 * im.D[nl] - 4.0 * h * mref[l] * d3D;
+      const double lap_y = -2.0 * mref[n] * mref[l] * im.D[nl] - 4.0 * hx * mref[l] * d3D;
       const double lap_xy = -8.0 * mref[l] * d33D;
       B[6 * n + l] = c * (im.H[nl] + alx * lap_x + aly * lap_y + alx * aly * lap_xy);
     }
-  /* Omega <- F here, V <- tau from the reversed pair's Omega <- F */
-  double W[9], Wr[9];
-  rot_from_force(&im, aly, W);
-  rot_from_force(&rev, alx, Wr);
+  /* G_x[m][n][l] = d_x_m (1 + al_y lap_y) H_nl, G_y[k][n][l] = d_y_k (1 + al_x lap_x) H_nl,
+   * with d_y_k = -m_k d_X_k + d_k3 d_h */
+  double Gx[27], Gy[27];
+  for (int m = 0; m < 3; m++)
+    for (int n = 0; n < 3; n++)
+      for (int l = 0; l < 3; l++) {
+        const int mnl = 9 * m + 3 * n + l, nl = 3 * n + l;
+        const double lap_y = -2.0 * mref[n] * mref[l] * im.dD[mnl] -
+                             4.0 * mref[l] * (kd(m, 2) * im.dD[18 + nl] + hx * im.d3dD[mnl]);
+        Gx[mnl] = im.dH[mnl] + aly * lap_y;
+        double gy = -mref[m] * (im.dH[mnl] + alx * (-2.0 * im.dD[mnl] -
+                                                   4.0 * h * mref[l] * im.d3dD[mnl]));
+        if (m == 2) gy += im.hH[nl] - 4.0 * alx * mref[l] * im.dD[18 + nl];
+        Gy[mnl] = gy;
+      }
   for (int i = 0; i < 3; i++)
     for (int l = 0; l < 3; l++) {
-      B[6 * (3 + i) + l] = c * W[3 * i + l];
-      B[6 * l + 3 + i] = c * Wr[3 * i + l];
+      double wo = 0.0, wv = 0.0; /* Omega_i <- F_l; V_l <- tau_i */
+      for (int s = 0; s < 2; s++) {
+        const int a = e1[i][s], b = e1[i][1 - s];
+        wo += sg[s] * Gx[9 * a + 3 * b + l];
+        wv += sg[s] * Gy[9 * a + 3 * l + b];
+      }
+      B[6 * (3 + i) + l] = 0.5 * c * wo;
+      B[6 * l + 3 + i] = 0.5 * c * wv;
     }
   /* Omega <- tau: (1/4) eps_imn eps_jkl d_x_m d_y_k H_nl */
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
       double acc = 0.0;
-      for (int m = 0; m < 3; m++)
-        for (int n = 0; n < 3; n++) {
-          const double e1 = eps3(i, m, n);
-          if (e1 == 0.0) continue;
-          for (int k = 0; k < 3; k++)
-            for (int l = 0; l < 3; l++) {
-              const double e2 = eps3(j, k, l);
-              if (e2 == 0.0) continue;
-              const int mnl = 9 * m + 3 * n + l;
-              double dxy = -mref[k] * im.ddH[27 * k + mnl];
-              if (k == 2) dxy += im.hdH[mnl];
-              acc += e1 * e2 * dxy;
-            }
+      for (int s = 0; s < 2; s++)
+        for (int t = 0; t < 2; t++) {
+          const int m = e1[i][s], n = e1[i][1 - s], k = e1[j][t], l = e1[j][1 - t];
+          const int mnl = 9 * m + 3 * n + l;
+          double dxy = -mref[k] * im.ddH[27 * k + mnl];
+          if (k == 2) dxy += im.hdH[mnl];
+          acc += sg[s] * sg[t] * dxy;
         }
       B[6 * (3 + i) + 3 + j] = 0.25 * c * acc;
     }

@@ -131,7 +131,9 @@ static void test_stokes_flow(void **state) {
 }
 
 /* Reciprocity: the image of x <- y is that of y <- x transposed, radii
- * exchanged: the same closed forms evaluated twice, so round-off. */
+ * exchanged. V <- tau is computed as the source curl, Omega <- F as the
+ * receiver curl: two different closed forms of the same entries, equal to
+ * round-off of the block's largest entry. */
 static void test_reciprocity(void **state) {
   (void)state;
   const double p[3] = {0.2, 0.1, 1.9}, q[3] = {-1.0, 2.0, 3.1}, a = 1.3, b = 0.7;
@@ -236,7 +238,9 @@ static void test_rotation_translation(void **state) {
     assert_true(oyx > 0);
     assert_close(oyx, want, 1e-12, 0);
     assert_close(V[3][1] * k, -want, 1e-12, 0);
-    assert_close(V[0][4], V[4][0], 1e-13, 0);
+    /* reciprocity through two different closed forms: the coupling is (a/h)^3
+     * below the image terms it is summed from, so round-off grows as h^3 */
+    assert_close(V[0][4], V[4][0], 1e-15 * h * h * h, 0);
     if (prev > 0) assert_close(prev / oyx, 16.0, 1e-10, 0); /* h^-4 */
     prev = oyx;
     for (int r = 3; r < 6; r++) assert_close(V[r][2], 0.0, 0, 1e-15);
