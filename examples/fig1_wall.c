@@ -8,7 +8,10 @@
  * level. Each point starts straight along +x at height h and runs period
  * by period until U changes by less than --converge; it also records the
  * drift across the field (y) and towards or away from the wall (z).
- * Writes <out-dir>/fig1_wall.csv and plots it with fig1_wall.gp. */
+ * Writes <out-dir>/fig1_wall.csv and fig1_wall_ratio.csv (U over the
+ * unbounded U), prints the latter, and plots fig1_wall.png with
+ * docs/figures/fig1_wall.gp. */
+#include "plot.h"
 #include "support.h"
 #include "sweep.h"
 
@@ -242,14 +245,15 @@ int main(int argc, char **argv) {
   p.min_periods = 3;
   p.max_periods = 6; /* the swimmer drifts off its height: U of the first periods */
   p.converge = 1e-4;
-  const char *out_dir = "docs/figures";
+  const char *out_dir = "docs/figures", *gp = "docs/figures/fig1_wall.gp";
   int fresh = 0, no_plot = 0;
   ex_sweep sw = {0};
   const ex_opt opts[] = {
       {"jobs", EX_INT, &sw.jobs, .help = "worker processes", .deflt = "online CPUs", .min = 1,
        .max = 256, .bounds = EX_GE_MIN | EX_LE_MAX},
       {"out-dir", EX_STRING, &out_dir, .arg = "DIR",
-       .help = "where fig1_wall.csv goes (and fig1_wall.gp is read from)"},
+       .help = "where fig1_wall.csv, fig1_wall_ratio.csv and fig1_wall.png go"},
+      {"gp", EX_STRING, &gp, .arg = "FILE", .help = "gnuplot script"},
       {"sp", EX_DOUBLES, p.sp, .count = &p.n_sp, .max_count = MAX_SP, .distinct = 1,
        .help = "sperm numbers of the Fig. 1 curves", .deflt = "11 values from 1 to 12",
        EX_POSITIVE},
@@ -304,6 +308,7 @@ int main(int argc, char **argv) {
   if (report(&p, &sw, out_dir) != 0) return 1;
   printf("points = %zu\nfailed = %zu\nwall_s = %.1f\ncsv = %s\n", sum.total, sum.failed,
          sum.wall_s, csv);
-  if (!no_plot && ex_plot(out_dir, "fig1_wall.gp") != 0) return 1;
+  const ex_plot_var vars[] = {{"dir", out_dir, 0}, {NULL, NULL, 0}};
+  if (!no_plot && ex_plot("fig1_wall", gp, vars) != 0) return 1;
   return 0;
 }
