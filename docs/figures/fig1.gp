@@ -29,17 +29,27 @@ u_lo = STATS_max
 stats csv using (column(1) == sp_hi ? ok('forces') : NaN) every ::1 nooutput
 u_hi = STATS_max
 
+# the largest sample of each curve, labelled
+stats csv using 1:(ok('forces')) every ::1 nooutput
+pk_f = STATS_max_y
+pk_f_sp = STATS_pos_max_y
+stats csv using 1:(ok('full')) every ::1 nooutput
+pk_u = STATS_max_y
+pk_u_sp = STATS_pos_max_y
+
 set multiplot
+set label 1 sprintf("%.5f at S_p = %g", pk_f, pk_f_sp) at pk_f_sp, pk_f right offset -1.2,0.2 font ",10" tc rgb '#1f4e9c'
+set label 2 sprintf("%.5f at S_p = %g", pk_u, pk_u_sp) at pk_u_sp + 0.55, pk_u left font ",10" tc rgb '#b22222'
 set title "Single swimmer, planar field: M_n = 16, h_0 = 1.16, R/L = 0.129, N = 15"
-set key at graph 0.98, graph 0.3 right top box opaque
+set key at graph 0.98, graph 0.3 right top box opaque font ",11"
 set grid
-set xlabel "S_p"
-set ylabel "U = V / (L {/Symbol w})"
+set xlabel "sperm number S_p (25)"
+set ylabel "U = V / (L {/Symbol w}), sphere speed along -x"
 set xrange [0:*]
 set yrange [0:*]
 set format y "%.3f"
 plot csv using 1:(ok('forces')) every ::1 with linespoints lw 2 pt 5 ps 1.3 lc rgb '#1f4e9c' \
-         title "FCM monopoles only", \
+         title "FCM monopoles: V, {/Symbol W} from forces", \
      csv using 1:(ok('full')) every ::1 with linespoints lw 2 pt 2 ps 1.8 lc rgb '#b22222' \
          title "full FCM (forces, torques, stresslets)", \
      csv using 1:(nc('forces')) every ::1 with points pt 6 ps 2.2 lc rgb 'black' \
@@ -47,6 +57,7 @@ plot csv using 1:(ok('forces')) every ::1 with linespoints lw 2 pt 5 ps 1.3 lc r
      csv using 1:(nc('full')) every ::1 with points pt 6 ps 2.2 lc rgb 'black' notitle
 
 # inset: log-log
+unset label
 set origin 0.56, 0.36
 set size 0.41, 0.5
 unset title
