@@ -13,9 +13,14 @@ cc = meson.get_compiler('c')
 fs = import('fs')
 
 m_dep = cc.find_library('m', required : true)
-fftw_dep = dependency('fftw3')
 blas_dep = dependency('openblas')
-ms_deps = [m_dep, fftw_dep, blas_dep]
+ms_deps = [m_dep, blas_dep]
+# The periodic (spectral FCM) backend needs FFTW: built when it is found.
+fftw_dep = dependency('fftw3', required : get_option('periodic'))
+ms_have_spectral = fftw_dep.found()
+if ms_have_spectral
+  ms_deps += fftw_dep
+endif
 
 # OpenMP kernels; FFTW's OpenMP build (libfftw3_omp) shares the same thread
 # pool, where libfftw3_threads would start a second one.
@@ -27,8 +32,9 @@ if ms_have_openmp
   # Debian's libfftw3_omp is built against gcc's libgomp: with another
   # compiler's runtime (clang: libomp) the process would load two.
   fftw_omp_dep = cc.find_library('fftw3_omp', required : false)
-  if cc.get_id() == 'gcc' and fftw_omp_dep.found() and cc.has_function('fftw_planner_nthreads',
-      dependencies : [fftw_omp_dep, fftw_dep, omp_dep], prefix : '#include <fftw3.h>')
+  if (ms_have_spectral and cc.get_id() == 'gcc' and fftw_omp_dep.found() and
+      cc.has_function('fftw_planner_nthreads', dependencies : [fftw_omp_dep, fftw_dep, omp_dep],
+                      prefix : '#include <fftw3.h>'))
     ms_deps += fftw_omp_dep
     ms_have_fftw_omp = true
   endif
@@ -44,6 +50,7 @@ if get_option('default_library') != 'static'
 endif
 subdir('python')
 subdir('docs')
+subdir('tests/support')
 subdir('examples')
 if get_option('tests')
   subdir('tests')

@@ -21,19 +21,18 @@
  *   cross  the same suspensions through the public API with the unbounded
  *          backend (closed-form pair sums, no images) against the periodic
  *          one, forces and torques levels: where the grid starts to pay.
- * Links the static library (internal entry points). Single-threaded.
- * The lattice sums below are the same independent reference as the tests'. */
+ * Links the static library (internal entry points). Single-threaded. The
+ * lattice sums are the tests' independent reference (tests/support). */
 #include "clock.h"
+#include "fcm_spectral.h"
+#include "lattice_sums.h"
 #include "options.h"
 #include "threads.h"
-#include "fcm_spectral.h"
 
 #include <fftw3.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include "../tests/lattice_sums.h"
 
 /* deterministic uniform in [0, 1) (64-bit LCG, top 53 bits) */
 static double urand(unsigned long long *s) {

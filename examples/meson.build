@@ -26,10 +26,15 @@ if get_option('examples')
     ex_programs += {e : executable(e, e + '.c', dependencies : [ex_support_dep, magswim_dep],
                                    install : false)}
   endforeach
-  foreach e : ['bench_forces', 'bench_fcm', 'bench_spectral', 'bench_parallel']
+  foreach e : ['bench_forces', 'bench_fcm', 'bench_parallel']
     ex_programs += {e : executable(e, e + '.c', link_with : ex_common,
                                    dependencies : magswim_static_dep, install : false)}
   endforeach
+  if ms_have_spectral
+    ex_programs += {'bench_spectral' : executable('bench_spectral', 'bench_spectral.c',
+      link_with : ex_common, dependencies : [magswim_static_dep, ms_test_support_dep],
+      install : false)}
+  endif
   # The main job installed as the command magswim-swim (docs/swim.md); its
   # rpath finds the library in the same prefix.
   executable('magswim-swim', 'swim.c', dependencies : [ex_support_dep, magswim_dep],

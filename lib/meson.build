@@ -1,17 +1,13 @@
-# One compilation unit per concern. Units still under construction are picked
-# up when their file exists, so parallel work can land one unit at a time.
-ms_sources = files('status.c', 'internal.c', 'field.c', 'swimmer.c')
-foreach u : ['magnetics', 'elastica', 'fcm_kernels', 'fcm_unbounded', 'fcm_spectral',
-             'fluid', 'farfield', 'stepper', 'stepper_explicit', 'stepper_implicit',
-             'checkpoint', 'stiffness']
-  if fs.is_file(u + '.c')
-    ms_sources += files(u + '.c')
-  endif
-endforeach
-ms_sources += files('fcm_wall.c')
+# One compilation unit per concern, listed: a missing source is an error.
+ms_sources = files('status.c', 'internal.c', 'field.c', 'swimmer.c', 'magnetics.c', 'elastica.c',
+                   'fcm_kernels.c', 'fcm_unbounded.c', 'fcm_wall.c', 'fluid.c', 'farfield.c',
+                   'stepper.c', 'stepper_explicit.c', 'stepper_implicit.c', 'checkpoint.c',
+                   'stiffness.c')
 
 ms_c_args = ['-DMS_BUILDING_LIBRARY']
-if fs.is_file('fcm_spectral.c')
+# The periodic backend is built when FFTW is found (meson option periodic).
+if ms_have_spectral
+  ms_sources += files('fcm_spectral.c')
   ms_c_args += ['-DMS_HAVE_SPECTRAL']
 endif
 if ms_have_openmp

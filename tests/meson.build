@@ -5,32 +5,32 @@ cmocka_dep = dependency('cmocka')
 test_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP', 'OPENBLAS_NUM_THREADS' : '1',
                         'OMP_NUM_THREADS' : '1', 'OMP_WAIT_POLICY' : 'passive'})
 
-# Unit test programs (default suite), one source each.
-foreach t : ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',
-             'fcm_unbounded', 'fcm_levels', 'fcm_spectral', 'farfield', 'stepper',
-             'farfield_swimmer', 'fluid_messages', 'pair', 'parallel', 'units',
-             'reliability']
-  exe = executable('test_' + t, 'test_' + t + '.c',
-                   dependencies : [magswim_static_dep, cmocka_dep])
+# Unit test programs (default suite), one source each; they link the
+# static library and the tests' support library (tests/support).
+test_deps = [magswim_static_dep, ms_test_support_dep, cmocka_dep]
+unit_tests = ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',
+              'fcm_unbounded', 'fcm_levels', 'farfield', 'stepper', 'farfield_swimmer',
+              'fluid_messages', 'pair', 'parallel', 'units', 'reliability', 'fcm_wall']
+slow_tests = []
+if ms_have_spectral
+  unit_tests += ['fcm_spectral']
+  slow_tests += ['fcm_spectral_slow']
+endif
+foreach t : unit_tests
+  exe = executable('test_' + t, 'test_' + t + '.c', dependencies : test_deps)
   test(t, exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
 endforeach
 
-# The wall backend's tests (listed explicitly).
-exe = executable('test_fcm_wall', 'test_fcm_wall.c', dependencies : [magswim_static_dep, cmocka_dep])
-test('fcm_wall', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
-
 # Long validations: `meson test --suite slow`; excluded from the default run.
-foreach t : ['fcm_spectral_slow']
-  exe = executable('test_' + t, 'test_' + t + '.c',
-                   dependencies : [magswim_static_dep, cmocka_dep])
+foreach t : slow_tests
+  exe = executable('test_' + t, 'test_' + t + '.c', dependencies : test_deps)
   test(t, exe, suite : ['slow'], protocol : 'tap', env : test_env, timeout : 3600)
 endforeach
 
 add_test_setup('default', exclude_suites : ['slow'], is_default : true)
 
 # Threads: concurrent scenes against sequential ones (needs pthreads).
-exe = executable('test_threads', 'test_threads.c',
-  dependencies : [magswim_static_dep, cmocka_dep, dependency('threads')])
+exe = executable('test_threads', 'test_threads.c', dependencies : test_deps + dependency('threads'))
 test('threads', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
 
 # The examples' support library: its sweeps and option parser, linked, and
@@ -38,7 +38,7 @@ test('threads', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout
 if get_option('examples')
   foreach t : ['sweep', 'options']
     exe = executable('test_' + t, 'test_' + t + '.c',
-                     dependencies : [ex_support_dep, magswim_static_dep, cmocka_dep])
+                     dependencies : [ex_support_dep] + test_deps)
     test(t, exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
   endforeach
   python = find_program('python3')

@@ -7,13 +7,7 @@ version_conf.set_quoted('MS_VERSION_STRING', meson.project_version())
 version_h = configure_file(input : 'version.h.in', output : 'version.h',
                            configuration : version_conf)
 
-ms_public_headers = files(
-  'magswim.h', 'export.h', 'status.h', 'field.h', 'swimmer.h',
-)
-foreach h : ['fluid.h', 'stepper.h', 'farfield.h']
-  if fs.is_file(h)
-    ms_public_headers += files(h)
-  endif
-endforeach
+ms_public_headers = files('magswim.h', 'export.h', 'status.h', 'field.h', 'swimmer.h', 'fluid.h',
+                          'stepper.h', 'farfield.h')
 install_headers(ms_public_headers, version_h, subdir : 'magswim')
 ms_inc = include_directories('..', '.')

@@ -1,9 +1,11 @@
-/* The exact periodic FCM response by lattice sums over wave vectors, with
- * no grid: the independent reference of the spectral backend's tests and
- * benchmark. Needs lib/fcm_spectral.h (the envelope widths), <math.h>,
- * <stdlib.h>, <string.h>. lattice_apply returns 0 when out of memory. */
-#ifndef MS_TEST_LATTICE_SUMS_H
-#define MS_TEST_LATTICE_SUMS_H
+/* Exact periodic FCM by lattice sums; see lattice_sums.h. */
+#include "lattice_sums.h"
+
+#include "fcm_spectral.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -13,9 +15,9 @@
  * f_k = sum_j e^{-i k.Y_j} (F_j Delta_j,k + i (G_j k) Xi_j,k), u_k as the
  * library's Stokes solve, then V = (1/V) sum_k u_k Delta_k e^{i k.Y},
  * D_cl = (1/V) sum_k Re(u_c e^{i k.Y} (-i k_l)) Xi_k, Omega and E from D. */
-static int lattice_apply(size_t n, const double *rad, const double box[3], double eta,
-                         const double *Y, const double *F, const double *T, const double *S,
-                         double *V, double *O, double *E) {
+int lattice_apply(size_t n, const double *rad, const double box[3], double eta, const double *Y,
+                  const double *F, const double *T, const double *S, double *V, double *O,
+                  double *E) {
   double smin = INFINITY;
   for (size_t i = 0; i < n; i++) smin = fmin(smin, ms__sigma_xi(rad[i]));
   double kmax = 7.0 / smin; /* the slowest factor exp(-(k sigma_X)^2) < 5e-22 beyond */
@@ -62,8 +64,8 @@ static int lattice_apply(size_t n, const double *rad, const double box[3], doubl
           ph[4 * j + 2] = dh;
           ph[4 * j + 3] = xh;
           for (int q = 0; q < 3; q++) {
-            double gk = G[9 * j + 3 * q] * k[0] + G[9 * j + 3 * q + 1] * k[1] +
-                        G[9 * j + 3 * q + 2] * k[2];
+            double gk =
+                G[9 * j + 3 * q] * k[0] + G[9 * j + 3 * q + 1] * k[1] + G[9 * j + 3 * q + 2] * k[2];
             double re = (F ? F[3 * j + q] : 0) * dh, im = gk * xh;
             /* (re + i im) e^{-i arg} */
             fr[q] += re * cr + im * ci;
@@ -102,16 +104,27 @@ static int lattice_apply(size_t n, const double *rad, const double box[3], doubl
 }
 
 /* Orthonormal symmetric traceless basis (as the library's, rebuilt here). */
-static void sbasis(int a, double B[9]) {
+void sbasis(int a, double B[9]) {
   const double r2 = sqrt(0.5), r6 = 1 / sqrt(6.0);
   memset(B, 0, 9 * sizeof(double));
   switch (a) {
-  case 0: B[0] = r2; B[4] = -r2; break;
-  case 1: B[0] = r6; B[4] = r6; B[8] = -2 * r6; break;
-  case 2: B[1] = B[3] = r2; break;
-  case 3: B[2] = B[6] = r2; break;
-  default: B[5] = B[7] = r2; break;
+    case 0:
+      B[0] = r2;
+      B[4] = -r2;
+      break;
+    case 1:
+      B[0] = r6;
+      B[4] = r6;
+      B[8] = -2 * r6;
+      break;
+    case 2:
+      B[1] = B[3] = r2;
+      break;
+    case 3:
+      B[2] = B[6] = r2;
+      break;
+    default:
+      B[5] = B[7] = r2;
+      break;
   }
 }
-
-#endif
