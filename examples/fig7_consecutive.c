@@ -52,7 +52,7 @@ int main(int argc, char **argv) {
     const char *fn = pair_field_name(f ? MS_FIELD_ROTATING : MS_FIELD_PLANAR);
     const double U = iso[f].U_inf;
     printf("# %s: d_mid  d_mid/L  U_front/Uinf  U_rear/Uinf  mean/Uinf  diff/Uinf  2|(30)|/Uinf  "
-           "diff/(30)  lateral/Uinf  min_gap\n",
+           "diff/(30)  U_rel_yz/Uinf  min_gap\n",
            fn);
     int rear_faster = 1, nfar = 0;
     double max_mean_dev = 0, max_dev = 0, r_min = INFINITY, r_max = -INFINITY, reach = NAN;

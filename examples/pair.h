@@ -99,15 +99,17 @@ void pair_point_default(pair_point *p);
 typedef struct pair_result {
   double U[2];      /* speed along -x of each sphere */
   double U_par;     /* repulsion: half the rate of change of the separation */
-  double U_away[2]; /* each swimmer's own displacement rate along the
-                       separation, away from the other (sum 2 U_par) */
+  double U_away[2]; /* CSV U_r0, U_r1: each swimmer's own displacement rate
+                       along the separation, away from the other (sum 2 U_par) */
   double U_perp;    /* side by side: half the window mean of h dtheta/dt */
-  double U_tan[2];  /* each swimmer's own tangential rate in the yz plane,
-                       in the sense of increasing theta (sum 2 U_perp) */
+  double U_tan[2];  /* CSV U_theta0, U_theta1: each swimmer's own rate in the
+                       yz plane normal to the separation, in the sense of
+                       increasing theta (sum 2 U_perp) */
   double U_hann[2], U_par_hann, U_perp_hann; /* Hann-weighted means over the window */
-  double lateral;                            /* half the rate of the relative displacement normal to
-                                                the initial separation: along x side by side (half
-                                                the speed difference), in yz one behind the other */
+  double lateral;                            /* CSV U_rel_x_or_yz: half the rate of the relative
+                                                displacement normal to the initial separation:
+                                                along x side by side (half the speed difference),
+                                                its size in yz one behind the other */
   double sep_mid, sep_a, sep_b; /* separation at the middle, start, end of the window */
   double U_half[2], U_par_half, U_perp_half; /* the same over the first half-window */
   double U_pre[2], U_par_pre; /* the last pre-window field period (transient check) */

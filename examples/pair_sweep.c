@@ -6,7 +6,7 @@
 
 const char pair_sweep_header[] =
     "layout,field,coupling,level,tol,sep0,"
-    "sep_mid,U0,U1,U_par,U_away0,U_away1,U_perp,U_tan0,U_tan1,lateral,"
+    "sep_mid,U0,U1,U_par,U_r0,U_r1,U_perp,U_theta0,U_theta1,U_rel_x_or_yz,"
     "U0_half,U1_half,U_par_half,U_perp_half,U0_pre,U1_pre,U_par_pre,"
     "U_inf,pred_par,pred_perp,pred_diff,window_T,turn,phase_miss,min_gap,sep_a,sep_b,"
     "steps,rejected,max_length_error,wall_s,U0_hann,U1_hann,U_par_hann,U_perp_hann,status";

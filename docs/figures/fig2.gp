@@ -4,8 +4,8 @@
 # (a) repulsion U_par / U_inf against h / L, with (27); (b) the same on log-log
 # axes; (c) the two swimmers' speeds / U_inf; (d) their common sideways drift
 # along -y / U_inf (log-log; the pair does not turn, theta = pi/2, so the
-# direction of increasing theta is -y: swimmer 1 moves along -y at U_tan1,
-# swimmer 0 along +y at U_tan0). h is the sphere-sphere distance at the
+# direction of increasing theta is -y: swimmer 1 moves along -y at U_theta1,
+# swimmer 0 along +y at U_theta0). h is the sphere-sphere distance at the
 # middle of each averaging window.
 if (!exists("csv")) csv = 'docs/figures/fig2.csv'
 if (!exists("outdir")) outdir = 'docs/figures'
@@ -23,7 +23,7 @@ ymax = 1.25 * STATS_max
 far = 1.5 * (2 * R + L + 0.2) / L    # the paper's h >= 1.5 (2R + L + l)
 h_of = 'column("sep_mid") / L'
 # velocity along -y of the pair, mean of the two swimmers, / U_inf
-drift = '(column("U_tan1") - column("U_tan0")) / 2 / column("U_inf")'
+drift = '(column("U_theta1") - column("U_theta0")) / 2 / column("U_inf")'
 stats csv using (sel(@h_of)):(sel(@drift)) nooutput
 near_h = STATS_min_x
 near_drift = STATS_max_y
