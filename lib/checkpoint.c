@@ -56,59 +56,67 @@ static uint64_t fingerprint(const ms_stepper *s) {
   return h;
 }
 
-/* The state as a list of (pointer, bytes) pieces, in file order. */
-typedef struct {
-  void *ptr;
-  size_t bytes;
-} piece;
+/* The state as (pointer, bytes) pieces, in file order, handed one by one
+ * to a visitor: one list serves the file, the size and the snapshots. */
+typedef struct visitor {
+  unsigned char *buf; /* NULL: only count */
+  size_t off;
+  int load; /* 0: state -> buf; 1: buf -> state */
+} visitor;
 
-static size_t state_pieces(ms_stepper *s, piece *out) {
-  size_t np = s->np, nd = s->ndof, k = 0;
-  int imp = s->p.method == MS_METHOD_IMPLICIT;
-  piece list[] = {
-      {&s->t, sizeof s->t},
-      {&s->dt, sizeof s->dt},
-      {&s->last_h, sizeof s->last_h},
-      {&s->steps, sizeof s->steps},
-      {&s->rhs_evals, sizeof s->rhs_evals},
-      {&s->jac_builds, sizeof s->jac_builds},
-      {&s->rejected, sizeof s->rejected},
-      {&s->max_len_err, sizeof s->max_len_err},
-      {&s->max_rotation, sizeof s->max_rotation},
-      {&s->max_tension, sizeof s->max_tension},
-      {s->pos, 3 * np * sizeof(double)},
-      {s->axes, 9 * np * sizeof(double)},
-      {s->prev_pos, 3 * np * sizeof(double)},
-      {s->prev_axes, 9 * np * sizeof(double)},
-      {s->prev_vel, 3 * np * sizeof(double)},
-      {s->prev_rot, 3 * np * sizeof(double)},
-      {s->inc, nd * sizeof(double)},
-      {s->inc2, nd * sizeof(double)},
-      {&s->last_h2, sizeof s->last_h2},
-      {&s->h_next, sizeof s->h_next},
-      {&s->hist, sizeof s->hist},
-      {s->vel, 3 * np * sizeof(double)},
-      {s->rot, 3 * np * sizeof(double)},
-      {&s->have_kmag, sizeof s->have_kmag},
-      {&s->kmag_age, sizeof s->kmag_age},
-      {imp ? s->Kmag : NULL, imp ? nd * nd * sizeof(double) : 0},
-  };
-  for (size_t i = 0; i < sizeof list / sizeof list[0]; i++)
-    if (list[i].bytes) {
-      if (out) out[k] = list[i];
-      k++;
-    }
-  return k;
+static void visit(visitor *v, void *ptr, size_t bytes) {
+  if (!bytes) return;
+  if (v->buf) {
+    if (v->load)
+      memcpy(ptr, v->buf + v->off, bytes);
+    else
+      memcpy(v->buf + v->off, ptr, bytes);
+  }
+  v->off += bytes;
 }
 
-#define MAX_PIECES 32
+/* Every piece of the state; the cached magnetic Jacobian only with
+ * with_kmag (a step never overwrites it in place: see Kmag_spare). */
+static void visit_state(ms_stepper *s, visitor *v, int with_kmag) {
+  size_t np = s->np, nd = s->ndof;
+  int imp = s->p.method == MS_METHOD_IMPLICIT;
+  visit(v, &s->t, sizeof s->t);
+  visit(v, &s->dt, sizeof s->dt);
+  visit(v, &s->last_h, sizeof s->last_h);
+  visit(v, &s->steps, sizeof s->steps);
+  visit(v, &s->rhs_evals, sizeof s->rhs_evals);
+  visit(v, &s->jac_builds, sizeof s->jac_builds);
+  visit(v, &s->rejected, sizeof s->rejected);
+  visit(v, &s->max_len_err, sizeof s->max_len_err);
+  visit(v, &s->max_rotation, sizeof s->max_rotation);
+  visit(v, &s->max_tension, sizeof s->max_tension);
+  visit(v, s->pos, 3 * np * sizeof(double));
+  visit(v, s->axes, 9 * np * sizeof(double));
+  visit(v, s->prev_pos, 3 * np * sizeof(double));
+  visit(v, s->prev_axes, 9 * np * sizeof(double));
+  visit(v, s->prev_vel, 3 * np * sizeof(double));
+  visit(v, s->prev_rot, 3 * np * sizeof(double));
+  visit(v, s->inc, nd * sizeof(double));
+  visit(v, s->inc2, nd * sizeof(double));
+  visit(v, &s->last_h2, sizeof s->last_h2);
+  visit(v, &s->h_next, sizeof s->h_next);
+  visit(v, &s->hist, sizeof s->hist);
+  visit(v, s->vel, 3 * np * sizeof(double));
+  visit(v, s->rot, 3 * np * sizeof(double));
+  visit(v, &s->have_kmag, sizeof s->have_kmag);
+  visit(v, &s->kmag_age, sizeof s->kmag_age);
+  if (imp && with_kmag) visit(v, s->Kmag, nd * nd * sizeof(double));
+}
+
+static size_t state_bytes(ms_stepper *s, int with_kmag) {
+  visitor v = {NULL, 0, 0};
+  visit_state(s, &v, with_kmag);
+  return v.off;
+}
 
 size_t ms_stepper_state_size(const ms_stepper *s) {
   if (!s) return 0;
-  piece pcs[MAX_PIECES];
-  size_t n = state_pieces((ms_stepper *)s, pcs), total = CK_HEADER + 8;
-  for (size_t i = 0; i < n; i++) total += pcs[i].bytes;
-  return total;
+  return CK_HEADER + state_bytes((ms_stepper *)s, 1) + 8;
 }
 
 ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len) {
@@ -123,13 +131,9 @@ ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len) {
   memcpy(b + 12, &bom, 4);
   memcpy(b + 16, &total, 8);
   memcpy(b + 24, &fp, 8);
-  size_t off = CK_HEADER;
-  piece pcs[MAX_PIECES];
-  size_t n = state_pieces((ms_stepper *)s, pcs);
-  for (size_t i = 0; i < n; i++) {
-    memcpy(b + off, pcs[i].ptr, pcs[i].bytes);
-    off += pcs[i].bytes;
-  }
+  visitor v = {b + CK_HEADER, 0, 0};
+  visit_state((ms_stepper *)s, &v, 1);
+  size_t off = CK_HEADER + v.off;
   uint64_t sum = fnv1a(FNV_SEED, b, off);
   memcpy(b + off, &sum, 8);
   return MS_OK;
@@ -207,42 +211,28 @@ ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len) {
   /* a checksum only proves the bytes are those written: check that they
    * describe a state this stepper can continue from, and put the old state
    * back if not */
-  ms__stepper_snapshot(s, s->snapshot, 0);
-  size_t off = CK_HEADER;
-  piece pcs[MAX_PIECES];
-  size_t n = state_pieces(s, pcs);
-  for (size_t i = 0; i < n; i++) {
-    memcpy(pcs[i].ptr, b + off, pcs[i].bytes);
-    off += pcs[i].bytes;
-  }
+  visitor keep = {s->snapshot, 0, 0};
+  visit_state(s, &keep, 1);
+  visitor v = {(unsigned char *)b + CK_HEADER, 0, 1};
+  visit_state(s, &v, 1);
   st = plausible(s);
   if (st != MS_OK) {
-    ms__stepper_snapshot(s, s->snapshot, 1);
+    keep.off = 0;
+    keep.load = 1;
+    visit_state(s, &keep, 1);
     return st;
   }
   ms__stepper_scatter(s); /* the swimmers follow the restored state */
   return MS_OK;
 }
 
-/* Raw copies of the state pieces, for rolling a failed step back. */
-size_t ms__stepper_snapshot_size(ms_stepper *s) {
-  piece pcs[MAX_PIECES];
-  size_t n = state_pieces(s, pcs), total = 0;
-  for (size_t i = 0; i < n; i++) total += pcs[i].bytes;
-  return total;
-}
+/* The snapshot buffer holds the whole state (a restore that fails puts it
+ * all back); a step's snapshot leaves the magnetic Jacobian out. */
+size_t ms__stepper_snapshot_size(ms_stepper *s) { return state_bytes(s, 1); }
 
 void ms__stepper_snapshot(ms_stepper *s, void *buf, int restore) {
-  piece pcs[MAX_PIECES];
-  size_t n = state_pieces(s, pcs), off = 0;
-  unsigned char *b = buf;
-  for (size_t i = 0; i < n; i++) {
-    if (restore)
-      memcpy(pcs[i].ptr, b + off, pcs[i].bytes);
-    else
-      memcpy(b + off, pcs[i].ptr, pcs[i].bytes);
-    off += pcs[i].bytes;
-  }
+  visitor v = {buf, 0, restore};
+  visit_state(s, &v, 0);
 }
 
 ms_status ms_stepper_checkpoint_write(ms_stepper *s, const char *path) {

@@ -568,4 +568,24 @@ int ms__mag_last_iterations(const ms__mag *m) { return m ? m->last_iter : 0; }
 
 int ms__mag_last_indefinite(const ms__mag *m) { return m ? m->last_indef : 0; }
 
+size_t ms__mag_warm_pieces(ms__mag *m, void *ptr[3], size_t bytes[3]) {
+  int dense = m->par.solver == MS__MAG_DENSE || (m->par.solver == MS__MAG_AUTO && m->use_dense);
+  if (dense || m->nm == 0) return 0;
+  ptr[0] = m->y;
+  bytes[0] = 3 * m->nm * sizeof(double);
+  ptr[1] = m->Hy;
+  bytes[1] = sizeof m->Hy;
+  ptr[2] = &m->have_y;
+  bytes[2] = sizeof m->have_y;
+  return 3;
+}
+
+int ms__mag_warm_valid(const ms__mag *m) {
+  if (m->have_y != 0 && m->have_y != 1) return 0;
+  if (!ms__finite3(m->Hy)) return 0;
+  for (size_t i = 0; i < 3 * m->nm; i++)
+    if (!isfinite(m->y[i])) return 0;
+  return 1;
+}
+
 const char *ms__mag_error(const ms__mag *m) { return m ? m->msg : "magnetics handle is NULL"; }

@@ -62,6 +62,15 @@ int ms__mag_last_iterations(const ms__mag *m);
  * Bunch-Kaufman factorisation instead of Cholesky, else 0. */
 int ms__mag_last_indefinite(const ms__mag *m);
 
+/* The state a solve starts from, which belongs to the state of whoever
+ * steps the dipoles: the iterative solver's warm start (the last solution,
+ * its field, whether there is one), as up to 3 (pointer, bytes) pieces
+ * into ptr / bytes; 0 pieces when the dense solver is in use (its results
+ * do not depend on them). ms__mag_warm_valid says whether the pieces hold
+ * a possible warm start (finite, flag 0 or 1), after they were overwritten. */
+size_t ms__mag_warm_pieces(ms__mag *m, void *ptr[3], size_t bytes[3]);
+int ms__mag_warm_valid(const ms__mag *m);
+
 /* Explanation of the last failure ("" if none). */
 const char *ms__mag_error(const ms__mag *m);
 

@@ -87,7 +87,7 @@ void ms_stepper_destroy(ms_stepper *s) {
   double *bufs[] = {s->scene.radius, s->scene.chi, s->penalty, s->pos, s->axes, s->prev_pos,
                     s->prev_axes, s->prev_vel, s->prev_rot, s->inc, s->inc2, s->vel, s->rot, s->force,
                     s->torque, s->gen, s->w, s->tpos, s->taxes, s->xpos, s->xaxes, s->M, s->K,
-                    s->Kmag, s->J, s->u, s->du, s->res, s->u_hist, s->pred, s->u_try, s->res_try, s->fd_plus, s->fd_minus};
+                    s->Kmag, s->Kmag_spare, s->J, s->u, s->du, s->res, s->u_hist, s->pred, s->u_try, s->res_try, s->fd_plus, s->fd_minus};
   for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++) free(bufs[i]);
   free(s->scene.group);
   free(s->scene.first);
@@ -302,6 +302,7 @@ static ms_status create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
     s->M = alloc_doubles(nd * nd, &fail);
     s->K = alloc_doubles(nd * nd, &fail);
     s->Kmag = alloc_doubles(nd * nd, &fail);
+    s->Kmag_spare = alloc_doubles(nd * nd, &fail);
     s->J = alloc_doubles(nd * nd, &fail);
     s->Jf = malloc(nd * nd * sizeof(float));
     s->rf = malloc(nd * sizeof(float));
@@ -511,6 +512,42 @@ static ms_status check_time(ms_stepper *s, double t, const char *what) {
                   what, t, s->dt);
 }
 
+void ms__stepper_begin(ms_stepper *s) {
+  ms__stepper_snapshot(s, s->snapshot, 0);
+  s->kmag_guard = 1;
+  s->kmag_swapped = 0;
+}
+
+void ms__stepper_end(ms_stepper *s, ms_status st) {
+  s->kmag_guard = 0;
+  if (st == MS_OK) return;
+  uint64_t rhs = s->rhs_evals, jac = s->jac_builds, rej = s->rejected;
+  ms__stepper_snapshot(s, s->snapshot, 1);
+  s->rhs_evals = rhs;
+  s->jac_builds = jac;
+  s->rejected = rej;
+  if (s->kmag_swapped) { /* the last good magnetic Jacobian is in the spare buffer */
+    double *k = s->Kmag;
+    s->Kmag = s->Kmag_spare;
+    s->Kmag_spare = k;
+    s->kmag_swapped = 0;
+  }
+  ms__stepper_scatter(s);
+}
+
+/* One step of the method (adaptive: of at most h); a failure puts the whole
+ * state back as it was before the step. */
+static ms_status take(ms_stepper *s, double h) {
+  double c0 = ms__clock();
+  ms__stepper_begin(s);
+  ms_status st = s->p.method == MS_METHOD_EXPLICIT ? ms__step_explicit(s, h)
+                 : s->p.tol > 0                   ? ms__step_adaptive(s, h)
+                                                  : ms__step_implicit(s, h);
+  ms__stepper_end(s, st);
+  s->prof[MS__P_TOTAL] += ms__clock() - c0;
+  return st;
+}
+
 ms_status ms_stepper_step(ms_stepper *s) {
   if (!s) return MS_ERR_NULL;
   s->msg[0] = '\0';
@@ -518,12 +555,7 @@ ms_status ms_stepper_step(ms_stepper *s) {
     ms_status st = check_time(s, s->t + s->dt, "the time after the step");
     if (st != MS_OK) return st;
   }
-  double c0 = ms__clock();
-  ms_status st = s->p.method == MS_METHOD_EXPLICIT ? ms__step_explicit(s, s->dt)
-                  : s->p.tol > 0                   ? ms__step_adaptive(s, INFINITY)
-                                                   : ms__step_implicit(s, s->dt);
-  s->prof[MS__P_TOTAL] += ms__clock() - c0;
-  return st;
+  return take(s, s->p.tol > 0 ? INFINITY : s->dt);
 }
 
 ms_status ms_stepper_advance(ms_stepper *s, double t_end) {
@@ -547,9 +579,7 @@ ms_status ms_stepper_advance(ms_stepper *s, double t_end) {
       /* adaptive: never overshoot; a remainder below twice the next step is
        * split in two so the landing step stays within the ratio limit */
       double rem = t_end - s->t, lim = rem < 2 * s->h_next ? (rem <= s->h_next ? rem : rem / 2) : INFINITY;
-      double c0 = ms__clock();
-      ms_status st = ms__step_adaptive(s, lim);
-      s->prof[MS__P_TOTAL] += ms__clock() - c0;
+      ms_status st = take(s, lim);
       if (st != MS_OK) return st;
       if (t_end - s->t <= 1e-9 * s->h_next) s->t = t_end;
       if (s->progress) {
@@ -568,10 +598,7 @@ ms_status ms_stepper_advance(ms_stepper *s, double t_end) {
     } else if (rem < 2 * s->dt) {
       h = 0.5 * rem;
     }
-    double c0 = ms__clock();
-    ms_status st = s->p.method == MS_METHOD_EXPLICIT ? ms__step_explicit(s, h)
-                                                     : ms__step_implicit(s, h);
-    s->prof[MS__P_TOTAL] += ms__clock() - c0;
+    ms_status st = take(s, h);
     if (st != MS_OK) return st;
     if (last) s->t = t_end; /* land exactly */
     if (s->progress) {

@@ -162,6 +162,14 @@ static ms_status magnetic_jacobian(ms_stepper *s, double tn) {
   double H[3];
   ms_status st = ms_field_eval(s->field, tn, H);
   if (st != MS_OK) return ms__fail(s->msg, st, "field evaluation at t = %.17g failed", tn);
+  if (s->kmag_guard && !s->kmag_swapped) {
+    /* within a step: keep the last good Jacobian in the spare buffer */
+    double *k = s->Kmag;
+    s->Kmag = s->Kmag_spare;
+    s->Kmag_spare = k;
+    s->kmag_swapped = 1;
+  }
+  s->have_kmag = 0; /* until it is complete */
   zero_own_blocks(s, s->Kmag);
   double eps = 1e-6 * s->min_radius;
   for (size_t g = 0; g < s->nswim; g++) {
@@ -470,17 +478,6 @@ static ms_status attempt(ms_stepper *s, double h, double tol, double *err) {
   return MS_OK;
 }
 
-/* Puts the stepper back at the snapshot taken when the step began, keeping
- * the work counters. */
-static void roll_back(ms_stepper *s) {
-  uint64_t rhs = s->rhs_evals, jac = s->jac_builds, rej = s->rejected;
-  ms__stepper_snapshot(s, s->snapshot, 1);
-  s->rhs_evals = rhs;
-  s->jac_builds = jac;
-  s->rejected = rej;
-  ms__stepper_scatter(s);
-}
-
 static int retryable(ms_status st) {
   return st == MS_ERR_NOCONV || st == MS_ERR_UNSTABLE || st == MS_ERR_LENGTH ||
          st == MS_ERR_OVERLAP;
@@ -493,11 +490,9 @@ static int retryable(ms_status st) {
  * faster than the beat that no step of a beat-resolving size can follow. */
 #define MS_MAX_HALVINGS 12
 ms_status ms__step_implicit(ms_stepper *s, double h) {
+  /* a failure anywhere, after accepted pieces too, is undone by the driver
+   * (ms__stepper_end) */
   double t_end = s->t + h, cur = h, err;
-  /* the state needs saving only once a step is split: a whole step that
-   * fails has changed nothing, but pieces accepted before a later failure
-   * must be undone */
-  int saved = 0;
   while (1) {
     /* t_end - t may differ from the intended piece by an ulp: a remainder
      * below 1e-9 h belongs to this piece, never to a piece of its own */
@@ -505,10 +500,6 @@ ms_status ms__step_implicit(ms_stepper *s, double h) {
     int last = cur >= rem - 1e-9 * h;
     double piece = last ? rem : cur;
     if (!last && s->last_h > 0 && piece > 2 * s->last_h) piece = 2 * s->last_h;
-    if (!last && !saved) {
-      ms__stepper_snapshot(s, s->snapshot, 0);
-      saved = 1;
-    }
     ms_status st = attempt(s, piece, 0.0, &err);
     if (st == MS_OK) {
       if (last) {
@@ -521,7 +512,6 @@ ms_status ms__step_implicit(ms_stepper *s, double h) {
     s->rejected++;
     cur = 0.5 * piece;
     if (!retryable(st) || cur < h / (double)(1 << MS_MAX_HALVINGS)) {
-      if (saved) roll_back(s);
       if (retryable(st)) {
         char why[MS_MSG_LEN];
         snprintf(why, sizeof why, "%s", s->msg);
@@ -554,7 +544,6 @@ ms_status ms__step_adaptive(ms_stepper *s, double h_limit) {
   /* the smallest step: a 1e-12 of a period, and one the time can follow */
   double h_min = 1e-12 * s->period;
   if (fabs(s->t) / MS_TIME_STEPS_MAX > h_min) h_min = fabs(s->t) / MS_TIME_STEPS_MAX;
-  /* every attempt is a whole step, taken or not: nothing to roll back */
   while (1) {
     ms_status st = attempt(s, h, tol, &err);
     if (st == MS_OK && !(err > tol)) {

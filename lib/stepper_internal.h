@@ -101,6 +101,12 @@ struct ms_stepper {
   int m_split;                          /* M holds M_UU only, the fluid the frozen rest */
   int have_kmag;                        /* Kmag holds a magnetic Jacobian */
   uint64_t kmag_age;                    /* steps since it was computed */
+  /* a step that recomputes Kmag writes into the spare buffer and swaps, so
+   * that a failed step can put the last good one back (kmag_guard: inside
+   * a step; kmag_swapped: this step has swapped) */
+  double *Kmag_spare;
+  int kmag_guard, kmag_swapped;
+  double ck_step[2];                    /* checkpoints: the dt and tol a state was saved with */
   double *u, *du, *res, *u_hist, *pred, *u_try, *res_try; /* ndof */
   double *fd_plus, *fd_minus;           /* 3np */
   void *snapshot;                       /* state at the start of a step */
@@ -122,9 +128,17 @@ void ms__stepper_accept(ms_stepper *s, const double *pos, const double *axes, do
                         double len_err);
 
 /* Size of, and copy to (restore = 0) or from (restore = 1) a buffer of, the
- * whole integrator state, for rolling back a failed step. */
+ * integrator state without the cached magnetic Jacobian (which a step never
+ * overwrites in place, see Kmag_spare), for rolling back a failed step. */
 size_t ms__stepper_snapshot_size(ms_stepper *s);
 void ms__stepper_snapshot(ms_stepper *s, void *buf, int restore);
+
+/* Around a step, or a call that must not change the state: begin takes
+ * the snapshot; end with a failure status puts the whole state back, the
+ * magnetic Jacobian included, keeping the work counters, and writes it
+ * back into the swimmers (nothing with MS_OK). */
+void ms__stepper_begin(ms_stepper *s);
+void ms__stepper_end(ms_stepper *s, ms_status st);
 
 /* Writes the stepper's state back into the swimmers. */
 void ms__stepper_scatter(ms_stepper *s);

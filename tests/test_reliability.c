@@ -278,10 +278,83 @@ static void test_large_time_refused(void **state) {
   alarm(0);
 }
 
-int main(void) {
+/* A planar field through the callback, which a test can make fail: once
+ * armed, the next evaluation returns twice the field and the one after it
+ * a failure. The step that meets it has by then refreshed its cached
+ * magnetic Jacobian with the wrong field whenever that Jacobian was due. */
+typedef struct sabotage {
+  double H0, h0, omega;
+  int armed, calls;
+} sabotage;
+
+static ms_status sabotaged_field(double t, double H[3], void *user) {
+  sabotage *sb = user;
+  double f = 1.0;
+  if (sb->armed) {
+    if (sb->calls++ > 0) return MS_ERR_CALLBACK;
+    f = 2.0;
+  }
+  H[0] = -f * sb->H0;
+  H[1] = -f * sb->H0 * sb->h0 * cos(sb->omega * t);
+  H[2] = 0.0;
+  return MS_OK;
+}
+
+/* A failed implicit step changed the cached magnetic Jacobian (and its
+ * age): continuing after the failure differed from restoring the state
+ * saved before it and continuing (by 8.9e-16 in the attack's run). The
+ * failure now leaves the whole state as it was, so both continuations are
+ * the same to the bit, with fixed and with adaptive steps. Each round
+ * saves, fails one step, takes one good step, restores the save, takes the
+ * same good step and compares; 25 rounds pass the refresh of the cached
+ * Jacobian (every 20 steps) at least once. */
+static void test_failed_step_keeps_state(void **state) {
+  (void)state;
+  for (int adaptive = 0; adaptive < 2; adaptive++) {
+    scene_opts o;
+    opts_default(&o);
+    o.tol = adaptive ? 1e-4 : 0.0;
+    ms_swimmer_params sp;
+    ms_field_params fp;
+    scene_params(&o, &sp, &fp);
+    sabotage sb = {fp.H0, fp.h0, fp.omega, 0, 0};
+    o.field.kind = MS_FIELD_CALLBACK;
+    o.field.callback = sabotaged_field;
+    o.field.user = &sb;
+    scene s;
+    scene_make(&s, &o);
+    for (int i = 0; i < 5; i++) assert_status(ms_stepper_step(s.st), MS_OK);
+    size_t len;
+    for (int round = 0; round < 25; round++) {
+      unsigned char *before = state_bytes(s.st, &len);
+      sb.armed = 1;
+      sb.calls = 0;
+      assert_status(ms_stepper_step(s.st), MS_ERR_CALLBACK);
+      sb.armed = 0;
+      /* the state is the saved one, apart from the work counters */
+      assert_status(ms_stepper_step(s.st), MS_OK);
+      double *p1 = positions(&s);
+      double t1 = ms_stepper_time(s.st), dt1 = ms_stepper_dt(s.st);
+      assert_status(ms_stepper_restore(s.st, before, len), MS_OK);
+      assert_status(ms_stepper_step(s.st), MS_OK);
+      double *p2 = positions(&s);
+      assert_memory_equal(p1, p2, 3 * s.np * sizeof(double));
+      assert_true(ms_stepper_time(s.st) == t1);
+      assert_true(ms_stepper_dt(s.st) == dt1);
+      free(p1);
+      free(p2);
+      free(before);
+    }
+    scene_free(&s);
+  }
+}
+
+int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_create_names_overlapping_pair),
       cmocka_unit_test(test_large_time_refused),
+      cmocka_unit_test(test_failed_step_keeps_state),
   };
+  if (argc > 1) cmocka_set_test_filter(argv[1]); /* one test by name, when debugging */
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

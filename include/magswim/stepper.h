@@ -23,8 +23,12 @@
  * outlive it. After every accepted step it writes the new positions and axes
  * back into the swimmers, so ms_swimmer_get_positions() shows the current
  * state. A failed step (non-finite state, length error above tolerance,
- * touching particles, Newton not converging) returns a status and leaves the
- * stepper and the swimmers at the last good state.
+ * touching particles, Newton not converging, a failing field callback)
+ * returns a status and leaves the stepper and the swimmers at the last good
+ * state, bit for bit: everything later steps depend on (time, history, the
+ * cached magnetic Jacobian and its age, the step controller) is as it was,
+ * and only the work counters (ms_stepper_rhs_evals(), ...) count the failed
+ * attempts.
  *
  * Nothing allocates after ms_stepper_create() except the file checkpoint calls.
  */
