@@ -5,6 +5,7 @@
  * relative difference falling like 1/h (the next multipole).
  *
  * Keaveny & Maxey, Phys. Rev. E 77, 041910 (2008), Appendix. */
+#include "fixture.h"
 #include "ms_test.h"
 
 #include <magswim/magswim.h>
@@ -37,32 +38,24 @@ typedef struct scene {
  * bent and its G^T has every component the field allows. */
 static void scene_make(scene *s, ms_field_kind kind, double t_pre_periods) {
   memset(s, 0, sizeof *s);
-  ms_dimensionless d;
-  ms_dimensionless_default(&d);
-  d.n_beads = NB;
-  ms_swimmer_params sp;
-  ms_field_params fp;
-  ms_field_params_default(&fp);
-  fp.kind = kind;
-  assert_status(ms_dimensionless_to_params(&d, &sp, &fp), MS_OK);
-  sp.sphere_radius = RSPH;
-  assert_status(ms_swimmer_create(&sp, &s->sw), MS_OK);
-  const double c[3] = {0, 0, 0}, id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  assert_status(ms_swimmer_place(s->sw, c, id), MS_OK);
-  assert_status(ms_swimmer_params_derived(&sp, &s->L, NULL), MS_OK);
-  assert_status(ms_field_create(&fp, &s->field), MS_OK);
-  s->T = ms_field_period(s->field);
-  s->mu0 = fp.mu0;
-  ms_fluid_params qp;
-  ms_fluid_params_default(&qp);
-  qp.level = MS_FCM_FULL;
-  s->eta = qp.viscosity;
-  assert_status(ms_fluid_create_for_swimmers(&qp, &s->sw, 1, &s->fluid), MS_OK);
-  ms_stepper_params tp;
-  ms_stepper_params_default(&tp);
-  assert_status(ms_stepper_create(&tp, &s->sw, 1, s->field, s->fluid, &s->st), MS_OK);
+  tf_spec spec;
+  tf_spec_default(&spec);
+  spec.d.n_beads = NB;
+  spec.field.kind = kind;
+  spec.sphere_radius = RSPH;
+  spec.fluid.level = MS_FCM_FULL;
+  tf_scene f;
+  assert_status(tf_scene_make(&spec, &f, NULL, 0), MS_OK);
+  s->sw = f.sw[0];
+  s->field = f.field;
+  s->fluid = f.fluid;
+  s->st = f.st;
+  s->np = f.np;
+  s->L = f.L;
+  s->T = f.T;
+  s->mu0 = f.fp.mu0;
+  s->eta = spec.d.viscosity;
   assert_status(ms_stepper_advance(s->st, t_pre_periods * s->T), MS_OK);
-  s->np = ms_swimmer_n_particles(s->sw);
   s->pos = malloc(3 * s->np * sizeof(double));
   s->force = malloc(3 * s->np * sizeof(double));
   s->torque = malloc(3 * s->np * sizeof(double));

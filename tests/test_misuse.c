@@ -8,6 +8,7 @@
  * The CONTRACT assertions are the cases the library once got wrong (a silent
  * Inf from extreme finite parameters, a fluid of other radii, a forged
  * checkpoint); each comment says what used to happen. */
+#include "fixture.h"
 #include "ms_test.h"
 
 #include <magswim/magswim.h>
@@ -73,24 +74,24 @@ static void swimmer_params(int N, double R, ms_swimmer_params *sp, ms_field_para
 }
 
 static void scene_make(scene *s, int N, double R, ms_method m) {
-  memset(s, 0, sizeof *s);
-  ms_swimmer_params sp;
-  ms_field_params fp;
-  swimmer_params_ex(N, R, m == MS_METHOD_EXPLICIT, &sp, &fp);
-  assert_status(ms_swimmer_create(&sp, &s->sw), MS_OK);
-  const double c[3] = {0, 0, 0};
-  assert_status(ms_swimmer_place(s->sw, c, identity), MS_OK);
-  assert_status(ms_field_create(&fp, &s->field), MS_OK);
-  ms_fluid_params qp;
-  assert_status(ms_fluid_params_default(&qp), MS_OK);
-  assert_status(ms_fluid_create_for_swimmers(&qp, &s->sw, 1, &s->fluid), MS_OK);
-  ms_stepper_params tp;
-  assert_status(ms_stepper_params_default(&tp), MS_OK);
-  tp.method = m;
-  tp.dt = m == MS_METHOD_EXPLICIT ? 5e-4 : 2 * M_PI / 200;
-  tp.tol = 0; /* fixed steps of dt */
-  assert_status(ms_stepper_create(&tp, &s->sw, 1, s->field, s->fluid, &s->st), MS_OK);
-  s->np = ms_swimmer_n_particles(s->sw);
+  tf_spec spec;
+  tf_spec_default(&spec);
+  spec.d.n_beads = N;
+  if (m == MS_METHOD_EXPLICIT) {
+    /* the soft scene: link rates about 160 times lower, explicit steps of 5e-4 stable */
+    spec.d.Mn = 1.0;
+    spec.d.Sp = 6.0;
+  }
+  spec.sphere_radius = R;
+  spec.stepper.method = m;
+  spec.stepper.dt = m == MS_METHOD_EXPLICIT ? 5e-4 : 2 * M_PI / 200;
+  spec.stepper.tol = 0; /* fixed steps of dt */
+  tf_scene f;
+  char msg[256];
+  ms_status st = tf_scene_make(&spec, &f, msg, sizeof msg);
+  if (st != MS_OK) print_error("scene: %s\n", msg);
+  assert_status(st, MS_OK);
+  *s = (scene){f.sw[0], f.field, f.fluid, f.st, f.np};
 }
 
 static void scene_free(scene *s) {

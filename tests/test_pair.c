@@ -3,7 +3,9 @@
  * gaining on the front one with the sign the far field (30) predicts,
  * precession in the sense of the rotating field, and what switching off the
  * magnetic coupling between swimmers does and does not change. Public API
- * only: the scene is built here, not with examples/pair.c. */
+ * only: the scene is built here (tests/support/fixture.c), not with the
+ * examples' pair code. */
+#include "fixture.h"
 #include "ms_test.h"
 
 #include <magswim/magswim.h>
@@ -40,30 +42,19 @@ static void params(ms_field_kind kind, ms_swimmer_params *sp, ms_field_params *f
  * towards -x), stepped with fixed implicit steps of T / steps. */
 static void pair_make(pair *p, ms_field_kind kind, int consecutive, double sep, int coupling,
                       int steps) {
-  memset(p, 0, sizeof *p);
-  ms_swimmer_params sp;
-  ms_field_params fp;
-  params(kind, &sp, &fp);
-  const double id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  for (int s = 0; s < 2; s++) {
-    double c[3] = {0, 0, 0};
-    c[consecutive ? 0 : 2] = (s ? 0.5 : -0.5) * sep;
-    assert_status(ms_swimmer_create(&sp, &p->sw[s]), MS_OK);
-    assert_status(ms_swimmer_place(p->sw[s], c, id), MS_OK);
-  }
-  assert_status(ms_swimmer_params_derived(&sp, &p->L, NULL), MS_OK);
-  assert_status(ms_field_create(&fp, &p->field), MS_OK);
-  p->T = ms_field_period(p->field);
-  ms_fluid_params qp;
-  ms_fluid_params_default(&qp);
-  assert_status(ms_fluid_create_for_swimmers(&qp, p->sw, 2, &p->fluid), MS_OK);
-  ms_stepper_params tp;
-  ms_stepper_params_default(&tp);
-  tp.dt = p->T / steps;
-  tp.tol = 0; /* fixed steps of dt */
-  tp.magnetic_cross_coupling = coupling;
-  assert_status(ms_stepper_create(&tp, p->sw, 2, p->field, p->fluid, &p->st), MS_OK);
-  p->np = ms_swimmer_n_particles(p->sw[0]);
+  tf_spec spec;
+  tf_spec_default(&spec);
+  spec.d.n_beads = NB;
+  spec.field.kind = kind;
+  spec.sphere_radius = RS;
+  spec.n_swimmers = 2;
+  for (int s = 0; s < 2; s++) spec.centre[s][consecutive ? 0 : 2] = (s ? 0.5 : -0.5) * sep;
+  spec.steps_per_period = steps;
+  spec.stepper.tol = 0; /* fixed steps */
+  spec.stepper.magnetic_cross_coupling = coupling;
+  tf_scene f;
+  assert_status(tf_scene_make(&spec, &f, NULL, 0), MS_OK);
+  *p = (pair){{f.sw[0], f.sw[1]}, f.field, f.fluid, f.st, f.np, f.L, f.T};
 }
 
 static void pair_free(pair *p) {

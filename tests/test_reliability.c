@@ -4,6 +4,7 @@
  * lose their resolution, conversions to parameters the library refuses, a
  * failed step that changed cached state, and messages that did not say what
  * was wrong. Every test here failed before its fix. */
+#include "fixture.h"
 #include "ms_test.h"
 
 #include <magswim/magswim.h>
@@ -64,25 +65,25 @@ static void scene_params(const scene_opts *o, ms_swimmer_params *sp, ms_field_pa
 
 static ms_status scene_try(scene *s, const scene_opts *o, char *msg, size_t msglen) {
   memset(s, 0, sizeof *s);
-  ms_swimmer_params sp;
-  ms_field_params fp;
-  scene_params(o, &sp, &fp);
-  assert_status(ms_swimmer_create(&sp, &s->sw), MS_OK);
-  const double c[3] = {0, 0, 0};
-  assert_status(ms_swimmer_place(s->sw, c, identity), MS_OK);
-  assert_status(ms_field_create(&fp, &s->field), MS_OK);
-  ms_fluid_params qp;
-  ms_fluid_params_default(&qp);
-  qp.level = o->level;
-  assert_status(ms_fluid_create_for_swimmers(&qp, &s->sw, 1, &s->fluid), MS_OK);
-  ms_stepper_params tp;
-  ms_stepper_params_default(&tp);
-  tp.method = o->method;
-  tp.dt = o->dt;
-  tp.t0 = o->t0;
-  tp.tol = o->tol;
-  s->np = ms_swimmer_n_particles(s->sw);
-  return ms_stepper_create_ex(&tp, &s->sw, 1, s->field, s->fluid, &s->st, msg, msglen);
+  tf_spec spec;
+  tf_spec_default(&spec);
+  spec.d.n_beads = o->n_beads;
+  if (o->method == MS_METHOD_EXPLICIT) {
+    spec.d.Mn = 1.0;
+    spec.d.Sp = 6.0;
+  }
+  if (o->omega > 0) spec.d.omega = o->omega;
+  spec.field = o->field;
+  spec.sphere_radius = 2.0;
+  spec.fluid.level = o->level;
+  spec.stepper.method = o->method;
+  spec.stepper.dt = o->dt;
+  spec.stepper.t0 = o->t0;
+  spec.stepper.tol = o->tol;
+  tf_scene f;
+  ms_status st = tf_scene_make(&spec, &f, msg, msglen);
+  if (st == MS_OK) *s = (scene){f.sw[0], f.field, f.fluid, f.st, f.np};
+  return st;
 }
 
 static void scene_make(scene *s, const scene_opts *o) {

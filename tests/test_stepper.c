@@ -1,6 +1,7 @@
 /* The steppers on small scenes: direction of swimming, force balance,
  * second-order convergence of both methods, agreement between them,
  * checkpoints, and failures reported with the last good state kept. */
+#include "fixture.h"
 #include "ms_test.h"
 
 #include <magswim/magswim.h>
@@ -26,39 +27,24 @@ typedef struct scene {
  * test then starts at t0 = t_pre from that state. */
 static void scene_make_ex(scene *s, int N, double Mn, double Sp, ms_field_kind kind,
                           ms_fcm_level level, ms_method m, double dt, double t_pre) {
-  ms_dimensionless d;
-  ms_dimensionless_default(&d);
-  d.n_beads = N;
-  d.Mn = Mn;
-  d.Sp = Sp;
-  ms_swimmer_params sp;
-  ms_field_params fp;
-  ms_field_params_default(&fp);
-  fp.kind = kind;
-  assert_status(ms_dimensionless_to_params(&d, &sp, &fp), MS_OK);
-  sp.sphere_radius = 2.0; /* R/L as in the paper would make it smaller than a bead */
-  assert_status(ms_swimmer_create(&sp, &s->sw), MS_OK);
-  const double c[3] = {0, 0, 0}, id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  assert_status(ms_swimmer_place(s->sw, c, id), MS_OK);
-  assert_status(ms_field_create(&fp, &s->field), MS_OK);
-  ms_fluid_params qp;
-  ms_fluid_params_default(&qp);
-  qp.level = level;
-  assert_status(ms_fluid_create_for_swimmers(&qp, &s->sw, 1, &s->fluid), MS_OK);
-  ms_stepper_params tp;
-  ms_stepper_params_default(&tp);
-  tp.tol = 0; /* fixed steps of dt */
-  if (t_pre > 0) {
-    tp.dt = t_pre / 300;
-    assert_status(ms_stepper_create(&tp, &s->sw, 1, s->field, s->fluid, &s->st), MS_OK);
-    assert_status(ms_stepper_advance(s->st, t_pre), MS_OK);
-    ms_stepper_destroy(s->st);
-    tp.t0 = t_pre;
-  }
-  tp.method = m;
-  tp.dt = dt;
-  assert_status(ms_stepper_create(&tp, &s->sw, 1, s->field, s->fluid, &s->st), MS_OK);
-  s->np = ms_swimmer_n_particles(s->sw);
+  tf_spec spec;
+  tf_spec_default(&spec);
+  spec.d.n_beads = N;
+  spec.d.Mn = Mn;
+  spec.d.Sp = Sp;
+  spec.field.kind = kind;
+  spec.sphere_radius = 2.0; /* R/L as in the paper would make it smaller than a bead */
+  spec.fluid.level = level;
+  spec.stepper.tol = 0; /* fixed steps of dt */
+  spec.stepper.method = m;
+  spec.stepper.dt = dt;
+  spec.t_pre = t_pre;
+  tf_scene f;
+  char msg[256];
+  ms_status st = tf_scene_make(&spec, &f, msg, sizeof msg);
+  if (st != MS_OK) print_error("scene: %s\n", msg);
+  assert_status(st, MS_OK);
+  *s = (scene){f.sw[0], f.field, f.fluid, f.st, f.np};
 }
 
 static void scene_make(scene *s, int N, ms_field_kind kind, ms_fcm_level level, ms_method m,

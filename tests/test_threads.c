@@ -9,6 +9,7 @@
  * The suite runs with OPENBLAS_NUM_THREADS=1 (tests/meson.build): with
  * OpenBLAS's own threads the order of its floating-point sums may depend on
  * the thread count, which is outside what this test can promise. */
+#include "fixture.h"
 #include "ms_test.h"
 
 #include <magswim/magswim.h>
@@ -46,42 +47,35 @@ typedef struct job {
 } job;
 
 static ms_status job_create(job *j) {
-  ms_dimensionless d;
-  ms_dimensionless_default(&d);
-  d.n_beads = j->N;
+  tf_spec spec;
+  tf_spec_default(&spec);
+  spec.d.n_beads = j->N;
   if (j->method == MS_METHOD_EXPLICIT) {
     /* the soft scene of test_stepper.c: at Mn = 1, Sp = 6 the link rates
      * are about 160 times lower, so explicit steps of 5e-4 are stable */
-    d.Mn = 1.0;
-    d.Sp = 6.0;
+    spec.d.Mn = 1.0;
+    spec.d.Sp = 6.0;
   }
-  ms_swimmer_params sp;
-  ms_field_params fp;
-  ms_field_params_default(&fp);
-  fp.kind = j->field_kind;
-  ms_status st = ms_dimensionless_to_params(&d, &sp, &fp);
-  if (st != MS_OK) return st;
-  sp.sphere_radius = 2.0;
-  if ((st = ms_swimmer_create(&sp, &j->sw)) != MS_OK) return st;
-  const double c[3] = {0, 0, 0}, id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  if ((st = ms_swimmer_place(j->sw, c, id)) != MS_OK) return st;
-  if ((st = ms_field_create(&fp, &j->field)) != MS_OK) return st;
-  ms_fluid_params qp;
-  ms_fluid_params_default(&qp);
-  qp.level = j->level;
-  qp.backend = j->backend;
+  spec.field.kind = j->field_kind;
+  spec.sphere_radius = 2.0;
+  spec.fluid.level = j->level;
+  spec.fluid.backend = j->backend;
   if (j->backend == MS_FLUID_PERIODIC) {
     /* a small box and a coarse grid keep a solve near a millisecond */
-    qp.box[0] = qp.box[1] = qp.box[2] = 30.0;
-    qp.grid_tol = 1e-2;
+    spec.fluid.box[0] = spec.fluid.box[1] = spec.fluid.box[2] = 30.0;
+    spec.fluid.grid_tol = 1e-2;
   }
-  if ((st = ms_fluid_create_for_swimmers(&qp, &j->sw, 1, &j->fluid)) != MS_OK) return st;
-  ms_stepper_params tp;
-  ms_stepper_params_default(&tp);
-  tp.method = j->method;
-  tp.dt = j->method == MS_METHOD_EXPLICIT ? 5e-4 : 2 * M_PI / 200;
-  tp.tol = 0; /* fixed steps of dt */
-  return ms_stepper_create(&tp, &j->sw, 1, j->field, j->fluid, &j->st);
+  spec.stepper.method = j->method;
+  spec.stepper.dt = j->method == MS_METHOD_EXPLICIT ? 5e-4 : 2 * M_PI / 200;
+  spec.stepper.tol = 0; /* fixed steps of dt */
+  tf_scene f;
+  ms_status st = tf_scene_make(&spec, &f, NULL, 0);
+  if (st != MS_OK) return st;
+  j->sw = f.sw[0];
+  j->field = f.field;
+  j->fluid = f.fluid;
+  j->st = f.st;
+  return MS_OK;
 }
 
 static ms_status job_run(job *j) {

@@ -12,6 +12,7 @@
  * decision of the implicit stepper: the Newton matrix and its pivots, the
  * residual norm of the line search, the update norm, the error estimate and
  * the controller. */
+#include "fixture.h"
 #include "ms_test.h"
 
 #include <magswim/magswim.h>
@@ -38,39 +39,25 @@ typedef struct outcome {
 /* Runs `periods` field periods with fixed steps of T/1000 (tol = 0) or
  * adaptive steps of tolerance tol. */
 static outcome run(const units *u, double tol, int periods) {
-  ms_dimensionless d;
-  ms_dimensionless_default(&d);
-  d.bead_radius = u->a;
-  d.link_length = u->l;
-  d.viscosity = u->eta;
-  d.mu0 = u->mu0;
-  d.omega = u->omega;
-  double L = d.n_beads * (2 * u->a + u->l) - u->l;
-  d.R_over_L = 6.0 * u->a / L;
-  ms_swimmer_params sp;
-  ms_field_params fp;
-  ms_field_params_default(&fp);
-  fp.kind = MS_FIELD_ROTATING;
-  assert_status(ms_dimensionless_to_params(&d, &sp, &fp), MS_OK);
-  ms_swimmer *sw = NULL;
-  ms_field *field = NULL;
-  ms_fluid *fluid = NULL;
-  ms_stepper *st = NULL;
-  const double origin[3] = {0, 0, 0}, id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  assert_status(ms_swimmer_create(&sp, &sw), MS_OK);
-  assert_status(ms_swimmer_place(sw, origin, id), MS_OK);
-  assert_status(ms_field_create(&fp, &field), MS_OK);
-  double T = ms_field_period(field);
-  ms_fluid_params qp;
-  ms_fluid_params_default(&qp);
-  qp.viscosity = u->eta;
-  qp.level = MS_FCM_TORQUES;
-  assert_status(ms_fluid_create_for_swimmers(&qp, &sw, 1, &fluid), MS_OK);
-  ms_stepper_params tp;
-  ms_stepper_params_default(&tp);
-  tp.dt = T / 1000;
-  tp.tol = tol;
-  assert_status(ms_stepper_create(&tp, &sw, 1, field, fluid, &st), MS_OK);
+  tf_spec spec;
+  tf_spec_default(&spec);
+  spec.d.bead_radius = u->a;
+  spec.d.link_length = u->l;
+  spec.d.viscosity = u->eta;
+  spec.d.mu0 = u->mu0;
+  spec.d.omega = u->omega;
+  double L = spec.d.n_beads * (2 * u->a + u->l) - u->l;
+  spec.d.R_over_L = 6.0 * u->a / L;
+  spec.sphere_radius = 0; /* R = 6a from R/L, as in the paper's units */
+  spec.field.kind = MS_FIELD_ROTATING;
+  spec.fluid.level = MS_FCM_TORQUES;
+  spec.steps_per_period = 1000; /* the first step of adaptive ones */
+  spec.stepper.tol = tol;
+  tf_scene f;
+  assert_status(tf_scene_make(&spec, &f, NULL, 0), MS_OK);
+  ms_swimmer *sw = f.sw[0];
+  ms_stepper *st = f.st;
+  double T = f.T;
   double c0[3], c1[3];
   for (int p = 0; p < periods; p++) {
     if (p == periods - 1) ms_swimmer_sphere_centre(sw, c0);
@@ -83,10 +70,7 @@ static outcome run(const units *u, double tol, int periods) {
                ms_stepper_rejected_steps(st)};
   test_note("%s: U = %.12f, %llu steps, %llu rejected\n", u->name, o.U,
             (unsigned long long)o.accepted, (unsigned long long)o.rejected);
-  ms_stepper_destroy(st);
-  ms_fluid_destroy(fluid);
-  ms_field_destroy(field);
-  ms_swimmer_destroy(sw);
+  tf_scene_free(&f);
   return o;
 }
 

@@ -2,7 +2,7 @@
 # the benchmark that shares their reference: the exact periodic FCM by
 # lattice sums (lattice_sums.c, with the periodic backend) and the scene
 # fixture (fixture.c: swimmers, field, fluid and stepper in one call).
-ms_test_support_sources = []
+ms_test_support_sources = files('fixture.c')
 if ms_have_spectral
   ms_test_support_sources += files('lattice_sums.c')
 endif
