@@ -3,13 +3,15 @@
  * Layout (native byte order; the header records it so a file from a machine
  * of the other order is refused, not misread):
  *   8  magic "MSWIMCK1"
- *   4  format version (1)       4  byte-order mark 0x01020304
+ *   4  format version (2)       4  byte-order mark 0x01020304
  *   8  total size in bytes      8  scene fingerprint (FNV-1a of the scene
  *                                  and of the parameters that shape the state)
- *   ... the state, doubles and counters, in the order of write_state()
+ *   ... the state, doubles and counters, in the order of visit_state()
  *   8  FNV-1a checksum of every byte before it
  * Everything that influences later steps is saved, including the cached
- * magnetic Jacobian and its age, so a restored run continues bit-for-bit. */
+ * magnetic Jacobian and its age and the warm starts of the iterative dipole
+ * solves, so a restored run continues bit-for-bit. (Version 1 had no warm
+ * starts.) */
 #include "stepper_internal.h"
 
 #include <errno.h>
@@ -19,7 +21,7 @@
 #include <unistd.h>
 
 static const char magic[8] = {'M', 'S', 'W', 'I', 'M', 'C', 'K', '1'};
-#define CK_VERSION 1u
+#define CK_VERSION 2u
 #define CK_BOM 0x01020304u
 #define CK_HEADER 32u
 
@@ -106,6 +108,13 @@ static void visit_state(ms_stepper *s, visitor *v, int with_kmag) {
   visit(v, &s->have_kmag, sizeof s->have_kmag);
   visit(v, &s->kmag_age, sizeof s->kmag_age);
   if (imp && with_kmag) visit(v, s->Kmag, nd * nd * sizeof(double));
+  /* the warm starts of the iterative dipole solves (none with the dense one) */
+  for (size_t k = 0; k <= (s->mag_solo ? s->nswim : 0); k++) {
+    void *ptr[3];
+    size_t bytes[3];
+    size_t n = ms__mag_warm_pieces(k == 0 ? s->mag : s->mag_solo[k - 1], ptr, bytes);
+    for (size_t i = 0; i < n; i++) visit(v, ptr[i], bytes[i]);
+  }
 }
 
 static size_t state_bytes(ms_stepper *s, int with_kmag) {
@@ -197,6 +206,9 @@ static ms_status plausible(ms_stepper *s) {
       !all_finite(s->inc, s->ndof) || !all_finite(s->inc2, s->ndof) ||
       !all_finite(s->vel, 3 * np) || !all_finite(s->rot, 3 * np))
     return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds a non-finite state");
+  for (size_t k = 0; k <= (s->mag_solo ? s->nswim : 0); k++)
+    if (!ms__mag_warm_valid(k == 0 ? s->mag : s->mag_solo[k - 1]))
+      return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds an impossible dipole warm start");
   for (size_t i = 0; i < np; i++)
     if (!(ms__frame_defect(s->axes + 9 * i) <= 1e-9))
       return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint frame of particle %zu is not orthonormal", i);

@@ -518,14 +518,18 @@ void ms__stepper_begin(ms_stepper *s) {
   s->kmag_swapped = 0;
 }
 
-void ms__stepper_end(ms_stepper *s, ms_status st) {
-  s->kmag_guard = 0;
-  if (st == MS_OK) return;
+void ms__stepper_put_back(ms_stepper *s) {
   uint64_t rhs = s->rhs_evals, jac = s->jac_builds, rej = s->rejected;
   ms__stepper_snapshot(s, s->snapshot, 1);
   s->rhs_evals = rhs;
   s->jac_builds = jac;
   s->rejected = rej;
+}
+
+void ms__stepper_end(ms_stepper *s, ms_status st) {
+  s->kmag_guard = 0;
+  if (st == MS_OK) return;
+  ms__stepper_put_back(s);
   if (s->kmag_swapped) { /* the last good magnetic Jacobian is in the spare buffer */
     double *k = s->Kmag;
     s->Kmag = s->Kmag_spare;
@@ -660,7 +664,11 @@ ms_status ms_stepper_evaluate(ms_stepper *s, const ms_evaluation *out, size_t le
   if (!s || !out) return MS_ERR_NULL;
   if (len != s->np) return MS_ERR_SIZE;
   double len_err;
+  /* the dipole solve moves its warm start: put it back, so that evaluating
+   * between steps leaves the run as it was, bit for bit */
+  ms__stepper_snapshot(s, s->snapshot, 0);
   ms_status st = ms__stepper_forces(s, s->pos, s->axes, s->t, &len_err);
+  ms__stepper_put_back(s);
   if (st != MS_OK) return st;
   size_t n3 = 3 * s->np;
   if (out->force) memcpy(out->force, s->force, n3 * sizeof(double));

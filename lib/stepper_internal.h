@@ -139,6 +139,9 @@ void ms__stepper_snapshot(ms_stepper *s, void *buf, int restore);
  * back into the swimmers (nothing with MS_OK). */
 void ms__stepper_begin(ms_stepper *s);
 void ms__stepper_end(ms_stepper *s, ms_status st);
+/* Restores the snapshot in s->snapshot (taken by ms__stepper_snapshot),
+ * keeping the work counters, for diagnostics that must not change the run. */
+void ms__stepper_put_back(ms_stepper *s);
 
 /* Writes the stepper's state back into the swimmers. */
 void ms__stepper_scatter(ms_stepper *s);

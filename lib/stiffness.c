@@ -34,16 +34,14 @@ ms_status ms_stepper_stiffness(ms_stepper *s, double *rate, double *imag_ratio) 
   if (st == MS_OK) {
     /* the force Jacobian at u = 0 into our own buffers, leaving the
      * stepper's cached magnetic Jacobian untouched */
-    int have = s->have_kmag;
-    uint64_t age = s->kmag_age;
+    ms__stepper_snapshot(s, s->snapshot, 0); /* the flags and the dipoles' warm starts */
     s->K = K;
     s->Kmag = kmag;
     memset(s->pred, 0, nd * sizeof(double));
     st = ms__implicit_force_jacobian(s, s->t, s->pred);
     s->K = keepK;
     s->Kmag = keepKmag;
-    s->have_kmag = have;
-    s->kmag_age = age;
+    ms__stepper_put_back(s);
   }
   if (st == MS_OK) {
     double one = 1.0, zero = 0.0;

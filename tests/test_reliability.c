@@ -350,11 +350,117 @@ static void test_failed_step_keeps_state(void **state) {
   }
 }
 
+/* Eight swimmers of 9 beads side by side, magnetically coupled: 72 beads,
+ * above the 64 up to which the dipoles are solved densely, so the solve is
+ * the warm-started conjugate gradient. Forces level (the magnetics are the
+ * subject, and its fluid solves are the cheapest); the field through the
+ * sabotage callback (disarmed unless a test arms it). */
+typedef struct flock {
+  ms_swimmer *sw[8];
+  ms_field *field;
+  ms_fluid *fluid;
+  ms_stepper *st;
+  size_t np;
+} flock;
+
+static void flock_make(flock *f, sabotage *sb) {
+  memset(f, 0, sizeof *f);
+  scene_opts o;
+  opts_default(&o);
+  o.n_beads = 9;
+  ms_swimmer_params sp;
+  ms_field_params fp;
+  scene_params(&o, &sp, &fp);
+  *sb = (sabotage){fp.H0, fp.h0, fp.omega, 0, 0};
+  fp.kind = MS_FIELD_CALLBACK;
+  fp.callback = sabotaged_field;
+  fp.user = sb;
+  for (int k = 0; k < 8; k++) {
+    assert_status(ms_swimmer_create(&sp, &f->sw[k]), MS_OK);
+    /* a 2 x 4 block, 7 radii apart across the chains */
+    const double c[3] = {0, 7.0 * (k % 4), 7.0 * (k / 4)};
+    assert_status(ms_swimmer_place(f->sw[k], c, identity), MS_OK);
+    f->np += ms_swimmer_n_particles(f->sw[k]);
+  }
+  assert_status(ms_field_create(&fp, &f->field), MS_OK);
+  ms_fluid_params qp;
+  ms_fluid_params_default(&qp);
+  qp.level = MS_FCM_FORCES;
+  assert_status(ms_fluid_create_for_swimmers(&qp, f->sw, 8, &f->fluid), MS_OK);
+  ms_stepper_params tp;
+  ms_stepper_params_default(&tp);
+  tp.dt = 2 * M_PI / 200;
+  tp.tol = 0;
+  char msg[256];
+  ms_status st = ms_stepper_create_ex(&tp, f->sw, 8, f->field, f->fluid, &f->st, msg, sizeof msg);
+  if (st != MS_OK) print_error("flock: %s\n", msg);
+  assert_status(st, MS_OK);
+}
+
+static void flock_free(flock *f) {
+  ms_stepper_destroy(f->st);
+  ms_fluid_destroy(f->fluid);
+  ms_field_destroy(f->field);
+  for (int k = 0; k < 8; k++) ms_swimmer_destroy(f->sw[k]);
+}
+
+static double *flock_positions(const flock *f) {
+  double *p = malloc(3 * f->np * sizeof(double)), *q = p;
+  assert_non_null(p);
+  for (int k = 0; k < 8; k++) {
+    size_t n = ms_swimmer_n_particles(f->sw[k]);
+    assert_status(ms_swimmer_get_positions(f->sw[k], q, 3 * n), MS_OK);
+    q += 3 * n;
+  }
+  return p;
+}
+
+/* docs/api.md promises bit-for-bit checkpoints, but with more than 64
+ * coupled beads a restart of 8 coupled swimmers differed by 1.3e-13 a: the
+ * iterative dipole solve warm-starts from the last solution, which was not
+ * saved. Now it is part of the state: run, save, continue, against a new
+ * stepper restored from the save and continued, to the bit. The original
+ * run also meets a failing step and an evaluation after the save, neither
+ * of which may change what follows. */
+static void test_coupled_checkpoint_bit_for_bit(void **state) {
+  (void)state;
+  sabotage sa, sb;
+  flock a, b;
+  flock_make(&a, &sa);
+  flock_make(&b, &sb);
+  for (int i = 0; i < 4; i++) assert_status(ms_stepper_step(a.st), MS_OK);
+  size_t len;
+  unsigned char *ck = state_bytes(a.st, &len);
+  sa.armed = 1;
+  sa.calls = 0;
+  assert_status(ms_stepper_step(a.st), MS_ERR_CALLBACK);
+  sa.armed = 0;
+  double *moments = malloc(3 * a.np * sizeof(double));
+  ms_evaluation ev = {.moment = moments};
+  assert_status(ms_stepper_evaluate(a.st, &ev, a.np), MS_OK);
+  for (int i = 0; i < 4; i++) assert_status(ms_stepper_step(a.st), MS_OK);
+  assert_status(ms_stepper_restore(b.st, ck, len), MS_OK);
+  for (int i = 0; i < 4; i++) assert_status(ms_stepper_step(b.st), MS_OK);
+  double *pa = flock_positions(&a), *pb = flock_positions(&b);
+  double worst = 0;
+  for (size_t i = 0; i < 3 * a.np; i++)
+    if (fabs(pa[i] - pb[i]) > worst) worst = fabs(pa[i] - pb[i]);
+  test_note("largest difference after the restart: %.3g bead radii\n", worst);
+  assert_memory_equal(pa, pb, 3 * a.np * sizeof(double));
+  free(pa);
+  free(pb);
+  free(moments);
+  free(ck);
+  flock_free(&a);
+  flock_free(&b);
+}
+
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_create_names_overlapping_pair),
       cmocka_unit_test(test_large_time_refused),
       cmocka_unit_test(test_failed_step_keeps_state),
+      cmocka_unit_test(test_coupled_checkpoint_bit_for_bit),
   };
   if (argc > 1) cmocka_set_test_filter(argv[1]); /* one test by name, when debugging */
   return cmocka_run_group_tests(tests, NULL, NULL);
