@@ -28,9 +28,14 @@
  * --periodic-point=I runs only the I-th periodic point (0-based), so that
  * the points can run as separate processes and their rows be joined.
  *
- * Writes accuracy_chart.csv (accuracy_chart_periodic.csv with --periodic)
- * and, with gnuplot, accuracy_chart.png into --out-dir (default
- * docs/figures). */
+ * Every level also gets its own reference (T/4000) and check (T/2000), in
+ * accuracy_chart_reference.csv, so that the chart can show each level's
+ * numerical error apart from the differences between the levels;
+ * --reference-only writes only that file.
+ *
+ * Writes accuracy_chart.csv and accuracy_chart_reference.csv
+ * (accuracy_chart_periodic.csv with --periodic) and, with gnuplot,
+ * accuracy_chart.png into --out-dir (default docs/figures). */
 #include "plot.h"
 #include "support.h"
 
@@ -160,6 +165,34 @@ static const char *level_name(ms_fcm_level l) {
   return l == MS_FCM_FORCES ? "forces" : l == MS_FCM_TORQUES ? "torques" : "full";
 }
 
+/* Each level's reference and check (full[k] = U, CPU s per period, steps
+ * per period of the full level's, already run) into
+ * accuracy_chart_reference.csv. */
+static int reference_chart(const char *out_dir, double full[2][3]) {
+  FILE *csv = open_csv(out_dir, "accuracy_chart_reference.csv",
+                       "level,control,steps_per_period,cpu_s_per_period,U");
+  if (!csv) return 1;
+  const ms_fcm_level levels[3] = {MS_FCM_FORCES, MS_FCM_TORQUES, MS_FCM_FULL};
+  const int per_period[2] = {4000, 2000};
+  for (int l = 0; l < 3; l++)
+    for (int k = 0; k < 2; k++) {
+      double U = full[k][0], cpu = full[k][1], spp = full[k][2];
+      run r = {levels[l], 0, 2 * M_PI / per_period[k], ""};
+      if (levels[l] != MS_FCM_FULL && measure(&r, &U, &cpu, &spp)) {
+        fprintf(stderr, "accuracy_chart: the %s reference did not converge\n",
+                level_name(levels[l]));
+        fclose(csv);
+        return 1;
+      }
+      fprintf(csv, "%s,dt=T/%d,%.1f,%.4f,%.10f\n", level_name(levels[l]), per_period[k], spp, cpu,
+              U);
+      fprintf(stderr, "  %-7s reference dt=T/%d  U = %.9f\n", level_name(levels[l]), per_period[k],
+              U);
+    }
+  fclose(csv);
+  return 0;
+}
+
 /* gnuplot on DIR/accuracy_chart.gp, which reads its CSV from DIR and writes its PNG
  * there. */
 static void plot_chart(const char *dir) {
@@ -172,7 +205,7 @@ static void plot_chart(const char *dir) {
 int main(int argc, char **argv) {
   const char *out_dir = "docs/figures";
   int explicit_steps = 5000, periodic = 0, periodic_periods = 1, only = -1;
-  int no_plot = 0, only_given = 0;
+  int no_plot = 0, only_given = 0, reference_only = 0;
   const ex_opt opts[] = {
       {"out-dir", EX_STRING, &out_dir, .arg = "DIR", .help = "where the CSV and PNG go"},
       {"explicit-steps", EX_INT, &explicit_steps,
@@ -184,6 +217,8 @@ int main(int argc, char **argv) {
       {"periodic-point", EX_INT, &only, .given = &only_given, .arg = "I",
        .help = "run only the I-th periodic point (0-based; implies --periodic)", .deflt = "all",
        .min = 0, .max = 2, .bounds = EX_GE_MIN | EX_LE_MAX},
+      {"reference-only", EX_FLAG, &reference_only,
+       .help = "write only each level's reference and check (accuracy_chart_reference.csv)"},
       {"no-plot", EX_FLAG, &no_plot, .help = "do not run gnuplot"},
       EX_OPT_END};
   const ex_cli cli = {"accuracy_chart",
@@ -193,18 +228,27 @@ int main(int argc, char **argv) {
   int pr = ex_cli_parse(&cli, argc, argv);
   if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   if (only_given) periodic = 1;
+  if (reference_only && periodic)
+    return ex_cli_exit(ex_cli_error(&cli, "--reference-only does not go with the periodic points"));
   const double T = 2 * M_PI;
   /* the reference and its check */
   run ref = {MS_FCM_FULL, 0, T / 4000, "reference"}, chk = {MS_FCM_FULL, 0, T / 2000, "check"};
-  double U_ref, U_chk, cpu, spp;
-  if (measure(&ref, &U_ref, &cpu, &spp) || measure(&chk, &U_chk, &cpu, &spp)) {
+  double cpu, spp, full[2][3];
+  if (measure(&ref, &full[0][0], &full[0][1], &full[0][2]) ||
+      measure(&chk, &full[1][0], &full[1][1], &full[1][2])) {
     fprintf(stderr, "accuracy_chart: the reference did not converge\n");
     return 1;
   }
+  const double U_ref = full[0][0], U_chk = full[1][0];
   printf("U_reference = %.8f\nU_reference_at_half_the_steps = %.8f\n", U_ref, U_chk);
   printf("reference_relative_change = %.2e\n", fabs(U_chk - U_ref) / U_ref);
   if (periodic) {
     if (periodic_chart(out_dir, U_ref, periodic_periods, only)) return 1;
+    if (!no_plot) plot_chart(out_dir);
+    return 0;
+  }
+  if (reference_chart(out_dir, full)) return 1;
+  if (reference_only) {
     if (!no_plot) plot_chart(out_dir);
     return 0;
   }

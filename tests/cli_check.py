@@ -23,6 +23,7 @@ BAD = [
     ("fig1_speed_vs_sp", ["--levels=forces,bogus"], "bogus"),
     ("accuracy_chart", ["stray"], "'stray'"),
     ("accuracy_chart", ["--periodic-point=7"], "'7'"),
+    ("accuracy_chart", ["--reference-only", "--periodic"], "--reference-only"),
     ("bench_stepper", ["stray"], "'stray'"),
     ("bench_stepper", ["--rounds=0"], "--rounds"),
     ("stability_map", ["stray"], "'stray'"),
