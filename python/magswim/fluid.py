@@ -15,6 +15,7 @@ class Backend(enum.IntEnum):
     """Where the fluid is (ms_fluid_backend)."""
     UNBOUNDED = 0  #: unbounded, at rest at infinity
     PERIODIC = 1   #: triply periodic box
+    WALL = 2       #: unbounded above a no-slip wall z = 0 (FORCES, TORQUES)
 
 
 class Level(enum.IntEnum):
