@@ -157,8 +157,8 @@ static int point_run(size_t i, double *v, void *user) {
   ms_status st = ex_sim_create(&c, &s);
   double h = 0.0;
   if (st == MS_OK && q.orient != OR_NONE) {
-    /* 0.1 L is below the sphere's radius for both swimmers: the lowest
-     * height then puts the sphere one bead radius above the wall */
+    /* 0.1 L is below the sphere's radius for both swimmers: a height that
+     * leaves less than a bead radius of gap runs at that gap */
     h = fmax(q.h_over_L * s.L, s.sp.sphere_radius + s.sp.bead_radius);
     st = to_wall(&s, &c, &q, h, &tf, &old);
   }
@@ -274,8 +274,8 @@ int main(int argc, char **argv) {
       "Mn = 10, Sp = 3 swimmer, unbounded and above a no-slip wall at heights h/L,\n"
       "field plane parallel and perpendicular to the wall; forces + torques level.",
       opts,
-      "Interrupted runs resume when run again with the same --out-dir. Heights below\n"
-      "the sphere's radius run with the sphere one bead radius above the wall."};
+      "Interrupted runs resume when run again with the same --out-dir. A height that\n"
+      "leaves the sphere less than one bead radius above the wall runs at that radius."};
   int r = ex_cli_parse(&cli, argc, argv);
   if (r != EX_CLI_RUN) return ex_cli_exit(r);
   p.n_points = (1 + 2 * p.n_h) * (p.n_sp + 1) + 1 + p.n_h;
