@@ -2,7 +2,8 @@
 ms_sources = files('status.c', 'internal.c', 'field.c', 'swimmer.c', 'magnetics.c', 'elastica.c',
                    'fcm_kernels.c', 'fcm_unbounded.c', 'fcm_wall.c', 'fluid.c', 'farfield.c',
                    'stepper.c', 'stepper_explicit.c', 'stepper_implicit.c', 'checkpoint.c',
-                   'stiffness.c')
+                   'stiffness.c', 'harmonic.c', 'group_tree.c', 'fcm_far.c', 'mag_far.c',
+                   'near_pairs.c')
 
 ms_c_args = ['-DMS_BUILDING_LIBRARY']
 # The periodic backend is built when FFTW is found (meson option periodic).

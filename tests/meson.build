@@ -10,7 +10,8 @@ test_env = environment({'CMOCKA_MESSAGE_OUTPUT' : 'TAP', 'OPENBLAS_NUM_THREADS' 
 test_deps = [magswim_static_dep, ms_test_support_dep, cmocka_dep]
 unit_tests = ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',
               'fcm_unbounded', 'fcm_levels', 'farfield', 'stepper', 'farfield_swimmer',
-              'fluid_messages', 'pair', 'parallel', 'units', 'reliability', 'fcm_wall']
+              'fluid_messages', 'pair', 'parallel', 'units', 'reliability', 'fcm_wall',
+              'fcm_far', 'mag_far', 'near_pairs']
 slow_tests = []
 if ms_have_spectral
   unit_tests += ['fcm_spectral']

@@ -1,0 +1,149 @@
+/* The magnetic field between groups of particles by a tree of multipoles
+ * (see mag_far.h). */
+#include "mag_far.h"
+
+#include "harmonic.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define STACK_MAX 512 /* as in fcm_far.c: 7 pending siblings a level, 64 levels */
+
+struct ms__mag_far {
+  size_t n, ngmax;
+  int order;
+  double theta;
+  double *mom; /* 2 ngmax nodes x nm */
+  ms__harm_plan plan;
+  size_t nmul, npair;
+};
+
+void ms__mag_far_destroy(ms__mag_far *m) {
+  if (!m) return;
+  free(m->mom);
+  free(m);
+}
+
+ms_status ms__mag_far_create(size_t n, size_t ngmax, int order, double theta, ms__mag_far **out,
+                             char *msg) {
+  *out = NULL;
+  if (n == 0 || ngmax == 0 || ngmax > n)
+    return ms__fail(msg, MS_ERR_INVALID, "magnetic far field: %zu particles in up to %zu groups",
+                    n, ngmax);
+  if (order < 0 || order > MS__HARM_PMAX)
+    return ms__fail(msg, MS_ERR_INVALID, "magnetic far field: order %d not in [0, %d]", order,
+                    MS__HARM_PMAX);
+  if (!(theta >= 0 && theta < 1))
+    return ms__fail(msg, MS_ERR_INVALID, "magnetic far field: theta = %g not in [0, 1)", theta);
+  ms__mag_far *m = calloc(1, sizeof *m);
+  if (!m) return ms__fail(msg, MS_ERR_NOMEM, "magnetic far field: out of memory");
+  m->n = n;
+  m->ngmax = ngmax;
+  m->order = order;
+  m->theta = theta;
+  ms__harm_plan_init(&m->plan, order, 2);
+  m->mom = malloc(2 * ngmax * m->plan.nm * sizeof *m->mom);
+  if (!m->mom) {
+    ms__mag_far_destroy(m);
+    return ms__fail(msg, MS_ERR_NOMEM, "magnetic far field: out of memory for %zu particles", n);
+  }
+  *out = m;
+  return MS_OK;
+}
+
+void ms__mag_far_last_counts(const ms__mag_far *m, size_t *multipoles, size_t *pairs) {
+  if (multipoles) *multipoles = m->nmul;
+  if (pairs) *pairs = m->npair;
+}
+
+/* H and d_c H_b of the dipole at y on a point x (closed form of eq. 4's
+ * T_ij m_j and its gradient), added to h and g. */
+static void add_dipole(const double x[3], const double y[3], const double mj[3], double h[3],
+                       double g[9]) {
+  const double r[3] = {x[0] - y[0], x[1] - y[1], x[2] - y[2]};
+  const double r2 = ms__dot3(r, r), ir2 = 1.0 / r2, ir3 = ir2 * sqrt(ir2) / (4.0 * M_PI);
+  const double ir5 = ir3 * ir2, mr = ms__dot3(mj, r);
+  for (int b = 0; b < 3; b++) {
+    h[b] += 3.0 * mr * r[b] * ir5 - mj[b] * ir3;
+    for (int c = 0; c < 3; c++)
+      g[3 * c + b] += 3.0 * ir5 * (mj[c] * r[b] + mj[b] * r[c] + (b == c ? mr : 0.0)) -
+                      15.0 * mr * r[b] * r[c] * ir5 * ir2;
+  }
+}
+
+ms_status ms__mag_far_eval(ms__mag_far *m, const ms__gtree *t, const double *pos,
+                           const int *group, const double *moment, double *H, double *G,
+                           char *msg) {
+  if (!t || !pos || !group || !moment || !H || !G)
+    return ms__fail(msg, MS_ERR_NULL, "magnetic far field: a required array is NULL");
+  if (t->n != m->n || t->ng > m->ngmax)
+    return ms__fail(msg, MS_ERR_SIZE,
+                    "magnetic far field: a tree of %zu particles in %zu groups, not %zu in <= %zu",
+                    t->n, t->ng, m->n, m->ngmax);
+  const size_t nm = m->plan.nm, nn = t->nnodes, n = m->n;
+  const int p = m->order;
+  if (m->theta > 0) {
+    MS__OMP(parallel for schedule(dynamic, 4) if(nn >= 64))
+    for (size_t k = 0; k < nn; k++) {
+      const ms__gtree_node *nd = &t->node[k];
+      double *M = m->mom + nm * k;
+      memset(M, 0, nm * sizeof(double));
+      for (size_t q = nd->p0; q < nd->p1; q++) {
+        const size_t i = t->perm[q];
+        const double *mi = moment + 3 * i;
+        if (mi[0] == 0.0 && mi[1] == 0.0 && mi[2] == 0.0) continue;
+        const double d[3] = {pos[3 * i] - nd->c[0], pos[3 * i + 1] - nd->c[1],
+                             pos[3 * i + 2] - nd->c[2]};
+        const double dip[3] = {mi[0] / (4.0 * M_PI), mi[1] / (4.0 * M_PI), mi[2] / (4.0 * M_PI)};
+        ms__harm_add_dipole(p, d, dip, M);
+      }
+    }
+  }
+  size_t nmul = 0, npair = 0;
+  const double th = m->theta;
+  MS__OMP(parallel for schedule(dynamic, 16) reduction(+ : nmul, npair) if(n >= 256))
+  for (size_t i = 0; i < n; i++) {
+    const double *x = pos + 3 * i;
+    const size_t gi = (size_t)group[i];
+    double h[3] = {0, 0, 0}, g[9] = {0}, L[20], tt[ms__harm_count(MS__HARM_PMAX + 2)];
+    size_t stack[STACK_MAX], top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const ms__gtree_node *nd = &t->node[stack[--top]];
+      const double R[3] = {x[0] - nd->c[0], x[1] - nd->c[1], x[2] - nd->c[2]};
+      if (nd->rho < th * ms__norm3(R)) {
+        ms__harm_evaluate(&m->plan, 1, m->mom + nm * (size_t)(nd - t->node), R, tt, L);
+        for (int b = 0; b < 3; b++) {
+          int e[3] = {b == 0, b == 1, b == 2};
+          h[b] -= L[ms__harm_index(e[0], e[1], e[2])];
+          for (int a = 0; a < 3; a++) {
+            int f[3] = {e[0], e[1], e[2]};
+            f[a]++;
+            g[3 * a + b] -= (a == b ? 2.0 : 1.0) * L[ms__harm_index(f[0], f[1], f[2])];
+          }
+        }
+        nmul++;
+        continue;
+      }
+      if (nd->nchild == 0) {
+        for (size_t k = nd->g0; k < nd->g1; k++) {
+          if (t->order[k] == gi) continue;
+          for (size_t q = t->gstart[k]; q < t->gstart[k + 1]; q++) {
+            const size_t j = t->perm[q];
+            const double *mj = moment + 3 * j;
+            if (mj[0] == 0.0 && mj[1] == 0.0 && mj[2] == 0.0) continue;
+            add_dipole(x, pos + 3 * j, mj, h, g);
+            npair++;
+          }
+        }
+        continue;
+      }
+      for (int c = nd->nchild - 1; c >= 0; c--) stack[top++] = nd->child0 + (size_t)c;
+    }
+    memcpy(H + 3 * i, h, sizeof h);
+    memcpy(G + 9 * i, g, sizeof g);
+  }
+  m->nmul = nmul;
+  m->npair = npair;
+  return MS_OK;
+}
