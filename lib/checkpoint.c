@@ -3,15 +3,16 @@
  * Layout (native byte order; the header records it so a file from a machine
  * of the other order is refused, not misread):
  *   8  magic "MSWIMCK1"
- *   4  format version (2)       4  byte-order mark 0x01020304
- *   8  total size in bytes      8  scene fingerprint (FNV-1a of the scene
- *                                  and of the parameters that shape the state)
+ *   4  format version (3)       4  byte-order mark 0x01020304
+ *   8  total size in bytes      8  particle fingerprint (FNV-1a of radii,
+ *                                  susceptibilities, swimmers and links)
+ *   8 x 19  the scene record (scene_record(): method, fluid, field, penalty)
  *   ... the state, doubles and counters, in the order of visit_state()
  *   8  FNV-1a checksum of every byte before it
  * Everything that influences later steps is saved, including the cached
  * magnetic Jacobian and its age and the warm starts of the iterative dipole
  * solves, so a restored run continues bit-for-bit. (Version 1 had no warm
- * starts.) */
+ * starts, version 2 no scene record.) */
 #include "stepper_internal.h"
 
 #include <errno.h>
@@ -21,7 +22,7 @@
 #include <unistd.h>
 
 static const char magic[8] = {'M', 'S', 'W', 'I', 'M', 'C', 'K', '1'};
-#define CK_VERSION 2u
+#define CK_VERSION 3u
 #define CK_BOM 0x01020304u
 #define CK_HEADER 32u
 
@@ -35,19 +36,17 @@ static uint64_t fnv1a(uint64_t h, const void *data, size_t n) {
 }
 #define FNV_SEED 14695981039346656037ULL
 
-/* Identifies the scene: particle count, radii, susceptibilities, links and
- * the parameters that change what the state means. */
+/* The particles: radii, susceptibilities, swimmers and links, hashed (the
+ * counts and parameters are in the scene record, compared one by one). */
 static uint64_t fingerprint(const ms_stepper *s) {
   uint64_t h = FNV_SEED;
-  uint64_t np = s->np, nl = s->scene.nlinks, ns = s->nswim;
-  uint32_t method = (uint32_t)s->p.method;
-  h = fnv1a(h, &np, sizeof np);
-  h = fnv1a(h, &nl, sizeof nl);
-  h = fnv1a(h, &ns, sizeof ns);
-  h = fnv1a(h, &method, sizeof method);
+  size_t np = s->np, nl = s->scene.nlinks;
   h = fnv1a(h, s->scene.radius, np * sizeof(double));
   h = fnv1a(h, s->scene.chi, np * sizeof(double));
-  h = fnv1a(h, s->penalty, nl * sizeof(double));
+  for (size_t k = 0; k <= s->nswim; k++) {
+    uint64_t f = s->scene.first[k];
+    h = fnv1a(h, &f, sizeof f);
+  }
   for (size_t l = 0; l < nl; l++) {
     const ms__link *L = &s->scene.links[l];
     double v[3] = {L->length, L->kappa, L->twist};
@@ -56,6 +55,36 @@ static uint64_t fingerprint(const ms_stepper *s) {
     h = fnv1a(h, ij, sizeof ij);
   }
   return h;
+}
+
+/* Everything besides the particles that the dynamics depend on: the
+ * method, the fluid, the field and the tension penalty. A checkpoint holds
+ * the record of its scene, and a restore compares it item by item, so that
+ * a refusal names what differs. The settings that only decide how finely
+ * the same equations are solved (dt, tol, newton_tol, newton_max_iter, the
+ * fluid's tolerances and grid) are the restoring stepper's own: see
+ * ms_stepper_restore(). A callback field is known by its kind, period and
+ * mu0 only: its function is the caller's to keep. */
+enum { SCENE_ITEMS = 19 };
+static const char *const scene_names[SCENE_ITEMS] = {
+    "method",           "particle count",  "link count",   "swimmer count",
+    "fluid backend",    "fluid level",     "fluid viscosity", "fluid box x",
+    "fluid box y",      "fluid box z",     "field kind",   "field omega",
+    "field mu0",        "field h0",        "field phase",  "field H0",
+    "penalty_scale",    "length_tol",      "magnetic_cross_coupling"};
+
+static void scene_record(const ms_stepper *s, double v[SCENE_ITEMS]) {
+  ms_fluid_params q;
+  ms_field_params f;
+  ms_fluid_get_params(s->fluid, &q);
+  ms_field_get_params(s->field, &f);
+  int cb = f.kind == MS_FIELD_CALLBACK; /* H0, h0 and phase unused */
+  const double r[SCENE_ITEMS] = {
+      (double)s->p.method, (double)s->np, (double)s->scene.nlinks, (double)s->nswim,
+      (double)q.backend, (double)q.level, q.viscosity, q.box[0], q.box[1], q.box[2],
+      (double)f.kind, f.omega, f.mu0, cb ? 0.0 : f.h0, cb ? 0.0 : f.phase, cb ? 0.0 : f.H0,
+      s->p.penalty_scale, s->p.length_tol, (double)s->p.magnetic_cross_coupling};
+  memcpy(v, r, sizeof r);
 }
 
 /* The state as (pointer, bytes) pieces, in file order, handed one by one
@@ -83,7 +112,7 @@ static void visit_state(ms_stepper *s, visitor *v, int with_kmag) {
   size_t np = s->np, nd = s->ndof;
   int imp = s->p.method == MS_METHOD_IMPLICIT;
   visit(v, &s->t, sizeof s->t);
-  visit(v, &s->dt, sizeof s->dt);
+  visit(v, s->ck_step, sizeof s->ck_step);
   visit(v, &s->last_h, sizeof s->last_h);
   visit(v, &s->steps, sizeof s->steps);
   visit(v, &s->rhs_evals, sizeof s->rhs_evals);
@@ -107,6 +136,9 @@ static void visit_state(ms_stepper *s, visitor *v, int with_kmag) {
   visit(v, s->rot, 3 * np * sizeof(double));
   visit(v, &s->have_kmag, sizeof s->have_kmag);
   visit(v, &s->kmag_age, sizeof s->kmag_age);
+  /* the tension penalties, which the creating stepper derived from the
+   * field's peak over the period after its t0 */
+  visit(v, s->penalty, s->scene.nlinks * sizeof(double));
   if (imp && with_kmag) visit(v, s->Kmag, nd * nd * sizeof(double));
   /* the warm starts of the iterative dipole solves (none with the dense one) */
   for (size_t k = 0; k <= (s->mag_solo ? s->nswim : 0); k++) {
@@ -125,7 +157,7 @@ static size_t state_bytes(ms_stepper *s, int with_kmag) {
 
 size_t ms_stepper_state_size(const ms_stepper *s) {
   if (!s) return 0;
-  return CK_HEADER + state_bytes((ms_stepper *)s, 1) + 8;
+  return CK_HEADER + SCENE_ITEMS * sizeof(double) + state_bytes((ms_stepper *)s, 1) + 8;
 }
 
 ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len) {
@@ -140,9 +172,15 @@ ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len) {
   memcpy(b + 12, &bom, 4);
   memcpy(b + 16, &total, 8);
   memcpy(b + 24, &fp, 8);
-  visitor v = {b + CK_HEADER, 0, 0};
-  visit_state((ms_stepper *)s, &v, 1);
-  size_t off = CK_HEADER + v.off;
+  double rec[SCENE_ITEMS];
+  scene_record(s, rec);
+  memcpy(b + CK_HEADER, rec, sizeof rec);
+  ms_stepper *w = (ms_stepper *)s; /* ck_step is scratch, filled here */
+  w->ck_step[0] = s->dt;
+  w->ck_step[1] = s->p.tol;
+  visitor v = {b + CK_HEADER + sizeof rec, 0, 0};
+  visit_state(w, &v, 1);
+  size_t off = CK_HEADER + sizeof rec + v.off;
   uint64_t sum = fnv1a(FNV_SEED, b, off);
   memcpy(b + off, &sum, 8);
   return MS_OK;
@@ -166,15 +204,30 @@ static ms_status validate(ms_stepper *s, const unsigned char *b, size_t len) {
   if (ver != CK_VERSION)
     return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint format version %u, this library reads %u",
                     ver, CK_VERSION);
-  if (total != len || len != need)
+  if (total != len)
     return ms__fail(s->msg, MS_ERR_FORMAT,
-                    "checkpoint is %zu bytes, its header says %llu, this scene needs %zu", len,
-                    (unsigned long long)total, need);
-  if (fp != fingerprint(s))
-    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint is from a different scene or method");
+                    "checkpoint is %zu bytes, its header says %llu (truncated or extended)", len,
+                    (unsigned long long)total);
   memcpy(&sum, b + len - 8, 8);
   if (sum != fnv1a(FNV_SEED, b, len - 8))
     return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint checksum mismatch (corrupt)");
+  double mine[SCENE_ITEMS], theirs[SCENE_ITEMS];
+  if (len < CK_HEADER + sizeof theirs + 8)
+    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint of %zu bytes has no scene record", len);
+  scene_record(s, mine);
+  memcpy(theirs, b + CK_HEADER, sizeof theirs);
+  for (int i = 0; i < SCENE_ITEMS; i++)
+    if (!(mine[i] == theirs[i])) /* -0 is 0; NaN (forged) differs */
+      return ms__fail(s->msg, MS_ERR_FORMAT,
+                      "checkpoint is of another scene: its %s is %.17g, this stepper's %.17g",
+                      scene_names[i], theirs[i], mine[i]);
+  if (fp != fingerprint(s))
+    return ms__fail(s->msg, MS_ERR_FORMAT,
+                    "checkpoint is of another scene: the particles' radii, susceptibilities, "
+                    "swimmers or links differ");
+  if (len != need)
+    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint is %zu bytes, this scene needs %zu", len,
+                    need);
   return MS_OK;
 }
 
@@ -187,7 +240,8 @@ static int all_finite(const double *v, size_t n) {
 /* The restored content: times and steps, the state, the history. */
 static ms_status plausible(ms_stepper *s) {
   size_t np = s->np;
-  if (!isfinite(s->t) || !(s->dt > 0) || !isfinite(s->dt) || !(s->last_h >= 0) ||
+  if (!isfinite(s->t) || !(s->ck_step[0] > 0) || !isfinite(s->ck_step[0]) ||
+      !(s->ck_step[1] >= 0) || !isfinite(s->ck_step[1]) || !(s->last_h >= 0) ||
       !isfinite(s->last_h) || !(s->last_h2 >= 0) || !isfinite(s->last_h2) ||
       !(s->h_next > 0) || !isfinite(s->h_next))
     return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds an impossible time or step size");
@@ -206,6 +260,9 @@ static ms_status plausible(ms_stepper *s) {
       !all_finite(s->inc, s->ndof) || !all_finite(s->inc2, s->ndof) ||
       !all_finite(s->vel, 3 * np) || !all_finite(s->rot, 3 * np))
     return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds a non-finite state");
+  for (size_t l = 0; l < s->scene.nlinks; l++)
+    if (!(s->penalty[l] > 0) || !isfinite(s->penalty[l]))
+      return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint penalty of link %zu is impossible", l);
   for (size_t k = 0; k <= (s->mag_solo ? s->nswim : 0); k++)
     if (!ms__mag_warm_valid(k == 0 ? s->mag : s->mag_solo[k - 1]))
       return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds an impossible dipole warm start");
@@ -225,8 +282,11 @@ ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len) {
    * back if not */
   visitor keep = {s->snapshot, 0, 0};
   visit_state(s, &keep, 1);
-  visitor v = {(unsigned char *)b + CK_HEADER, 0, 1};
+  visitor v = {(unsigned char *)b + CK_HEADER + SCENE_ITEMS * sizeof(double), 0, 1};
   visit_state(s, &v, 1);
+  /* the step settings are this stepper's: the controller's next step
+   * carries over only when they are those the state was saved with */
+  if (!(s->ck_step[0] == s->dt && s->ck_step[1] == s->p.tol)) s->h_next = s->dt;
   st = plausible(s);
   if (st != MS_OK) {
     keep.off = 0;

@@ -1105,11 +1105,12 @@ static void test_checkpoint_memory_misuse(void **state) {
   assert_state_is(a.st, keep, len);
   assert_swimmer_is(a.sw, wkeep);
   /* A checkpoint of this very scene whose checksum is right but whose time
-   * step is negative (the 2nd double after the 32-byte header): restoring it
-   * must not leave a stepper that advance() would loop on forever. */
+   * step is negative (the 2nd double of the state, after the 32-byte header
+   * and the 19 doubles of the scene record): restoring it must not leave a
+   * stepper that advance() would loop on forever. */
   memcpy(bad, ck, len);
   double neg = -0.01;
-  memcpy(bad + 32 + 8, &neg, sizeof neg);
+  memcpy(bad + 32 + 19 * 8 + 8, &neg, sizeof neg);
   uint64_t sum = fnv1a(bad, len - 8);
   memcpy(bad + len - 8, &sum, 8);
   st = ms_stepper_restore(a.st, bad, len);

@@ -38,6 +38,8 @@ typedef struct scene_opts {
   ms_fcm_level level;
   ms_field_params field; /* kind, phase and callback used; H0, h0, omega, mu0 from Mn, Sp */
   double omega;          /* 0: 1 */
+  double z;              /* height of the sphere's centre */
+  void (*tweak)(tf_spec *spec); /* a last change to the scene, or NULL */
 } scene_opts;
 
 static void opts_default(scene_opts *o) {
@@ -80,6 +82,8 @@ static ms_status scene_try(scene *s, const scene_opts *o, char *msg, size_t msgl
   spec.stepper.dt = o->dt;
   spec.stepper.t0 = o->t0;
   spec.stepper.tol = o->tol;
+  spec.centre[0][2] = o->z;
+  if (o->tweak) o->tweak(&spec);
   tf_scene f;
   ms_status st = tf_scene_make(&spec, &f, msg, msglen);
   if (st == MS_OK) *s = (scene){f.sw[0], f.field, f.fluid, f.st, f.np};
@@ -455,12 +459,146 @@ static void test_coupled_checkpoint_bit_for_bit(void **state) {
   flock_free(&b);
 }
 
+/* One change each to a parameter that changes the equations (omega and
+ * mu0 with Sp and Mn moved so that kappa and H0 stay as they were). */
+static void tw_level(tf_spec *s) { s->fluid.level = MS_FCM_FORCES; }
+static void tw_backend(tf_spec *s) { s->fluid.backend = MS_FLUID_WALL; }
+static void tw_viscosity(tf_spec *s) { s->d.viscosity = 1.5; }
+static void tw_kind(tf_spec *s) { s->field.kind = MS_FIELD_ROTATING; }
+static void tw_H0(tf_spec *s) { s->d.Mn = 11.0; }
+static void tw_h0(tf_spec *s) { s->d.h0 = 0.5; }
+static void tw_omega(tf_spec *s) {
+  s->d.omega = 1.25;
+  s->d.Sp *= pow(1.25, 0.25); /* K_b ~ omega / Sp^4 */
+}
+static void tw_phase(tf_spec *s) { s->field.phase = 0.5; }
+static void tw_mu0(tf_spec *s) {
+  s->d.mu0 = 4.0;
+  s->d.Mn *= 4.0; /* H0 ~ sqrt(Mn / mu0) */
+}
+static void tw_penalty(tf_spec *s) { s->stepper.penalty_scale = 2.0; }
+static void tw_length_tol(tf_spec *s) { s->stepper.length_tol = 2e-3; }
+static void tw_coupling(tf_spec *s) { s->stepper.magnetic_cross_coupling = 0; }
+/* ... and to settings of how finely the same equations are solved, which
+ * the restoring stepper decides */
+static void tw_numerics(tf_spec *s) {
+  s->fluid.stresslet_tol = 1e-12;
+  s->fluid.dense_max = 0;
+  s->stepper.dt = 0.01;
+  s->stepper.newton_tol = 1e-11;
+  s->stepper.newton_max_iter = 20;
+  s->stepper.t0 = 7.0;
+}
+
+/* A checkpoint of another scene was accepted: the check covered the
+ * particles, links and method, not the fluid or the field, so a
+ * forces-level checkpoint read into a full-level stepper and a planar-field
+ * one into a rotating-field scene with MS_OK. Every parameter that changes
+ * the equations is now in the check, and the refusal names it; the
+ * numerical settings are the restoring stepper's (stepper.h). */
+static void test_checkpoint_of_another_scene(void **state) {
+  (void)state;
+  struct {
+    void (*tweak)(tf_spec *);
+    const char *named;
+  } cases[] = {
+      {tw_level, "fluid level"},     {tw_backend, "fluid backend"}, {tw_viscosity, "fluid viscosity"},
+      {tw_kind, "field kind"},       {tw_H0, "field H0"},           {tw_h0, "field h0"},
+      {tw_omega, "field omega"},     {tw_phase, "field phase"},     {tw_mu0, "field mu0"},
+      {tw_penalty, "penalty_scale"}, {tw_length_tol, "length_tol"},
+      {tw_coupling, "magnetic_cross_coupling"}, {tw_numerics, NULL},
+  };
+  scene_opts o;
+  opts_default(&o);
+  o.level = MS_FCM_TORQUES; /* the wall takes forces and torques only */
+  o.z = 5.0;                /* above the wall's z = 0 */
+  scene a;
+  scene_make(&a, &o);
+  assert_status(ms_stepper_advance(a.st, 0.25), MS_OK);
+  size_t len;
+  unsigned char *ck = state_bytes(a.st, &len);
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    o.tweak = cases[k].tweak;
+    scene b;
+    scene_make(&b, &o);
+    size_t lb;
+    unsigned char *keep = state_bytes(b.st, &lb);
+    ms_status st = ms_stepper_restore(b.st, ck, len);
+    if (!cases[k].named) {
+      assert_status(st, MS_OK);
+      /* the restoring stepper's step is the one in use */
+      assert_true(ms_stepper_dt(b.st) == 0.01);
+      assert_status(ms_stepper_step(b.st), MS_OK);
+      assert_close(ms_stepper_time(b.st), 0.26, 1e-15, 0);
+    } else {
+      if (st == MS_OK) print_error("a checkpoint with another %s was accepted\n", cases[k].named);
+      assert_status(st, MS_ERR_FORMAT);
+      assert_contains(ms_stepper_last_error(b.st), cases[k].named);
+      unsigned char *now = state_bytes(b.st, &lb);
+      assert_memory_equal(now, keep, lb);
+      free(now);
+    }
+    free(keep);
+    scene_free(&b);
+  }
+  free(ck);
+  scene_free(&a);
+}
+
+/* Restore overwrote the step: a stepper made with dt = 0.001 and restored
+ * from a state saved at dt = 0.05 ran at 0.05, so restarting with a smaller
+ * step after a failure brought the failing step back. The step settings are
+ * now the restoring stepper's; with the same settings the run continues to
+ * the bit, the adaptive controller's next step included. */
+static void test_restore_keeps_callers_step(void **state) {
+  (void)state;
+  for (int adaptive = 0; adaptive < 2; adaptive++) {
+    scene_opts o;
+    opts_default(&o);
+    o.dt = 0.05;
+    o.tol = adaptive ? 1e-4 : 0.0;
+    scene a, same, finer;
+    scene_make(&a, &o);
+    scene_make(&same, &o);
+    o.dt = 0.001;
+    scene_make(&finer, &o);
+    assert_status(ms_stepper_advance(a.st, 0.5), MS_OK);
+    size_t len;
+    unsigned char *ck = state_bytes(a.st, &len);
+    assert_status(ms_stepper_restore(finer.st, ck, len), MS_OK);
+    assert_true(ms_stepper_dt(finer.st) == 0.001);
+    double t = ms_stepper_time(finer.st);
+    assert_status(ms_stepper_step(finer.st), MS_OK);
+    /* adaptive: the first step is dt, taken or refined, never larger */
+    if (adaptive)
+      assert_true(ms_stepper_time(finer.st) - t <= 0.001 * (1 + 1e-12));
+    else
+      assert_close(ms_stepper_time(finer.st) - t, 0.001, 1e-12, 0);
+    assert_status(ms_stepper_restore(same.st, ck, len), MS_OK);
+    assert_true(ms_stepper_dt(same.st) == ms_stepper_dt(a.st));
+    for (int i = 0; i < 3; i++) {
+      assert_status(ms_stepper_step(a.st), MS_OK);
+      assert_status(ms_stepper_step(same.st), MS_OK);
+    }
+    double *pa = positions(&a), *ps = positions(&same);
+    assert_memory_equal(pa, ps, 3 * a.np * sizeof(double));
+    free(pa);
+    free(ps);
+    free(ck);
+    scene_free(&a);
+    scene_free(&same);
+    scene_free(&finer);
+  }
+}
+
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_create_names_overlapping_pair),
       cmocka_unit_test(test_large_time_refused),
       cmocka_unit_test(test_failed_step_keeps_state),
       cmocka_unit_test(test_coupled_checkpoint_bit_for_bit),
+      cmocka_unit_test(test_checkpoint_of_another_scene),
+      cmocka_unit_test(test_restore_keeps_callers_step),
   };
   if (argc > 1) cmocka_set_test_filter(argv[1]); /* one test by name, when debugging */
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -301,13 +301,31 @@ MS_API ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len);
 
 /**
  * @brief Restores a state saved by ms_stepper_save() from a stepper of the
- *        same scene (same particle count, radii, parameters and method).
+ *        same scene.
+ *
+ * The same scene: the same swimmers (particle count, radii,
+ * susceptibilities, links and moduli), method, fluid (backend, level,
+ * viscosity, box), field (kind, H0, h0, omega, phase, mu0; a callback field
+ * by its kind, omega and mu0, the function being the caller's to keep the
+ * same), penalty_scale, length_tol and magnetic_cross_coupling. Any
+ * difference is refused with MS_ERR_FORMAT and a message naming it.
+ *
+ * The saved state carries the time, the step counters and diagnostics, the
+ * positions and axes, the integration history, the cached magnetic
+ * Jacobian and its age, the dipole solves' warm starts, the tension
+ * penalties and the adaptive controller's next step. This stepper's own
+ * parameters decide how the equations are solved from there on: dt, tol,
+ * newton_tol and newton_max_iter (and the fluid's tolerances and grid). With
+ * the settings the state was saved with, the run continues bit for bit;
+ * with another dt or tol (a smaller step after a failure, say) it continues
+ * from the saved state with the new settings, an adaptive controller
+ * starting again from dt. t0 is ignored: the time is the saved one.
  * @return MS_OK; MS_ERR_FORMAT for a buffer of the wrong length
- *         (truncated or longer), a corrupt or foreign one, or one whose
- *         content is impossible (non-finite state, non-positive step, a time
- *         more than 2^32 steps from 0, non-orthonormal frames); nothing
- *         changes then. On success writes
- *         the restored positions and axes into the swimmers.
+ *         (truncated or longer), a corrupt one, one of another scene, or
+ *         one whose content is impossible (non-finite state, non-positive
+ *         step, a time more than 2^32 steps from 0, non-orthonormal frames);
+ *         nothing changes then. On success writes the restored positions
+ *         and axes into the swimmers.
  */
 MS_API ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len);
 
