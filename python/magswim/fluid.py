@@ -121,7 +121,8 @@ class Fluid:
         return S
 
     def velocity_at(self, points, out=None):
-        """The fluid velocity of the last solve at points ((m, 3); unbounded only)."""
+        """The fluid velocity of the last solve at points ((m, 3); unbounded and
+        wall backends, for the wall at z >= 0)."""
         pts = np.ascontiguousarray(points, dtype=np.float64)
         if pts.size % 3:
             raise ValueError(f"points: {pts.size} values, not a multiple of 3")

@@ -53,8 +53,8 @@ _P = ctypes.POINTER
 StepperParams._default = declare("ms_stepper_params_default", c_int, _P(StepperParams))
 StepperParams._check = declare("ms_stepper_params_check", c_int, _P(StepperParams), c_char_p,
                                c_size_t)
-_create = declare("ms_stepper_create", c_int, _P(StepperParams), _P(c_void_p), c_size_t,
-                  c_void_p, c_void_p, _P(c_void_p))
+_create_ex = declare("ms_stepper_create_ex", c_int, _P(StepperParams), _P(c_void_p),
+                     c_size_t, c_void_p, c_void_p, _P(c_void_p), c_char_p, c_size_t)
 _destroy = declare("ms_stepper_destroy", None, c_void_p)
 _step = declare("ms_stepper_step", c_int, c_void_p)
 _advance = declare("ms_stepper_advance", c_int, c_void_p, c_double)
@@ -99,9 +99,10 @@ class Stepper:
         p = (params.copy() if params is not None else StepperParams()).update(**changes)
         handles = (c_void_p * len(self.swimmers))(*[s.handle.value for s in self.swimmers])
         h = c_void_p()
-        st = _create(ctypes.byref(p), handles, len(self.swimmers), field.handle,
-                     self.fluid.handle, ctypes.byref(h))
-        check(st, lambda: p.check() or _create_failure(st, self))
+        msg = ctypes.create_string_buffer(512)
+        check(_create_ex(ctypes.byref(p), handles, len(self.swimmers), field.handle,
+                         self.fluid.handle, ctypes.byref(h), msg, len(msg)),
+              lambda: msg.value.decode(errors="replace"))
         self._h = h
         self.n_particles = _n_particles(h)
         self._progress = None
@@ -272,17 +273,3 @@ class Stepper:
         return (f"Stepper({len(self.swimmers)} swimmer(s), {self.n_particles} particles, "
                 f"t = {self.time:g})")
 
-
-def _create_failure(st, stepper):
-    # ms_stepper_create has no handle to hold a message: say what the status
-    # means for this scene.
-    if st == Status.ERR_SIZE:
-        return (f"the fluid has {stepper.fluid.n_particles} particles, the swimmers "
-                f"{sum(s.n_particles for s in stepper.swimmers)}")
-    if st == Status.ERR_OVERLAP:
-        return "particles of different swimmers touch"
-    if st == Status.ERR_LENGTH:
-        return "the swimmers' links already exceed length_tol"
-    if st == Status.ERR_INVALID:
-        return "no swimmers, or a swimmer given twice"
-    return ""

@@ -108,6 +108,6 @@ def test_creation_refusals_are_explained(small_scene):
     assert e.value.status is ms.Status.ERR_INVALID and "dt" in e.value.message
     with pytest.raises(ms.MagswimError) as e:
         ms.Stepper(s, f, ms.Fluid([1.0, 1.0]))
-    assert e.value.status is ms.Status.ERR_SIZE and "fluid has 2 particles" in e.value.message
+    assert e.value.status is ms.Status.ERR_SIZE and "2 particles" in e.value.message
     # the default fluid is the one for the swimmers
     assert ms.Stepper(s, f).fluid.n_particles == s.n_particles
