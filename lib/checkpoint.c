@@ -16,9 +16,11 @@
 #include "stepper_internal.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 static const char magic[8] = {'M', 'S', 'W', 'I', 'M', 'C', 'K', '1'};
@@ -307,36 +309,94 @@ void ms__stepper_snapshot(ms_stepper *s, void *buf, int restore) {
   visit_state(s, &v, 0);
 }
 
+/* A temporary file beside path that no other writer uses: path.tmp.<pid>.<8
+ * hex digits>, the digits from the clock, the stepper's address and the
+ * attempt, created with O_EXCL (never someone else's file) and mode 0666
+ * less the umask, as fopen would. Returns the descriptor, or -1 with errno. */
+static int create_temporary(const ms_stepper *s, const char *path, char *tmp, size_t len) {
+  for (unsigned attempt = 0; attempt < 64; attempt++) {
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    uint64_t h = fnv1a(FNV_SEED, &ts, sizeof ts);
+    uintptr_t addr = (uintptr_t)s;
+    h = fnv1a(h, &addr, sizeof addr);
+    h = fnv1a(h, &attempt, sizeof attempt);
+    snprintf(tmp, len, "%s.tmp.%ld.%08x", path, (long)getpid(), (unsigned)(h & 0xffffffffu));
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0 || errno != EEXIST) return fd;
+  }
+  return -1;
+}
+
+static int write_all(int fd, const unsigned char *b, size_t n) {
+  while (n > 0) {
+    ssize_t w = write(fd, b, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return -1;
+    b += w;
+    n -= (size_t)w;
+  }
+  return 0;
+}
+
+/* Syncs the directory that holds path, so that the rename itself is on
+ * disk. File systems that cannot sync a directory (EINVAL) have nothing
+ * more to do. */
+static int sync_directory(const char *path, char *dir, size_t len) {
+  const char *slash = strrchr(path, '/');
+  if (!slash)
+    snprintf(dir, len, ".");
+  else if (slash == path)
+    snprintf(dir, len, "/");
+  else
+    snprintf(dir, len, "%.*s", (int)(slash - path), path);
+  int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return -1;
+  int r = fsync(fd);
+  int e = errno;
+  close(fd);
+  if (r != 0 && e == EINVAL) return 0;
+  errno = e;
+  return r;
+}
+
 ms_status ms_stepper_checkpoint_write(ms_stepper *s, const char *path) {
   if (!s || !path) return MS_ERR_NULL;
-  size_t len = ms_stepper_state_size(s);
+  size_t len = ms_stepper_state_size(s), plen = strlen(path), tlen = plen + 48;
   unsigned char *buf = malloc(len);
-  if (!buf) return MS_ERR_NOMEM;
-  ms_stepper_save(s, buf, len);
-  size_t plen = strlen(path);
-  char *tmp = malloc(plen + 16);
-  if (!tmp) {
+  char *tmp = malloc(tlen), *dir = malloc(plen + 2);
+  if (!buf || !tmp || !dir) {
     free(buf);
-    return MS_ERR_NOMEM;
+    free(tmp);
+    free(dir);
+    return ms__fail(s->msg, MS_ERR_NOMEM, "checkpoint of %zu bytes: out of memory", len);
   }
-  snprintf(tmp, plen + 16, "%s.tmp", path);
+  ms_stepper_save(s, buf, len);
   ms_status st = MS_OK;
-  FILE *f = fopen(tmp, "wb");
-  if (!f) {
-    st = ms__fail(s->msg, MS_ERR_IO, "cannot create %s: %s", tmp, strerror(errno));
+  int fd = create_temporary(s, path, tmp, tlen);
+  if (fd < 0) {
+    st = ms__fail(s->msg, MS_ERR_IO, "cannot create a temporary file beside %s: %s", path,
+                  strerror(errno));
   } else {
-    int bad = fwrite(buf, 1, len, f) != len;
-    bad |= fflush(f) != 0;
-    bad |= fsync(fileno(f)) != 0; /* on disk before the rename makes it visible */
-    bad |= fclose(f) != 0;
+    /* the bytes on disk before the rename makes them the checkpoint */
+    int bad = write_all(fd, buf, len) != 0 || fsync(fd) != 0;
+    int e = bad ? errno : 0;
+    if (close(fd) != 0 && !bad) {
+      bad = 1;
+      e = errno;
+    }
     if (bad) {
-      st = ms__fail(s->msg, MS_ERR_IO, "cannot write %s: %s", tmp, strerror(errno));
-      remove(tmp);
+      st = ms__fail(s->msg, MS_ERR_IO, "cannot write %s: %s", tmp, strerror(e));
+      unlink(tmp);
     } else if (rename(tmp, path) != 0) {
       st = ms__fail(s->msg, MS_ERR_IO, "cannot rename %s to %s: %s", tmp, path, strerror(errno));
-      remove(tmp);
+      unlink(tmp);
+    } else if (sync_directory(path, dir, plen + 2) != 0) {
+      st = ms__fail(s->msg, MS_ERR_IO, "wrote %s, but syncing its directory %s failed: %s", path,
+                    dir, strerror(errno));
     }
   }
+  free(dir);
   free(tmp);
   free(buf);
   return st;

@@ -13,6 +13,7 @@
 
 #include <magswim/magswim.h>
 
+#include <dirent.h>
 #include <errno.h>
 #include <float.h>
 #include <limits.h>
@@ -1194,8 +1195,16 @@ static void test_checkpoint_file_misuse(void **state) {
   snprintf(tmp, sizeof tmp, "%s/no/such/dir/ck.bin", dir);
   assert_status(ms_stepper_checkpoint_write(a.st, tmp), MS_ERR_IO);
   assert_status(ms_stepper_checkpoint_write(a.st, sub), MS_ERR_IO);
-  snprintf(tmp, sizeof tmp, "%s.tmp", sub);
-  assert_int_equal(access(tmp, F_OK), -1);
+  /* the failed writes left no temporary behind: the directory holds what
+   * the test made and nothing else */
+  DIR *dd = opendir(dir);
+  assert_non_null(dd);
+  struct dirent *de;
+  while ((de = readdir(dd)))
+    assert_true(!strcmp(de->d_name, ".") || !strcmp(de->d_name, "..") ||
+                !strcmp(de->d_name, "ck.bin") || !strcmp(de->d_name, "other.bin") ||
+                !strcmp(de->d_name, "subdir"));
+  closedir(dd);
   /* the good file still restores */
   assert_status(ms_stepper_checkpoint_read(a.st, path), MS_OK);
   assert_state_is(a.st, ck, len);

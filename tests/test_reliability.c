@@ -16,6 +16,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 static const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -591,6 +592,133 @@ static void test_restore_keeps_callers_step(void **state) {
   }
 }
 
+/* Whether name is a writer's temporary of the checkpoint `base` as the
+ * header documents it: base.tmp.<pid>.<8 hex digits>. */
+static int is_temporary_of(const char *name, const char *base) {
+  size_t n = strlen(base);
+  if (strncmp(name, base, n) != 0 || strncmp(name + n, ".tmp.", 5) != 0) return 0;
+  const char *p = name + n + 5;
+  if (!(*p >= '0' && *p <= '9')) return 0;
+  while (*p >= '0' && *p <= '9') p++;
+  if (*p++ != '.') return 0;
+  for (int k = 0; k < 8; k++, p++)
+    if (!((*p >= '0' && *p <= '9') || (*p >= 'a' && *p <= 'f'))) return 0;
+  return *p == '\0';
+}
+
+/* Removes the directory's temporaries of `base` (what a user does after a
+ * writer was killed) and returns how many there were; any other file but
+ * base itself fails the test. */
+static int remove_temporaries(const char *dir, const char *base) {
+  DIR *d = opendir(dir);
+  assert_non_null(d);
+  int n = 0;
+  struct dirent *e;
+  char path[512];
+  while ((e = readdir(d))) {
+    if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..") || !strcmp(e->d_name, base))
+      continue;
+    if (!is_temporary_of(e->d_name, base)) {
+      print_error("stray file %s in %s\n", e->d_name, dir);
+      fail();
+    }
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    assert_int_equal(unlink(path), 0);
+    n++;
+  }
+  closedir(d);
+  return n;
+}
+
+/* Writes the checkpoint n times (or forever with n < 0); the exit status
+ * is the number of failed writes (at most 255). A child process. */
+static void writer(ms_stepper *st, const char *path, int n) {
+  int failed = 0;
+  for (int i = 0; n < 0 || i < n; i++)
+    if (ms_stepper_checkpoint_write(st, path) != MS_OK && failed < 255) failed++;
+  _exit(failed);
+}
+
+/* Two writers on one checkpoint path shared the temporary `<path>.tmp`:
+ * with two writers a reader saw 21-32 of 400-550 reads fail (empty or
+ * half-written files at the final path) and a quarter of the writes failed
+ * with MS_ERR_IO. Now each writer has its own temporary: two processes
+ * write states of two different times 150 times each while this one reads;
+ * every write succeeds and every read gets one of the two states whole.
+ * Then writers killed with SIGKILL in the middle of their writes: the
+ * checkpoint at the path is always whole, and what they leave behind is
+ * only temporaries named as the header says. */
+static void test_checkpoint_writers(void **state) {
+  (void)state;
+  alarm(240);
+  char dir[] = "/tmp/ms_writers_XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  char path[256];
+  snprintf(path, sizeof path, "%s/ck.bin", dir);
+  scene_opts o;
+  opts_default(&o);
+  scene a, b, r;
+  scene_make(&a, &o);
+  scene_make(&b, &o);
+  scene_make(&r, &o);
+  assert_status(ms_stepper_advance(a.st, 0.2), MS_OK);
+  assert_status(ms_stepper_advance(b.st, 0.4), MS_OK);
+  assert_status(ms_stepper_checkpoint_write(a.st, path), MS_OK);
+  pid_t w[2];
+  for (int k = 0; k < 2; k++) {
+    w[k] = fork();
+    assert_true(w[k] >= 0);
+    if (w[k] == 0) writer(k ? b.st : a.st, path, 150);
+  }
+  int reads = 0, bad = 0, running = 2, status[2] = {-1, -1};
+  while (running > 0 || reads < 20) {
+    ms_status st = ms_stepper_checkpoint_read(r.st, path);
+    double t = ms_stepper_time(r.st);
+    if (st != MS_OK || !(t == 0.2 || t == 0.4)) {
+      if (bad == 0) print_error("read %d: %s (%s), t = %g\n", reads, ms_status_name(st),
+                                ms_stepper_last_error(r.st), t);
+      bad++;
+    }
+    reads++;
+    for (int k = 0; k < 2; k++)
+      if (status[k] < 0 && waitpid(w[k], &status[k], WNOHANG) == w[k]) running--;
+  }
+  test_note("%d reads while two processes wrote 150 checkpoints each, %d bad\n", reads, bad);
+  for (int k = 0; k < 2; k++) {
+    assert_true(WIFEXITED(status[k]));
+    assert_int_equal(WEXITSTATUS(status[k]), 0); /* no failed write */
+  }
+  assert_int_equal(bad, 0);
+  assert_int_equal(remove_temporaries(dir, "ck.bin"), 0);
+
+  /* kills in the middle of writing: 20 writers, each killed after 0 to
+   * 19 ms of writing in a loop */
+  int strays = 0;
+  for (int k = 0; k < 20; k++) {
+    pid_t p = fork();
+    assert_true(p >= 0);
+    if (p == 0) writer(k % 2 ? b.st : a.st, path, -1);
+    struct timespec nap = {0, 1000000L * k};
+    nanosleep(&nap, NULL);
+    assert_int_equal(kill(p, SIGKILL), 0);
+    int ws;
+    assert_int_equal(waitpid(p, &ws, 0), p);
+    assert_true(WIFSIGNALED(ws));
+    assert_status(ms_stepper_checkpoint_read(r.st, path), MS_OK);
+    double t = ms_stepper_time(r.st);
+    assert_true(t == 0.2 || t == 0.4);
+    strays += remove_temporaries(dir, "ck.bin");
+  }
+  test_note("20 writers killed mid-run left %d temporaries behind\n", strays);
+  assert_true(strays <= 20);
+  assert_int_equal(unlink(path), 0);
+  assert_int_equal(rmdir(dir), 0);
+  scene_free(&a);
+  scene_free(&b);
+  scene_free(&r);
+  alarm(0);
+}
+
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_create_names_overlapping_pair),
@@ -599,6 +727,7 @@ int main(int argc, char **argv) {
       cmocka_unit_test(test_coupled_checkpoint_bit_for_bit),
       cmocka_unit_test(test_checkpoint_of_another_scene),
       cmocka_unit_test(test_restore_keeps_callers_step),
+      cmocka_unit_test(test_checkpoint_writers),
   };
   if (argc > 1) cmocka_set_test_filter(argv[1]); /* one test by name, when debugging */
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -330,10 +330,19 @@ MS_API ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len);
 MS_API ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len);
 
 /**
- * @brief Writes the state to a file atomically (a temporary file in the same
- *        directory, flushed, then renamed over path), so an interrupted write
+ * @brief Writes the state to a file atomically, so an interrupted write
  *        never leaves a corrupt checkpoint.
- * @return MS_OK, MS_ERR_IO (message names the file and the system error), MS_ERR_NOMEM.
+ * The state goes to a temporary file of its own in the same directory,
+ * `path.tmp.<pid>.<8 hex digits>` (created exclusively, so concurrent
+ * writers, threads or processes, never share one), which is synced, renamed
+ * over path, and the directory synced. Readers at any moment see either the
+ * previous checkpoint or the new one, whole. A failed write removes its
+ * temporary. A writer killed during the write (kill -9, power loss) can
+ * leave its temporary behind: files named `path.tmp.*` beside path that no
+ * running writer uses are such leftovers and can be deleted.
+ * @return MS_OK, MS_ERR_IO (message names the file and the system error;
+ *         also when the file is in place but its directory could not be
+ *         synced), MS_ERR_NOMEM.
  */
 MS_API ms_status ms_stepper_checkpoint_write(ms_stepper *s, const char *path);
 
