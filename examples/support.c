@@ -80,7 +80,7 @@ static ms_status make_dynamics(const ex_config *c, ex_sim *s, double t0) {
 
 ms_status ex_sim_create(const ex_config *c, ex_sim *s) {
   *s = (ex_sim){0};
-  ex_default_threads();
+  ex_default_threads_for((size_t)c->N + 1);
   ms_dimensionless d;
   ms_dimensionless_default(&d);
   d.Mn = c->Mn;
