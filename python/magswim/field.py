@@ -6,6 +6,7 @@ import enum
 import numpy as np
 
 from ._arrays import ptr
+from ._handle import Handle
 from ._library import c_double, c_double_p, c_int, c_void_p, declare
 from ._params import Params
 from .errors import MagswimError, Status, check
@@ -43,7 +44,7 @@ _get_params = declare("ms_field_get_params", c_int, c_void_p, ctypes.POINTER(Fie
 _period = declare("ms_field_period", c_double, c_void_p)
 
 
-class Field:
+class Field(Handle):
     """A field: `Field(params=None, callback=None, **changes)`.
 
     params: FieldParams (copied; default the library's), with `changes`
@@ -91,24 +92,6 @@ class Field:
             raise e
         raise MagswimError(status, message or f"the field callback raised {e!r}") from e
 
-    def __del__(self):
-        h = getattr(self, "_h", None)
-        if h is not None and h.value and _destroy is not None:
-            _destroy(h)
-            self._h = None
-
-    @property
-    def handle(self):
-        """The ms_field * of this field (for other ctypes code)."""
-        return self._h
-
-    @property
-    def params(self):
-        """The parameters the field was created with (a copy)."""
-        p = FieldParams()
-        check(_get_params(self._h, ctypes.byref(p)))
-        return p
-
     @property
     def period(self):
         """2 pi / omega."""
@@ -127,3 +110,7 @@ class Field:
 
     def __repr__(self):
         return f"Field({self.params!r})"
+
+
+Field._destroy = staticmethod(_destroy)
+Field._params_type, Field._get_params = FieldParams, staticmethod(_get_params)

@@ -6,6 +6,7 @@ import enum
 import numpy as np
 
 from ._arrays import as_input, optional_input, output, ptr
+from ._handle import Handle
 from ._library import c_char_p, c_double, c_double_p, c_int, c_size_t, c_void_p, declare
 from ._params import Params
 from .errors import check
@@ -52,12 +53,13 @@ _velocity_at = declare("ms_fluid_velocity_at", c_int, c_void_p, c_size_t, c_doub
 _last_error = declare("ms_fluid_last_error", c_char_p, c_void_p)
 
 
-class Fluid:
+class Fluid(Handle):
     """A solver for n particles: `Fluid(radii, params=None, **changes)`.
 
     `Fluid.for_swimmers(swimmers, ...)` makes the one a stepper of those
     swimmers needs (each swimmer's beads, then its sphere, swimmer after
     swimmer). Arrays are (n, 3) per particle, stresslets (n, 3, 3).
+    `params` has the periodic grid and support the library chose.
     """
 
     def __init__(self, radii, params=None, **changes):
@@ -76,24 +78,6 @@ class Fluid:
         if not isinstance(swimmers, (list, tuple)):
             swimmers = [swimmers]
         return cls(np.concatenate([s.radii for s in swimmers]), params, **changes)
-
-    def __del__(self):
-        h = getattr(self, "_h", None)
-        if h is not None and h.value and _destroy is not None:
-            _destroy(h)
-            self._h = None
-
-    @property
-    def handle(self):
-        """The ms_fluid * of this solver."""
-        return self._h
-
-    @property
-    def params(self):
-        """The parameters, with the periodic grid and support actually chosen."""
-        p = FluidParams()
-        check(_get_params(self._h, ctypes.byref(p)))
-        return p
 
     @property
     def last_error(self):
@@ -133,3 +117,7 @@ class Fluid:
 
     def __repr__(self):
         return f"Fluid(n_particles={self.n_particles}, {self.params!r})"
+
+
+Fluid._destroy = staticmethod(_destroy)
+Fluid._params_type, Fluid._get_params = FluidParams, staticmethod(_get_params)

@@ -8,6 +8,7 @@ import os
 import numpy as np
 
 from ._arrays import output, ptr
+from ._handle import Handle
 from ._library import (c_char_p, c_double, c_double_p, c_int, c_size_t, c_uint64, c_void_p,
                        declare)
 from ._params import Params
@@ -79,7 +80,7 @@ _checkpoint_write = declare("ms_stepper_checkpoint_write", c_int, c_void_p, c_ch
 _checkpoint_read = declare("ms_stepper_checkpoint_read", c_int, c_void_p, c_char_p)
 
 
-class Stepper:
+class Stepper(Handle):
     """`Stepper(swimmers, field, fluid=None, params=None, **changes)`.
 
     swimmers: a Swimmer or a list of distinct ones; field: a Field; fluid: a
@@ -107,17 +108,6 @@ class Stepper:
         self.n_particles = _n_particles(h)
         self._progress = None
         self._progress_error = None
-
-    def __del__(self):
-        h = getattr(self, "_h", None)
-        if h is not None and h.value and _destroy is not None:
-            _destroy(h)
-            self._h = None
-
-    @property
-    def handle(self):
-        """The ms_stepper * of this stepper."""
-        return self._h
 
     def _check(self, st):
         if st == 0:
@@ -273,3 +263,6 @@ class Stepper:
         return (f"Stepper({len(self.swimmers)} swimmer(s), {self.n_particles} particles, "
                 f"t = {self.time:g})")
 
+
+
+Stepper._destroy = staticmethod(_destroy)

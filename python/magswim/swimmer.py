@@ -5,6 +5,7 @@ import ctypes
 import numpy as np
 
 from ._arrays import as_input, output, ptr
+from ._handle import Handle
 from ._library import c_char_p, c_double, c_double_p, c_int, c_size_t, c_void_p, declare
 from ._params import Params
 from .errors import Status, check
@@ -96,7 +97,7 @@ def _dimensionless_message(d):
     return ""
 
 
-class Swimmer:
+class Swimmer(Handle):
     """A swimmer in the straight configuration: `Swimmer(params=None, **changes)`.
 
     Particles 0..N-1 are the beads, N the tethered sphere. Positions are
@@ -111,24 +112,6 @@ class Swimmer:
         self._h = h
         self.n_particles = _n_particles(h)
         self._params = p
-
-    def __del__(self):
-        h = getattr(self, "_h", None)
-        if h is not None and h.value and _destroy is not None:
-            _destroy(h)
-            self._h = None
-
-    @property
-    def handle(self):
-        """The ms_swimmer * of this swimmer."""
-        return self._h
-
-    @property
-    def params(self):
-        """The creation parameters (a copy)."""
-        p = SwimmerParams()
-        check(_get_params(self._h, ctypes.byref(p)))
-        return p
 
     @property
     def length(self):
@@ -203,3 +186,7 @@ def _touching(pos, radii):
             return f"particles {i} and {j} touch (centres {d[hit[0]]:.6g} apart)"
     return "two particles touch"
 
+
+
+Swimmer._destroy = staticmethod(_destroy)
+Swimmer._params_type, Swimmer._get_params = SwimmerParams, staticmethod(_get_params)
