@@ -193,15 +193,6 @@ static int reference_chart(const char *out_dir, double full[2][3]) {
   return 0;
 }
 
-/* gnuplot on DIR/accuracy_chart.gp, which reads its CSV from DIR and writes its PNG
- * there. */
-static void plot_chart(const char *dir) {
-  char script[4096];
-  snprintf(script, sizeof script, "%s/accuracy_chart.gp", dir);
-  const ex_plot_var vars[] = {{"dir", dir, 0}, {NULL, NULL, 0}};
-  ex_plot("accuracy_chart", script, vars);
-}
-
 int main(int argc, char **argv) {
   const char *out_dir = "docs/figures";
   int explicit_steps = 5000, periodic = 0, periodic_periods = 1, only = -1;
@@ -244,12 +235,12 @@ int main(int argc, char **argv) {
   printf("reference_relative_change = %.2e\n", fabs(U_chk - U_ref) / U_ref);
   if (periodic) {
     if (periodic_chart(out_dir, U_ref, periodic_periods, only)) return 1;
-    if (!no_plot) plot_chart(out_dir);
+    if (!no_plot) ex_plot_dir("accuracy_chart", out_dir, "accuracy_chart.gp");
     return 0;
   }
   if (reference_chart(out_dir, full)) return 1;
   if (reference_only) {
-    if (!no_plot) plot_chart(out_dir);
+    if (!no_plot) ex_plot_dir("accuracy_chart", out_dir, "accuracy_chart.gp");
     return 0;
   }
 
@@ -318,6 +309,6 @@ int main(int argc, char **argv) {
             level_name(levels[l]), c.dt, T / c.dt, per_period);
   }
   fclose(csv);
-  if (!no_plot) plot_chart(out_dir);
+  if (!no_plot) ex_plot_dir("accuracy_chart", out_dir, "accuracy_chart.gp");
   return 0;
 }

@@ -121,6 +121,7 @@ static int parse(int argc, char **argv, options *o) {
       {"levels", EX_CHOICES, levels, .choices = ex_level_choices, .count = &n_levels,
        .max_count = 3, .distinct = 1, .help = "FCM levels, one curve each"},
       {"sp", EX_DOUBLES, f->sp, .count = &f->n_sp, .max_count = MAX_SP, .distinct = 1,
+       .sorted = 1, /* each curve's points in order in the CSV */
        .help = "sperm numbers", .deflt = "18 values from 1 to 12", EX_POSITIVE},
       {"steps", EX_INT, &f->steps, .help = "fixed time steps per field period",
        .deflt = "the stepper's default", .min = 10, .bounds = EX_GE_MIN},
@@ -148,13 +149,6 @@ static int parse(int argc, char **argv, options *o) {
   o->plot = !no_plot;
   f->n_levels = n_levels;
   for (size_t l = 0; l < n_levels; l++) f->levels[l] = (ms_fcm_level)levels[l];
-  /* sort Sp so that each curve's points are in order in the CSV */
-  for (size_t i = 1; i < f->n_sp; i++)
-    for (size_t j = i; j > 0 && f->sp[j - 1] > f->sp[j]; j--) {
-      double t = f->sp[j];
-      f->sp[j] = f->sp[j - 1];
-      f->sp[j - 1] = t;
-    }
   return EX_CLI_RUN;
 }
 

@@ -154,6 +154,13 @@ static int list(const ex_cli *cli, const ex_opt *o, const char *val) {
     if (!comma) break;
     t = comma + 1;
   }
+  if (o->type == EX_DOUBLES && o->sorted) /* insertion sort: a few dozen values */
+    for (size_t i = 1; i < n; i++)
+      for (size_t j = i; j > 0 && nums[j - 1] > nums[j]; j--) {
+        double t = nums[j];
+        nums[j] = nums[j - 1];
+        nums[j - 1] = t;
+      }
   if (o->type == EX_DOUBLES)
     memcpy(o->dest, nums, n * sizeof(double));
   else

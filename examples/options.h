@@ -55,6 +55,7 @@ typedef struct ex_opt {
   size_t *count;            /* lists: number of elements parsed (holds the default's) */
   size_t max_count;         /* lists: most elements */
   int distinct;             /* lists: 1 refuses an element given twice */
+  int sorted;               /* EX_DOUBLES: 1 stores the list in increasing order */
   int *given;               /* if set: 1 when the option was on the command line */
   int positional;           /* 1: a positional argument, taken in table order */
 } ex_opt;

@@ -39,8 +39,8 @@ int pair_cli_parse(int argc, char **argv, const char *prog, const char *what, in
       {"trace", EX_FLAG, &o->trace, .help = "one line per field period on stderr"}};
   const ex_opt for_sweep[] = {
       {"sep", EX_DOUBLES, o->sep, .count = &o->n_sep, .max_count = sizeof o->sep / sizeof o->sep[0],
-       .distinct = 1, .help = "initial separations", .deflt = "the defaults, near contact to ~5 L",
-       EX_POSITIVE},
+       .distinct = 1, .sorted = 1, /* each curve's points in order in the CSV */
+       .help = "initial separations", .deflt = "the defaults, near contact to ~5 L", EX_POSITIVE},
       {"jobs", EX_INT, &o->jobs, .help = "worker processes", .min = 1, .max = 64,
        .bounds = EX_GE_MIN | EX_LE_MAX},
       {"retry-failed", EX_FLAG, &o->retry_failed, .help = "run again points recorded as failed"},
@@ -72,13 +72,6 @@ int pair_cli_parse(int argc, char **argv, const char *prog, const char *what, in
     return ex_cli_error(&cli,
                         "--start=straight needs --pre >= 1 (the straight start's "
                         "transient)");
-  /* sorted, so that each curve's points are in order in the CSV */
-  for (size_t i = 1; i < o->n_sep; i++)
-    for (size_t j = i; j > 0 && o->sep[j - 1] > o->sep[j]; j--) {
-      double t = o->sep[j];
-      o->sep[j] = o->sep[j - 1];
-      o->sep[j - 1] = t;
-    }
   return EX_CLI_RUN;
 }
 

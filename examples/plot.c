@@ -57,3 +57,13 @@ int ex_plot(const char *prog, const char *script, const ex_plot_var *vars) {
   }
   return 0;
 }
+
+int ex_plot_dir(const char *prog, const char *dir, const char *script) {
+  char path[4096];
+  if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, script) >= sizeof path) {
+    fprintf(stderr, "%s: not plotting: the directory name is too long\n", prog);
+    return 1;
+  }
+  const ex_plot_var vars[] = {{"dir", dir, 0}, {NULL, NULL, 0}};
+  return ex_plot(prog, path, vars);
+}

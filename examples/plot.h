@@ -16,4 +16,8 @@ typedef struct ex_plot_var {
  * success; otherwise says why on stderr, prefixed by prog, and returns 1. */
 int ex_plot(const char *prog, const char *script, const ex_plot_var *vars);
 
+/* gnuplot on dir/script with the variable dir set: for the charts whose
+ * script sits beside its CSV and writes the PNG there. As ex_plot. */
+int ex_plot_dir(const char *prog, const char *dir, const char *script);
+
 #endif

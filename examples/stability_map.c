@@ -47,15 +47,6 @@ static int stable(const point *pt, double dt, int steps) {
   return e == MS_OK;
 }
 
-/* gnuplot on DIR/stability_map.gp, which reads its CSV from DIR and writes its PNG
- * there. */
-static void plot_chart(const char *dir) {
-  char script[4096];
-  snprintf(script, sizeof script, "%s/stability_map.gp", dir);
-  const ex_plot_var vars[] = {{"dir", dir, 0}, {NULL, NULL, 0}};
-  ex_plot("stability_map", script, vars);
-}
-
 int main(int argc, char **argv) {
   const char *out_dir = "docs/figures";
   int steps = 3000;
@@ -122,6 +113,6 @@ int main(int argc, char **argv) {
             pt->sweep, pt->Sp, pt->N, pt->penalty, rate, pred, lo, hi, i + 1, npts, ex_now() - t0);
   }
   fclose(csv);
-  if (!no_plot) plot_chart(out_dir);
+  if (!no_plot) ex_plot_dir("stability_map", out_dir, "stability_map.gp");
   return 0;
 }

@@ -78,11 +78,7 @@ static void scene_make(scene *s, int N, double R, ms_method m) {
   tf_spec spec;
   tf_spec_default(&spec);
   spec.d.n_beads = N;
-  if (m == MS_METHOD_EXPLICIT) {
-    /* the soft scene: link rates about 160 times lower, explicit steps of 5e-4 stable */
-    spec.d.Mn = 1.0;
-    spec.d.Sp = 6.0;
-  }
+  if (m == MS_METHOD_EXPLICIT) tf_spec_soft(&spec);
   spec.sphere_radius = R;
   spec.stepper.method = m;
   spec.stepper.dt = m == MS_METHOD_EXPLICIT ? 5e-4 : 2 * M_PI / 200;

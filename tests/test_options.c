@@ -57,8 +57,8 @@ static captured run_captured(parse_fn parse, void *user, int argc, char **argv) 
 /* A table with one option of every type. */
 typedef struct values {
   int flag, k, pick, picks[3];
-  double x, y, list[4];
-  size_t n_list, n_picks;
+  double x, y, list[4], ordered[4];
+  size_t n_list, n_picks, n_ordered;
   const char *file, *pos;
   int k_given;
 } values;
@@ -79,6 +79,8 @@ static int parse_values(int argc, char **argv, void *user) {
        .distinct = 1, .help = "some colours"},
       {"list", EX_DOUBLES, v->list, .count = &v->n_list, .max_count = 4, .distinct = 1,
        .help = "numbers", EX_POSITIVE},
+      {"ordered", EX_DOUBLES, v->ordered, .count = &v->n_ordered, .max_count = 4, .sorted = 1,
+       .help = "numbers, stored in increasing order"},
       {"file", EX_STRING, &v->file, .help = "a file"},
       {"input", EX_STRING, &v->pos, .positional = 1, .help = "a positional argument"},
       EX_OPT_END};
@@ -121,8 +123,9 @@ static void assert_refused(const captured *c, const char *option, const char *va
 static void test_values_land(void **state) {
   (void)state;
   values v = defaults();
-  captured c = PARSE(v, "--flag", "--k=12", "--x", "1e-300", "--y=0", "--colour=blue",
-                     "--colours=green,red", "--list=3,1,2", "--file", "-", "data");
+  captured c =
+      PARSE(v, "--flag", "--k=12", "--x", "1e-300", "--y=0", "--colour=blue", "--colours=green,red",
+            "--list=3,1,2", "--ordered=2.5,-1,2.5,0", "--file", "-", "data");
   assert_int_equal(c.rc, EX_CLI_RUN);
   assert_string_equal(c.err, "");
   assert_int_equal(v.flag, 1);
@@ -136,6 +139,10 @@ static void test_values_land(void **state) {
   assert_int_equal(v.picks[1], 10);
   assert_int_equal(v.n_list, 3);
   assert_true(v.list[0] == 3 && v.list[1] == 1 && v.list[2] == 2); /* in the given order */
+  /* sorted, repeats allowed (not distinct), no bounds */
+  assert_int_equal(v.n_ordered, 4);
+  assert_true(v.ordered[0] == -1 && v.ordered[1] == 0 && v.ordered[2] == 2.5 &&
+              v.ordered[3] == 2.5);
   assert_string_equal(v.file, "-"); /* a value may start with a dash */
   assert_string_equal(v.pos, "data");
 }

@@ -71,10 +71,7 @@ static ms_status scene_try(scene *s, const scene_opts *o, char *msg, size_t msgl
   tf_spec spec;
   tf_spec_default(&spec);
   spec.d.n_beads = o->n_beads;
-  if (o->method == MS_METHOD_EXPLICIT) {
-    spec.d.Mn = 1.0;
-    spec.d.Sp = 6.0;
-  }
+  if (o->method == MS_METHOD_EXPLICIT) tf_spec_soft(&spec);
   if (o->omega > 0) spec.d.omega = o->omega;
   spec.field = o->field;
   spec.sphere_radius = 2.0;

@@ -50,12 +50,7 @@ static ms_status job_create(job *j) {
   tf_spec spec;
   tf_spec_default(&spec);
   spec.d.n_beads = j->N;
-  if (j->method == MS_METHOD_EXPLICIT) {
-    /* the soft scene of test_stepper.c: at Mn = 1, Sp = 6 the link rates
-     * are about 160 times lower, so explicit steps of 5e-4 are stable */
-    spec.d.Mn = 1.0;
-    spec.d.Sp = 6.0;
-  }
+  if (j->method == MS_METHOD_EXPLICIT) tf_spec_soft(&spec);
   spec.field.kind = j->field_kind;
   spec.sphere_radius = 2.0;
   spec.fluid.level = j->level;

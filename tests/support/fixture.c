@@ -14,6 +14,11 @@ void tf_spec_default(tf_spec *s) {
   ms_stepper_params_default(&s->stepper);
 }
 
+void tf_spec_soft(tf_spec *s) {
+  s->d.Mn = 1.0;
+  s->d.Sp = 6.0;
+}
+
 void tf_scene_free(tf_scene *s) {
   ms_stepper_destroy(s->st);
   ms_fluid_destroy(s->fluid);

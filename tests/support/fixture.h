@@ -40,6 +40,11 @@ typedef struct tf_scene {
 
 void tf_spec_default(tf_spec *s);
 
+/* The soft scene for the explicit method: Mn = 1, Sp = 6, whose link rates
+ * are about 160 times lower than at Mn = 10, Sp = 3 (kappa goes as Sp^-4,
+ * the magnetic tension as Mn kappa), so explicit steps of 5e-4 are stable. */
+void tf_spec_soft(tf_spec *s);
+
 /* Makes the scene. On failure destroys what it made, writes what failed
  * into msg (len bytes, may be NULL) and returns the status. */
 ms_status tf_scene_make(const tf_spec *spec, tf_scene *s, char *msg, size_t len);
