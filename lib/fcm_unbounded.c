@@ -32,8 +32,6 @@ struct ms__unbounded {
   double *b, *cr, *cz, *cp, *cq; /* 5n */
   double *D; /* 5n x 5n, M_SS */
   double *W; /* 5n x 6n, M_SU (ld 5n) */
-  float *Df, *Wf; /* single copies of D's factor and W (ms__unbounded_frozen_single), lazily */
-  int frozen; /* D holds the Cholesky factor and W M_SU of the last freeze */
   int last_iter;
 };
 
@@ -55,8 +53,6 @@ void ms__unbounded_destroy(ms__unbounded *u) {
   free(u->cq);
   free(u->D);
   free(u->W);
-  free(u->Df);
-  free(u->Wf);
   free(u);
 }
 
@@ -183,9 +179,9 @@ static void pair_apply(const ms__unbounded *u, const double *pos, unsigned fwd, 
 }
 
 typedef struct full_ctx {
-  ms__unbounded *u;
+  const ms__unbounded *u;
   const double *pos, *xu;
-  double *yu, *M;
+  double *yu, *M, *D, *W;
 } full_ctx;
 
 /* assemble_full on the pairs i < j with i in [i0, i1), j in [j0, j1); the
@@ -193,14 +189,14 @@ typedef struct full_ctx {
  * j > i. */
 static void full_tile(void *c, size_t i0, size_t i1, size_t j0, size_t j1) {
   const full_ctx *p = c;
-  ms__unbounded *u = p->u;
+  const ms__unbounded *u = p->u;
   const double *pos = p->pos, *xu = p->xu;
-  double *yu = p->yu, *M = p->M;
+  double *yu = p->yu, *M = p->M, *D = p->D, *W = p->W;
   const size_t n = u->n, ls = 5 * n, lu = 6 * n;
   double B[MS__FCM_NC * MS__FCM_NC];
   for (size_t i = i0; i < i1; i++) {
     if (j0 <= i) {
-      for (int k = 0; k < 5; k++) u->D[(5 * i + k) * (ls + 1)] = u->self[3 * i + 2];
+      for (int k = 0; k < 5; k++) D[(5 * i + k) * (ls + 1)] = u->self[3 * i + 2];
       for (int k = 0; k < 6; k++) {
         double m = u->self[3 * i + k / 3];
         if (M) M[(6 * i + k) * (lu + 1)] = m;
@@ -224,13 +220,13 @@ static void full_tile(void *c, size_t i0, size_t i1, size_t j0, size_t j1) {
         }
       for (int k = 0; k < 5; k++) {
         for (int c = 0; c < 6; c++) {
-          u->W[(5 * i + k) + ls * (6 * j + c)] = B[MS__FCM_NC * (6 + k) + c];
-          u->W[(5 * j + k) + ls * (6 * i + c)] = B[MS__FCM_NC * c + 6 + k];
+          W[(5 * i + k) + ls * (6 * j + c)] = B[MS__FCM_NC * (6 + k) + c];
+          W[(5 * j + k) + ls * (6 * i + c)] = B[MS__FCM_NC * c + 6 + k];
         }
         for (int l = 0; l < 5; l++) {
           double v = B[MS__FCM_NC * (6 + k) + 6 + l];
-          u->D[(5 * i + k) + ls * (5 * j + l)] = v;
-          u->D[(5 * j + l) + ls * (5 * i + k)] = v;
+          D[(5 * i + k) + ls * (5 * j + l)] = v;
+          D[(5 * j + l) + ls * (5 * i + k)] = v;
         }
       }
     }
@@ -238,14 +234,14 @@ static void full_tile(void *c, size_t i0, size_t i1, size_t j0, size_t j1) {
 }
 
 /* Full level, dense: assembles M_SS into D, M_SU into W and either adds
- * M_UU xu to yu (xu != NULL) or writes M_UU into M (6n x 6n). Self terms
- * included. */
-static void assemble_full(ms__unbounded *u, const double *pos, const double *xu, double *yu,
-                          double *M) {
+ * M_UU xu to yu (xu != NULL) or writes M_UU into M (6n x 6n, whose entries
+ * between non-coupled groups the caller has zeroed). Self terms included. */
+static void assemble_full(const ms__unbounded *u, const double *pos, const double *xu,
+                          double *yu, double *M, double *D, double *W) {
   const size_t n = u->n, ls = 5 * n, lu = 6 * n;
-  memset(u->D, 0, ls * ls * sizeof(double));
-  memset(u->W, 0, ls * lu * sizeof(double));
-  full_ctx c = {u, pos, xu, yu, M};
+  memset(D, 0, ls * ls * sizeof(double));
+  memset(W, 0, ls * lu * sizeof(double));
+  full_ctx c = {u, pos, xu, yu, M, D, W};
   if (!M) {
     ms__pair_tiles(0, n, PAIR_OMP_MIN, full_tile, &c);
     return;
@@ -327,10 +323,10 @@ static ms_status cg_solve(ms__unbounded *u, const double *pos, double *s, char *
                   u->tol);
 }
 
-static ms_status factor(ms__unbounded *u, char *msg) {
+ms_status ms__unbounded_factor(const ms__unbounded *u, double *D, char *msg) {
   const int ls = (int)(5 * u->n);
   int info = 0;
-  dpotrf_("L", &ls, u->D, &ls, &info);
+  dpotrf_("L", &ls, D, &ls, &info);
   if (info != 0)
     return ms__fail(msg, MS_ERR_LINALG,
                     "stresslet matrix: Cholesky failed at row %d of %d (particle %d: coincident "
@@ -340,7 +336,7 @@ static ms_status factor(ms__unbounded *u, char *msg) {
    * can leave a tiny positive pivot: refuse pivots below 1e-12 of their own
    * diagonal (the self term), where the stresslets would be amplified 1e12. */
   for (int k = 0; k < ls; k++) {
-    double l = u->D[(size_t)k * (size_t)(ls + 1)];
+    double l = D[(size_t)k * (size_t)(ls + 1)];
     if (!(l * l >= 1e-12 * u->self[3 * (k / 5) + 2]))
       return ms__fail(msg, MS_ERR_LINALG,
                       "stresslet matrix nearly singular at particle %d (pivot %.3g of its self "
@@ -361,7 +357,6 @@ ms_status ms__unbounded_solve(ms__unbounded *u, const double *pos, const double 
     }
   memset(u->yu, 0, 6 * n * sizeof(double));
   u->last_iter = 0;
-  u->frozen = 0; /* D and W are rebuilt below */
 
   if (u->level != MS_FCM_FULL) {
     unsigned mask = u->level == MS_FCM_FORCES ? BLK_FORCES : BLK_UU;
@@ -374,13 +369,13 @@ ms_status ms__unbounded_solve(ms__unbounded *u, const double *pos, const double 
     if (Einf) ms__fcm_sym_to5(Einf, e5);
     if (u->dense) {
       /* (16): M_SU x + M_SS s = Einf, then V = M_UU x + M_US s */
-      assemble_full(u, pos, u->xu, u->yu, NULL);
+      assemble_full(u, pos, u->xu, u->yu, NULL, u->D, u->W);
       const int ls = (int)(5 * n), lu = (int)(6 * n), one = 1;
       const double pone = 1.0, mone = -1.0;
       for (size_t i = 0; i < n; i++)
         for (int k = 0; k < 5; k++) u->b[5 * i + k] = e5[k];
       dgemv_("N", &ls, &lu, &mone, u->W, &ls, u->xu, &one, &pone, u->b, &one);
-      ms_status st = factor(u, msg);
+      ms_status st = ms__unbounded_factor(u, u->D, msg);
       if (st != MS_OK) return st;
       int info = 0;
       dpotrs_("L", &ls, &one, u->D, &ls, u->b, &ls, &info);
@@ -411,14 +406,14 @@ ms_status ms__unbounded_solve(ms__unbounded *u, const double *pos, const double 
   return MS_OK;
 }
 
-/* M (holding M_UU) <- M_UU - M_US M_SS^-1 M_SU from the factor in D:
+/* M (holding M_UU) <- M_UU - M_US M_SS^-1 M_SU from the factor L in D:
  * W <- L^-1 M_SU (W is overwritten), then M <- M - W^T W (upper), mirrored. */
-static void eliminate(ms__unbounded *u, double *M) {
+void ms__unbounded_eliminate(const ms__unbounded *u, const double *D, double *W, double *M) {
   const size_t lu = 6 * u->n;
   const int ls = (int)(5 * u->n), lui = (int)lu;
   const double pone = 1.0, mone = -1.0;
-  dtrsm_("L", "L", "N", "N", &ls, &lui, &pone, u->D, &ls, u->W, &ls);
-  dsyrk_("U", "T", &lui, &ls, &mone, u->W, &ls, &pone, M, &lui);
+  dtrsm_("L", "L", "N", "N", &ls, &lui, &pone, D, &ls, W, &ls);
+  dsyrk_("U", "T", &lui, &ls, &mone, W, &ls, &pone, M, &lui);
   for (size_t c = 0; c < lu; c++)
     for (size_t r = c + 1; r < lu; r++) M[r + lu * c] = M[c + lu * r];
 }
@@ -427,7 +422,6 @@ ms_status ms__unbounded_mobility(ms__unbounded *u, const double *pos, double *M,
   const size_t n = u->n, lu = 6 * n;
   if (u->level == MS_FCM_FULL && !u->dense)
     return ms__fail(msg, MS_ERR_STATE, "unbounded mobility: no dense workspace above dense_max");
-  u->frozen = 0;
   memset(M, 0, lu * lu * sizeof(double));
   if (u->level != MS_FCM_FULL) {
     const unsigned mask = u->level == MS_FCM_FORCES ? BLK_FORCES : BLK_UU;
@@ -453,72 +447,18 @@ ms_status ms__unbounded_mobility(ms__unbounded *u, const double *pos, double *M,
     }
     return MS_OK;
   }
-  assemble_full(u, pos, NULL, NULL, M);
-  ms_status st = factor(u, msg);
+  assemble_full(u, pos, NULL, NULL, M, u->D, u->W);
+  ms_status st = ms__unbounded_factor(u, u->D, msg);
   if (st != MS_OK) return st;
-  eliminate(u, M);
+  ms__unbounded_eliminate(u, u->D, u->W, M);
   return MS_OK;
 }
 
-/* ---- Frozen full-level mobility (the implicit stepper) ------------------
- * M = M_UU - M_US M_SS^-1 M_SU (16) of one configuration is applied to many
- * force vectors and needed as a matrix only for a Newton matrix, which is
- * factorised in single precision anyway. Keeping M_UU, M_SU and the double
- * Cholesky factor of M_SS gives the exact M x in O(n^2), and the O(n^3)
- * part, the product M_US M_SS^-1 M_SU, is formed in single precision. */
-ms_status ms__unbounded_freeze(ms__unbounded *u, const double *pos, double *Muu, char *msg) {
-  if (u->level != MS_FCM_FULL || !u->dense)
-    return ms__fail(msg, MS_ERR_STATE, "frozen mobility: full level with dense workspaces only");
+void ms__unbounded_assemble_full(const ms__unbounded *u, const double *pos, double *Muu,
+                                 double *D, double *W) {
   const size_t lu = 6 * u->n;
   memset(Muu, 0, lu * lu * sizeof(double));
-  assemble_full(u, pos, NULL, NULL, Muu);
-  ms_status st = factor(u, msg);
-  u->frozen = st == MS_OK;
-  return st;
-}
-
-ms_status ms__unbounded_frozen_apply(ms__unbounded *u, const double *Muu, const double *x,
-                                     double *y, char *msg) {
-  if (!u->frozen) return ms__fail(msg, MS_ERR_STATE, "frozen mobility: nothing frozen");
-  const int ls = (int)(5 * u->n), lu = (int)(6 * u->n), one = 1;
-  const double pone = 1.0, mone = -1.0, zero = 0.0;
-  /* M_UU is symmetric: one triangle read (the residual streams these
-   * matrices once per Newton iteration, so memory traffic is its cost) */
-  dsymv_("U", &lu, &pone, Muu, &lu, x, &one, &zero, y, &one);
-  dgemv_("N", &ls, &lu, &pone, u->W, &ls, x, &one, &zero, u->b, &one);
-  dtrsv_("L", "N", "N", &ls, u->D, &ls, u->b, &one);
-  dtrsv_("L", "T", "N", &ls, u->D, &ls, u->b, &one);
-  dgemv_("T", &ls, &lu, &mone, u->W, &ls, u->b, &one, &pone, y, &one);
-  return MS_OK;
-}
-
-ms_status ms__unbounded_frozen_single(ms__unbounded *u, const double *Muu, float *Mf, char *msg) {
-  if (!u->frozen) return ms__fail(msg, MS_ERR_STATE, "frozen mobility: nothing frozen");
-  const size_t ls = 5 * u->n, lu = 6 * u->n;
-  if (!u->Df) u->Df = malloc(ls * ls * sizeof(float));
-  if (!u->Wf) u->Wf = malloc(ls * lu * sizeof(float));
-  if (!u->Df || !u->Wf)
-    return ms__fail(msg, MS_ERR_NOMEM, "frozen mobility: out of memory for %zu particles", u->n);
-  for (size_t c = 0; c < ls; c++)
-    for (size_t r = c; r < ls; r++) u->Df[r + ls * c] = (float)u->D[r + ls * c];
-  for (size_t k = 0; k < ls * lu; k++) u->Wf[k] = (float)u->W[k];
-  for (size_t c = 0; c < lu; c++) /* the upper triangle: ssyrk reads it, the mirror fills the rest */
-    for (size_t r = 0; r <= c; r++) Mf[r + lu * c] = (float)Muu[r + lu * c];
-  const int lsi = (int)ls, lui = (int)lu;
-  const float pone = 1.0f, mone = -1.0f;
-  /* Wf <- L^-1 M_SU, then Mf <- M_UU - Wf^T Wf (upper), mirrored */
-  strsm_("L", "L", "N", "N", &lsi, &lui, &pone, u->Df, &lsi, u->Wf, &lsi);
-  ssyrk_("U", "T", &lui, &lsi, &mone, u->Wf, &lsi, &pone, Mf, &lui);
-  for (size_t c = 0; c < lu; c++)
-    for (size_t r = c + 1; r < lu; r++) Mf[r + lu * c] = Mf[c + lu * r];
-  return MS_OK;
-}
-
-ms_status ms__unbounded_frozen_double(ms__unbounded *u, double *M, char *msg) {
-  if (!u->frozen) return ms__fail(msg, MS_ERR_STATE, "frozen mobility: nothing frozen");
-  u->frozen = 0; /* W is overwritten */
-  eliminate(u, M);
-  return MS_OK;
+  assemble_full(u, pos, NULL, NULL, Muu, D, W);
 }
 
 void ms__unbounded_velocity_at(const ms__unbounded *u, const double *pos, const double *force,

@@ -36,22 +36,18 @@ ms_status ms__unbounded_solve(ms__unbounded *u, const double *pos, const double 
  * MS_ERR_STATE otherwise (lib/fluid.c then falls back to unit solves). */
 ms_status ms__unbounded_mobility(ms__unbounded *u, const double *pos, double *M, char *msg);
 
-/* The frozen full-level mobility at pos (dense workspaces only, else
- * MS_ERR_STATE): M_UU into Muu (6n x 6n, column-major), and M_SU and the
- * Cholesky factor of M_SS kept inside u until the next solve, mobility or
- * freeze, so that
- *   ms__unbounded_frozen_apply:  y = M x exactly (in double, O(n^2));
- *   ms__unbounded_frozen_single: Mf = M in single precision (6n x 6n;
- *     allocates 55 n^2 floats at its first call, MS_ERR_NOMEM);
- *   ms__unbounded_frozen_double: M (holding Muu) becomes M in double, as
- *     from ms__unbounded_mobility, and ends the freeze.
- * They need the Muu of the freeze and return MS_ERR_STATE after anything
- * else has used u. */
-ms_status ms__unbounded_freeze(ms__unbounded *u, const double *pos, double *Muu, char *msg);
-ms_status ms__unbounded_frozen_apply(ms__unbounded *u, const double *Muu, const double *x,
-                                     double *y, char *msg);
-ms_status ms__unbounded_frozen_single(ms__unbounded *u, const double *Muu, float *Mf, char *msg);
-ms_status ms__unbounded_frozen_double(ms__unbounded *u, double *M, char *msg);
+/* The full-level pieces of the dense mobility over caller-owned matrices
+ * (the implicit stepper's split mobility, mobility_split.c): assemble_full
+ * writes M_UU into Muu (6n x 6n), M_SS into D (5n x 5n) and M_SU into W
+ * (5n x 6n), all column-major with self terms; factor replaces D by its
+ * lower Cholesky factor L (MS_ERR_LINALG for a singular or nearly singular
+ * M_SS: coincident centres); eliminate turns M (holding M_UU) into
+ * M_UU - M_US M_SS^-1 M_SU from L, overwriting W with L^-1 M_SU. They touch
+ * nothing of u, which stays free for solves. */
+void ms__unbounded_assemble_full(const ms__unbounded *u, const double *pos, double *Muu,
+                                 double *D, double *W);
+ms_status ms__unbounded_factor(const ms__unbounded *u, double *D, char *msg);
+void ms__unbounded_eliminate(const ms__unbounded *u, const double *D, double *W, double *M);
 
 /* Whether ms__unbounded_mobility can assemble the matrix directly. */
 int ms__unbounded_has_dense(const ms__unbounded *u);

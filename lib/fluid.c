@@ -4,7 +4,6 @@
 #include "fluid_internal.h"
 
 #include "fcm_kernels.h"
-#include "fcm_unbounded.h"
 #include "fcm_wall.h"
 #ifdef MS_HAVE_SPECTRAL
 #include "fcm_spectral.h"
@@ -252,15 +251,16 @@ ms_fluid_backend ms__fluid_backend(const ms_fluid *f) {
 }
 double ms__fluid_viscosity(const ms_fluid *f) { return f ? f->p.viscosity : 0.0; }
 const double *ms__fluid_radii(const ms_fluid *f) { return f ? f->radii : NULL; }
+const ms__unbounded *ms__fluid_unbounded(const ms_fluid *f) { return f ? f->ub : NULL; }
 const double *ms__fluid_stresslets_ptr(const ms_fluid *f) { return f ? f->S9 : NULL; }
 int ms__fluid_has_solution(const ms_fluid *f) { return f ? f->solved : 0; }
 int ms__fluid_last_iterations(const ms_fluid *f) { return f ? f->last_iter : 0; }
 
 static ms_status check_finite(ms_fluid *f, const double *v, size_t len, const char *what) {
-  for (size_t k = 0; k < len; k++)
-    if (!isfinite(v[k]))
-      return ms__fail(f->msg, MS_ERR_NONFINITE, "%s of particle %zu (component %zu) is not finite",
-                      what, k / 3, k % 3);
+  size_t k = ms__first_nonfinite(v, len);
+  if (k < len)
+    return ms__fail(f->msg, MS_ERR_NONFINITE, "%s of particle %zu (component %zu) is not finite",
+                    what, k / 3, k % 3);
   return MS_OK;
 }
 
@@ -417,56 +417,14 @@ ms_status ms_fluid_velocity_at(const ms_fluid *f, size_t m, const double *points
   return MS_OK;
 }
 
-int ms__fluid_can_freeze(const ms_fluid *f) {
-  return f && f->ub && f->p.level == MS_FCM_FULL && ms__unbounded_has_dense(f->ub);
-}
-
-ms_status ms__fluid_freeze(ms_fluid *f, const double *pos, double *Muu) {
-  if (!f) return MS_ERR_NULL;
-  if (!ms__fluid_can_freeze(f))
-    return ms__fail(f->msg, MS_ERR_STATE, "frozen mobility: unbounded full level, dense only");
-  ms_status st = check_finite(f, pos, 3 * f->n, "position");
-  if (st != MS_OK) return st;
-  return ms__unbounded_freeze(f->ub, pos, Muu, f->msg);
-}
-
-/* The frozen forms live in the unbounded backend only. */
-static ms_status need_unbounded(ms_fluid *f) {
-  if (!f) return MS_ERR_NULL;
-  if (!f->ub) return ms__fail(f->msg, MS_ERR_STATE, "frozen mobility: unbounded backend only");
-  return MS_OK;
-}
-
 /* MS_ERR_NONFINITE (said in f's message) at the first non-finite entry of
  * the 6n x 6n matrix M. */
 static ms_status check_matrix(ms_fluid *f, const double *M) {
   const size_t lu = 6 * f->n;
-  for (size_t k = 0; k < lu * lu; k++)
-    if (!isfinite(M[k]))
-      return ms__fail(f->msg, MS_ERR_NONFINITE, "mobility matrix: entry %zu not finite", k);
+  size_t k = ms__first_nonfinite(M, lu * lu);
+  if (k < lu * lu)
+    return ms__fail(f->msg, MS_ERR_NONFINITE, "mobility matrix: entry %zu not finite", k);
   return MS_OK;
-}
-
-ms_status ms__fluid_frozen_apply(ms_fluid *f, const double *Muu, const double *x, double *y) {
-  ms_status st = need_unbounded(f);
-  return st != MS_OK ? st : ms__unbounded_frozen_apply(f->ub, Muu, x, y, f->msg);
-}
-
-ms_status ms__fluid_frozen_single(ms_fluid *f, const double *Muu, float *Mf) {
-  ms_status st = need_unbounded(f);
-  if (st == MS_OK) st = ms__unbounded_frozen_single(f->ub, Muu, Mf, f->msg);
-  if (st != MS_OK) return st;
-  const size_t lu = 6 * f->n;
-  for (size_t k = 0; k < lu * lu; k++)
-    if (!isfinite(Mf[k]))
-      return ms__fail(f->msg, MS_ERR_NONFINITE, "single-precision mobility: entry %zu not finite", k);
-  return MS_OK;
-}
-
-ms_status ms__fluid_frozen_double(ms_fluid *f, double *M) {
-  ms_status st = need_unbounded(f);
-  if (st == MS_OK) st = ms__unbounded_frozen_double(f->ub, M, f->msg);
-  return st != MS_OK ? st : check_matrix(f, M);
 }
 
 ms_status ms__fluid_mobility_matrix(ms_fluid *f, const double *pos, double *M) {

@@ -3,6 +3,7 @@
 #ifndef MS_FLUID_INTERNAL_H
 #define MS_FLUID_INTERNAL_H
 
+#include "fcm_unbounded.h"
 #include "internal.h"
 
 #include <magswim/fluid.h>
@@ -29,24 +30,10 @@
  * of the validation, unspecified on a failed factorisation. */
 ms_status ms__fluid_mobility_matrix(ms_fluid *f, const double *pos, double *M);
 
-/* The same matrix split for the implicit stepper, which applies M of one
- * configuration to many vectors but needs it as a matrix only for its
- * single-precision Newton matrix. ms__fluid_freeze (unbounded backend, FULL,
- * n <= dense_max: ms__fluid_can_freeze) writes M_UU into Muu (6n x 6n) and
- * keeps M_SU and the Cholesky factor of M_SS until the fluid's next solve,
- * mobility matrix or freeze; then ms__fluid_frozen_apply gives y = M x in
- * double to round-off (O(n^2)), and ms__fluid_frozen_single writes M in
- * single precision into Mf (the O(n^3) elimination done in single, about
- * 1e-7 relative; allocates 55 n^2 floats once), and ms__fluid_frozen_double
- * turns Muu into the whole M in double (as ms__fluid_mobility_matrix) and
- * ends the freeze. Errors: MS_ERR_STATE (not
- * applicable, or nothing frozen), MS_ERR_NONFINITE, MS_ERR_LINALG,
- * MS_ERR_NOMEM, with the message in ms_fluid_last_error. */
-int ms__fluid_can_freeze(const ms_fluid *f);
-ms_status ms__fluid_freeze(ms_fluid *f, const double *pos, double *Muu);
-ms_status ms__fluid_frozen_apply(ms_fluid *f, const double *Muu, const double *x, double *y);
-ms_status ms__fluid_frozen_single(ms_fluid *f, const double *Muu, float *Mf);
-ms_status ms__fluid_frozen_double(ms_fluid *f, double *M);
+/* The unbounded backend of f (NULL for another backend), for the mobility
+ * implementations built on its kernels (mobility_split.c). */
+const ms__unbounded *ms__fluid_unbounded(const ms_fluid *f);
+
 /* The fluid's level (MS_FCM_FULL for NULL). */
 ms_fcm_level ms__fluid_level(const ms_fluid *f);
 

@@ -1,6 +1,8 @@
 /* Small helpers used by several units. */
 #include "internal.h"
 
+#include <time.h>
+
 ms_status ms__fail(char *buf, ms_status status, const char *fmt, ...) {
   if (buf) {
     va_list ap;
@@ -31,4 +33,10 @@ double ms__frame_defect(const double axes[9]) {
     if (!(d <= worst)) worst = d;
   }
   return worst;
+}
+
+double ms__clock(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }

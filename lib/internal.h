@@ -98,6 +98,27 @@ static inline void ms__cross3(const double a[3], const double b[3], double out[3
 
 static inline double ms__norm3(const double a[3]) { return sqrt(ms__dot3(a, a)); }
 
+/* Index of the first non-finite entry of v[0..n), or n when all are finite. */
+static inline size_t ms__first_nonfinite(const double *v, size_t n) {
+  for (size_t k = 0; k < n; k++)
+    if (!isfinite(v[k])) return k;
+  return n;
+}
+
+static inline int ms__all_finite(const double *v, size_t n) {
+  return ms__first_nonfinite(v, n) == n;
+}
+
+/* sum_k a[k] b[k], in ascending k. */
+static inline double ms__dot(size_t n, const double *a, const double *b) {
+  double s = 0.0;
+  for (size_t k = 0; k < n; k++) s += a[k] * b[k];
+  return s;
+}
+
+/* Seconds on a monotonic clock (profiles and timings). */
+double ms__clock(void);
+
 /* Largest deviation of a frame (rows t, p, q) from orthonormal and
  * right-handed: max over |R R^T - I| entries and |t x p - q|. */
 double ms__frame_defect(const double axes[9]);

@@ -1,9 +1,15 @@
-# One compilation unit per concern, listed: a missing source is an error.
-ms_sources = files('status.c', 'internal.c', 'field.c', 'swimmer.c', 'magnetics.c', 'elastica.c',
-                   'fcm_kernels.c', 'fcm_unbounded.c', 'fcm_wall.c', 'fluid.c', 'farfield.c',
-                   'stepper.c', 'stepper_explicit.c', 'stepper_implicit.c', 'checkpoint.c',
-                   'stiffness.c', 'harmonic.c', 'group_tree.c', 'fcm_far.c', 'mag_far.c',
-                   'near_pairs.c')
+# One compilation unit per concern.
+ms_sources = files(
+  'status.c', 'internal.c', 'workspace.c', 'field.c', 'swimmer.c',
+  # forces and the far field
+  'magnetics.c', 'elastica.c', 'farfield.c',
+  # the fluid: kernels, the unbounded backend, the handle, the stepper's mobility
+  'fcm_kernels.c', 'fcm_unbounded.c', 'fcm_wall.c', 'fluid.c',
+  'mobility.c', 'mobility_dense.c', 'mobility_split.c', 'mobility_solve.c',
+  # the far field between groups of particles (many swimmers)
+  'harmonic.c', 'group_tree.c', 'fcm_far.c', 'mag_far.c', 'near_pairs.c',
+  # the stepper
+  'stepper.c', 'stepper_explicit.c', 'stepper_implicit.c', 'checkpoint.c', 'stiffness.c')
 
 ms_c_args = ['-DMS_BUILDING_LIBRARY']
 # The periodic backend is built when FFTW is found (meson option periodic).

@@ -83,10 +83,10 @@ void ms_stepper_destroy(ms_stepper *s) {
   if (s->mag_solo)
     for (size_t k = 0; k < s->nswim; k++) ms__mag_destroy(s->mag_solo[k]);
   free(s->mag_solo);
-  ms_fluid_destroy(s->jfluid);
+  ms__mobility_destroy(s->mob);
   double *bufs[] = {s->scene.radius, s->scene.chi, s->penalty, s->pos, s->axes, s->prev_pos,
                     s->prev_axes, s->prev_vel, s->prev_rot, s->inc, s->inc2, s->vel, s->rot, s->force,
-                    s->torque, s->gen, s->w, s->tpos, s->taxes, s->xpos, s->xaxes, s->M, s->K,
+                    s->torque, s->gen, s->w, s->tpos, s->taxes, s->xpos, s->xaxes, s->K,
                     s->Kmag, s->Kmag_spare, s->J, s->u, s->du, s->res, s->u_hist, s->pred, s->u_try, s->res_try, s->fd_plus, s->fd_minus};
   for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++) free(bufs[i]);
   free(s->scene.group);
@@ -95,7 +95,6 @@ void ms_stepper_destroy(ms_stepper *s) {
   free(s->ipiv);
   free(s->Jf);
   free(s->rf);
-  free(s->Mf);
   free(s->Kf);
   free(s->snapshot);
   free(s->swimmers);
@@ -299,21 +298,19 @@ static ms_status create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
   s->fd_plus = alloc_doubles(3 * np, &fail);
   s->fd_minus = alloc_doubles(3 * np, &fail);
   if (p->method == MS_METHOD_IMPLICIT) {
-    s->M = alloc_doubles(nd * nd, &fail);
     s->K = alloc_doubles(nd * nd, &fail);
     s->Kmag = alloc_doubles(nd * nd, &fail);
     s->Kmag_spare = alloc_doubles(nd * nd, &fail);
     s->J = alloc_doubles(nd * nd, &fail);
     s->Jf = malloc(nd * nd * sizeof(float));
     s->rf = malloc(nd * sizeof(float));
-    s->Mf = malloc(nd * nd * sizeof(float));
     size_t big = 0; /* the largest swimmer's degrees of freedom */
     for (size_t g = 0; g < nswim; g++) {
       size_t k = 6 * (s->scene.first[g + 1] - s->scene.first[g]);
       if (k > big) big = k;
     }
     s->Kf = malloc(big * big * sizeof(float));
-    if (!s->Jf || !s->rf || !s->Mf || !s->Kf) fail = 1;
+    if (!s->Jf || !s->rf || !s->Kf) fail = 1;
     s->ipiv = calloc(nd, sizeof(int));
     if (!s->ipiv) fail = 1;
     s->u = alloc_doubles(nd, &fail);
@@ -337,14 +334,7 @@ static ms_status create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
                           &s->mag_solo[k]);
     }
   }
-  if (st == MS_OK && p->method == MS_METHOD_IMPLICIT &&
-      ms__fluid_backend(fluid) == MS_FLUID_PERIODIC) {
-    ms_fluid_params jp;
-    ms_fluid_params_default(&jp);
-    jp.viscosity = ms__fluid_viscosity(fluid);
-    jp.level = ms__fluid_level(fluid);
-    st = ms_fluid_create(&jp, np, ms__fluid_radii(fluid), &s->jfluid);
-  }
+  if (st == MS_OK && p->method == MS_METHOD_IMPLICIT) st = ms__mobility_create(fluid, &s->mob, s->msg);
   if (st != MS_OK) {
     ms__fail(s->msg, st, "stepper create: the magnetic or auxiliary fluid workspace: %s",
              ms_strerror(st));

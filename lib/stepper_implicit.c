@@ -22,7 +22,6 @@
  * per bead by central differences, so it is cached and refreshed every
  * MS_KMAG_MAX_AGE steps or on a stall. */
 #include "elastica.h"
-#include "fluid_internal.h"
 #include "lapack.h"
 #include "stepper_internal.h"
 
@@ -71,38 +70,19 @@ static double dof_unit(const ms_stepper *s, size_t i) {
   return (i % 6) < 3 ? s->min_radius : 1.0;
 }
 
-/* res = u - u_hist - ch W(u); W left in s->w. W is the mobility of the
- * frozen state s->xpos applied to the forces of the trial state: the dense
- * matrix for the unbounded fluid, a fluid solve (matrix-free) otherwise. */
+/* res = u - u_hist - ch W(u); W left in s->w. W is the mobility frozen at
+ * the state s->xpos applied to the forces of the trial state. */
 static ms_status residual(ms_stepper *s, double tn, double ch, const double *u, double *res) {
   double len_err;
   ms__implicit_trial_state(s, u, 1.0, s->tpos, s->taxes);
   ms_status st = ms__stepper_forces(s, s->tpos, s->taxes, tn, &len_err);
   if (st != MS_OK) return st;
   double c0 = ms__clock();
-  if (s->jfluid) {
-    /* tpos/taxes hold the trial state, xaxes is free: velocities into
-     * fd_plus and rotation rates into fd_minus */
-    st = ms_fluid_solve(s->fluid, s->xpos, s->force, s->torque, s->fd_plus, s->fd_minus);
-    s->prof[MS__P_MOBILITY] += ms__clock() - c0;
-    if (st != MS_OK)
-      return ms__fail(s->msg, st, "fluid solve: %s", ms_fluid_last_error(s->fluid));
-    c0 = ms__clock();
-    pack(s->np, s->fd_plus, s->fd_minus, s->w);
-    for (size_t i = 0; i < s->ndof; i++) res[i] = u[i] - s->u_hist[i] - ch * s->w[i];
-    s->prof[MS__P_LINALG] += ms__clock() - c0;
-    return MS_OK;
-  }
   pack(s->np, s->force, s->torque, s->gen);
-  if (s->m_split) {
-    st = ms__fluid_frozen_apply(s->fluid, s->M, s->gen, s->w);
-    if (st != MS_OK)
-      return ms__fail(s->msg, st, "frozen mobility: %s", ms_fluid_last_error(s->fluid));
-  } else {
-    int n = (int)s->ndof, one = 1;
-    double alpha = 1.0, beta = 0.0;
-    dgemv_("N", &n, &n, &alpha, s->M, &n, s->gen, &one, &beta, s->w, &one);
-  }
+  st = ms__mobility_apply(s->mob, s->gen, s->w);
+  s->prof[MS__P_MOBILITY] += ms__clock() - c0;
+  if (st != MS_OK) return ms__fail(s->msg, st, "%s", ms__mobility_error(s->mob));
+  c0 = ms__clock();
   for (size_t i = 0; i < s->ndof; i++) res[i] = u[i] - s->u_hist[i] - ch * s->w[i];
   s->prof[MS__P_LINALG] += ms__clock() - c0;
   return MS_OK;
@@ -238,36 +218,27 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
   double c0 = ms__clock();
   add_kmag(s);
   int n = (int)nd, info = 0, one = 1;
-  ms_fluid *mf = s->jfluid ? s->jfluid : s->fluid;
-  if (!single && s->m_split) {
-    /* the double matrix needs the whole M in double: the split is undone
-     * (same frozen state, so the residual is unchanged to round-off) */
-    ms_status st = ms__fluid_frozen_double(mf, s->M);
-    s->prof[MS__P_MOBILITY] += ms__clock() - c0;
-    if (st != MS_OK) return ms__fail(s->msg, st, "mobility: %s", ms_fluid_last_error(mf));
-    s->m_split = 0;
-    c0 = ms__clock();
-  }
   s->lu_single = single;
+  const float *Mf = NULL;
+  const double *M = NULL;
+  /* the matrix forms of the frozen mobility: in single, or in double (for
+   * the split unbounded mobility the whole M, whose residual then uses it) */
+  ms_status st = single ? ms__mobility_matrix_single(s->mob, &Mf)
+                        : ms__mobility_matrix_double(s->mob, &M);
+  s->prof[MS__P_MOBILITY] += ms__clock() - c0;
+  if (st != MS_OK) return ms__fail(s->msg, st, "mobility: %s", ms__mobility_error(s->mob));
+  c0 = ms__clock();
   if (single) {
     /* K is block diagonal by swimmer (links and the magnetic part act
      * within one), so J's columns of swimmer g are I - ch M[:, g] K_gg: one
      * single-precision product per swimmer, at matrix-product speed */
-    if (s->m_split) {
-      ms_status st = ms__fluid_frozen_single(mf, s->M, s->Mf);
-      s->prof[MS__P_MOBILITY] += ms__clock() - c0;
-      if (st != MS_OK) return ms__fail(s->msg, st, "mobility: %s", ms_fluid_last_error(mf));
-      c0 = ms__clock();
-    } else {
-      for (size_t i = 0; i < nd * nd; i++) s->Mf[i] = (float)s->M[i];
-    }
     for (size_t g = 0; g < s->nswim; g++) {
       size_t g0 = 6 * s->scene.first[g], m = 6 * s->scene.first[g + 1] - g0;
       for (size_t c = 0; c < m; c++)
         for (size_t r = 0; r < m; r++) s->Kf[c * m + r] = (float)s->K[(g0 + c) * nd + g0 + r];
       int mi = (int)m;
       float alpha = (float)-ch, beta = 0.0f;
-      sgemm_("N", "N", &n, &mi, &mi, &alpha, s->Mf + g0 * nd, &n, s->Kf, &mi, &beta,
+      sgemm_("N", "N", &n, &mi, &mi, &alpha, Mf + g0 * nd, &n, s->Kf, &mi, &beta,
              s->Jf + g0 * nd, &n);
     }
     for (size_t c = 0; c < nd; c++) s->Jf[c * nd + c] += 1.0f;
@@ -292,7 +263,7 @@ static ms_status build_newton_matrix(ms_stepper *s, double tn, double ch, const 
     for (size_t r = 0; r < nd; r++) {
       if (kc[r] == 0.0) continue;
       double a = -ch * kc[r];
-      daxpy_(&n, &a, s->M + r * nd, &one, jc, &one);
+      daxpy_(&n, &a, M + r * nd, &one, jc, &one);
     }
     jc[c] += 1.0;
     if (s->min_radius != 1.0)
@@ -440,19 +411,11 @@ static ms_status attempt(ms_stepper *s, double h, double tol, double *err) {
   int quadratic = predictor(s, h, first);
   /* mobility frozen at the state extrapolated to tn (the current one at the start) */
   ms__implicit_trial_state(s, s->inc, first ? 0.0 : r, s->xpos, s->xaxes);
-  /* the Newton matrix's mobility: exact for the unbounded and wall fluids;
-   * for the periodic one the unbounded one, which differs from theirs by the smooth image flows
-   * and leaves the iteration a contraction (the residual is exact) */
-  ms_fluid *mf = s->jfluid ? s->jfluid : s->fluid;
   double c0 = ms__clock();
-  /* at the full level the stresslet elimination, the O(n^3) part, is kept
-   * apart (exact in the residual, single precision in the Newton matrix) */
-  s->m_split = ms__fluid_can_freeze(mf);
-  ms_status st = s->m_split ? ms__fluid_freeze(mf, s->xpos, s->M)
-                            : ms__fluid_mobility_matrix(mf, s->xpos, s->M);
+  ms_status st = ms__mobility_freeze(s->mob, s->xpos);
   s->prof[MS__P_MOBILITY] += ms__clock() - c0;
   if (st != MS_OK)
-    return ms__fail(s->msg, st, "mobility at t = %.17g: %s", tn, ms_fluid_last_error(mf));
+    return ms__fail(s->msg, st, "mobility at t = %.17g: %s", tn, ms__mobility_error(s->mob));
   st = newton(s, tn, ch);
   if (st != MS_OK) return st;
   if (quadratic) {

@@ -5,22 +5,16 @@
 
 #include "internal.h"
 #include "magnetics.h"
+#include "mobility.h"
 #include "scene.h"
 
 #include <magswim/stepper.h>
 
 #include <stdint.h>
-#include <time.h>
 
 /* Profile phases (ms_profile's fields, in order). */
 enum { MS__P_MAG, MS__P_LINKS, MS__P_MOBILITY, MS__P_JACOBIAN, MS__P_LINALG, MS__P_CHECKS,
        MS__P_TOTAL, MS__P_N };
-
-static inline double ms__clock(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* The automatic Newton tolerance (ms_stepper_params.newton_tol = 0). With
  * fixed steps the iteration runs to near round-off of the positions. With
@@ -60,10 +54,7 @@ struct ms_stepper {
   double *penalty; /* nlinks tension stiffnesses */
   ms__mag *mag;
   ms__mag **mag_solo; /* nswim > 1: each swimmer's dipoles alone (Jacobian) */
-  /* implicit with a periodic fluid: the residual solves the fluid at the
-   * frozen state (matrix-free), the Newton matrix uses the unbounded
-   * mobility of this auxiliary fluid instead */
-  ms_fluid *jfluid;
+  ms__mobility *mob; /* implicit: the fluid's mobility, frozen once a step */
   int wall_check; /* a wall fluid: every centre stays at least its radius above z = 0 */
   size_t np;
   double min_radius;
@@ -91,14 +82,13 @@ struct ms_stepper {
   double *force, *torque, *gen, *w;    /* 3np, 3np, 6np, 6np */
   double *tpos, *taxes;                /* trial state 3np, 9np */
   double *xpos, *xaxes;                /* extrapolated state for the mobility */
-  /* implicit: mobility, force Jacobian, Newton matrix (LU) */
+  /* implicit: force Jacobian, Newton matrix (LU) */
   size_t ndof;                          /* 6np */
-  double *M, *K, *Kmag, *J;             /* ndof x ndof, column-major */
+  double *K, *Kmag, *J;                 /* ndof x ndof, column-major */
   float *Jf, *rf;                       /* J in single precision (ndof^2), a vector (ndof) */
-  float *Mf, *Kf;                       /* M in single (ndof^2), one swimmer's block of K */
+  float *Kf;                            /* one swimmer's block of K in single */
   int *ipiv;
   int lu_single;                        /* the factorisation in ipiv is that of Jf */
-  int m_split;                          /* M holds M_UU only, the fluid the frozen rest */
   int have_kmag;                        /* Kmag holds a magnetic Jacobian */
   uint64_t kmag_age;                    /* steps since it was computed */
   /* a step that recomputes Kmag writes into the spare buffer and swaps, so

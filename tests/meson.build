@@ -11,7 +11,7 @@ test_deps = [magswim_static_dep, ms_test_support_dep, cmocka_dep]
 unit_tests = ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',
               'fcm_unbounded', 'fcm_levels', 'farfield', 'stepper', 'farfield_swimmer',
               'fluid_messages', 'pair', 'parallel', 'units', 'reliability', 'fcm_wall',
-              'fcm_far', 'mag_far', 'near_pairs']
+              'fcm_far', 'mag_far', 'near_pairs', 'mobility']
 slow_tests = []
 if ms_have_spectral
   unit_tests += ['fcm_spectral']
@@ -59,3 +59,8 @@ subdir('fuzz')
 test('docs_links', find_program('python3'),
      args : [files('check_docs.py'), meson.project_source_root()], suite : ['docs'])
 subdir('python')
+
+# Not a test: prints the trajectories of a set of scenes in hexadecimal, so
+# that two builds of the library can be compared bit for bit (run it against
+# each through LD_LIBRARY_PATH and diff the outputs; see the file's head).
+executable('trajectory_dump', 'trajectory_dump.c', dependencies : magswim_dep)

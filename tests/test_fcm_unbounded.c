@@ -542,98 +542,6 @@ static void test_create_for_swimmers(void **state) {
   ms_swimmer_destroy(s[1]);
 }
 
-/* The frozen mobility of the implicit stepper against the dense matrix, on
- * two default swimmers 20 radii apart, bent by random shifts of 0.2 radii
- * (32 particles). Tolerances:
- *  - frozen_apply is the same algebra as M x in another order: round-off
- *    of the Cholesky solve, cond(M_SS) 5n u ~ 1e-13 for the Jacobi-scaled
- *    stresslet matrix of separated particles (cond ~ 10): 1e-12 of |M x|;
- *  - frozen_double runs the same operations as ms__fluid_mobility_matrix
- *    on the same data: the same bits;
- *  - frozen_single rounds to single (u = 6e-8) and sums 5n = 160 terms per
- *    entry: 5n u ~ 1e-5 of the largest entry at most (the stepper's Newton
- *    matrix needs ~1e-3), where a double-precision error would be 1e-13. */
-static void test_frozen_mobility(void **state) {
-  (void)state;
-  ms_swimmer_params sp;
-  ms_swimmer_params_default(&sp);
-  ms_swimmer *s[2] = {NULL, NULL};
-  assert_status(ms_swimmer_create(&sp, &s[0]), MS_OK);
-  assert_status(ms_swimmer_create(&sp, &s[1]), MS_OK);
-  const double c0[3] = {0, 0, 0}, c1[3] = {0, 0, 20}, id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  assert_status(ms_swimmer_place(s[0], c0, id), MS_OK);
-  assert_status(ms_swimmer_place(s[1], c1, id), MS_OK);
-  ms_fluid_params p;
-  ms_fluid_params_default(&p);
-  ms_fluid *f = NULL;
-  assert_status(ms_fluid_create_for_swimmers(&p, s, 2, &f), MS_OK);
-  const size_t n = ms_fluid_n_particles(f), m = 6 * n, h = n / 2;
-  double *pos = malloc(3 * n * sizeof(double)), *M = malloc(m * m * sizeof(double));
-  double *Muu = malloc(m * m * sizeof(double)), *M2 = malloc(m * m * sizeof(double));
-  double *x = malloc(m * sizeof(double)), *y = malloc(m * sizeof(double));
-  float *Mf = malloc(m * m * sizeof(float));
-  assert_status(ms_swimmer_get_positions(s[0], pos, 3 * h), MS_OK);
-  assert_status(ms_swimmer_get_positions(s[1], pos + 3 * h, 3 * h), MS_OK);
-  ms_rng g = {77};
-  for (size_t k = 0; k < 3 * n; k++) pos[k] += ms_rng_range(&g, -0.2, 0.2);
-  assert_true(ms__fluid_can_freeze(f));
-  assert_status(ms__fluid_mobility_matrix(f, pos, M), MS_OK);
-  assert_status(ms__fluid_frozen_apply(f, Muu, x, y), MS_ERR_STATE); /* nothing frozen */
-  assert_status(ms__fluid_freeze(f, pos, Muu), MS_OK);
-  for (int trial = 0; trial < 3; trial++) {
-    rand_vec(&g, m, x);
-    assert_status(ms__fluid_frozen_apply(f, Muu, x, y), MS_OK);
-    double ref_max = 0.0, diff = 0.0;
-    for (size_t r = 0; r < m; r++) {
-      double acc = 0.0;
-      for (size_t c = 0; c < m; c++) acc += M[r + m * c] * x[c];
-      ref_max = fmax(ref_max, fabs(acc));
-      diff = fmax(diff, fabs(acc - y[r]));
-    }
-    assert_true(diff <= 1e-12 * ref_max);
-  }
-  assert_status(ms__fluid_frozen_single(f, Muu, Mf), MS_OK);
-  double big = max_abs(M, m * m), worst = 0.0;
-  for (size_t k = 0; k < m * m; k++) worst = fmax(worst, fabs((double)Mf[k] - M[k]));
-  assert_true(worst <= 1e-5 * big);
-  memcpy(M2, Muu, m * m * sizeof(double));
-  assert_status(ms__fluid_frozen_double(f, M2), MS_OK);
-  assert_memory_equal(M2, M, m * m * sizeof(double));
-  /* the freeze ends with frozen_double, and with any solve */
-  assert_status(ms__fluid_frozen_apply(f, Muu, x, y), MS_ERR_STATE);
-  assert_status(ms__fluid_frozen_single(f, Muu, Mf), MS_ERR_STATE);
-  assert_status(ms__fluid_freeze(f, pos, Muu), MS_OK);
-  double *F = x, *T = x + 3 * n, *V = y, *O = y + 3 * n;
-  assert_status(ms_fluid_solve(f, pos, F, T, V, O), MS_OK);
-  assert_status(ms__fluid_frozen_apply(f, Muu, x, y), MS_ERR_STATE);
-  assert_non_null(strstr(ms_fluid_last_error(f), "frozen"));
-  pos[4] = NAN;
-  assert_status(ms__fluid_freeze(f, pos, Muu), MS_ERR_NONFINITE);
-  ms_fluid_destroy(f);
-  /* not applicable: below the full level, or without dense workspaces */
-  p.level = MS_FCM_TORQUES;
-  assert_status(ms_fluid_create_for_swimmers(&p, s, 2, &f), MS_OK);
-  assert_false(ms__fluid_can_freeze(f));
-  assert_status(ms__fluid_freeze(f, pos, Muu), MS_ERR_STATE);
-  ms_fluid_destroy(f);
-  p.level = MS_FCM_FULL;
-  p.dense_max = 0;
-  assert_status(ms_fluid_create_for_swimmers(&p, s, 2, &f), MS_OK);
-  assert_false(ms__fluid_can_freeze(f));
-  ms_fluid_destroy(f);
-  assert_false(ms__fluid_can_freeze(NULL));
-  assert_status(ms__fluid_freeze(NULL, pos, Muu), MS_ERR_NULL);
-  free(pos);
-  free(M);
-  free(Muu);
-  free(M2);
-  free(x);
-  free(y);
-  free(Mf);
-  ms_swimmer_destroy(s[0]);
-  ms_swimmer_destroy(s[1]);
-}
-
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_grand_mobility_spd), cmocka_unit_test(test_mobility_structure),
@@ -641,7 +549,6 @@ int main(void) {
       cmocka_unit_test(test_cg_vs_dense),        cmocka_unit_test(test_solver_failures),
       cmocka_unit_test(test_velocity_at),        cmocka_unit_test(test_bad_params),
       cmocka_unit_test(test_bad_input),          cmocka_unit_test(test_create_for_swimmers),
-      cmocka_unit_test(test_frozen_mobility),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
