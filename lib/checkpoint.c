@@ -233,12 +233,6 @@ static ms_status validate(ms_stepper *s, const unsigned char *b, size_t len) {
   return MS_OK;
 }
 
-static int all_finite(const double *v, size_t n) {
-  for (size_t i = 0; i < n; i++)
-    if (!isfinite(v[i])) return 0;
-  return 1;
-}
-
 /* The restored content: times and steps, the state, the history. */
 static ms_status plausible(ms_stepper *s) {
   size_t np = s->np;
@@ -256,11 +250,11 @@ static ms_status plausible(ms_stepper *s) {
   if (s->hist < 0 || s->hist > 2) return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint history length out of range");
   if (!(s->max_len_err >= 0) || !(s->max_rotation >= 0) || !(s->max_tension >= 0))
     return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint diagnostics out of range");
-  if (!all_finite(s->pos, 3 * np) || !all_finite(s->axes, 9 * np) ||
-      !all_finite(s->prev_pos, 3 * np) || !all_finite(s->prev_axes, 9 * np) ||
-      !all_finite(s->prev_vel, 3 * np) || !all_finite(s->prev_rot, 3 * np) ||
-      !all_finite(s->inc, s->ndof) || !all_finite(s->inc2, s->ndof) ||
-      !all_finite(s->vel, 3 * np) || !all_finite(s->rot, 3 * np))
+  if (!ms__all_finite(s->pos, 3 * np) || !ms__all_finite(s->axes, 9 * np) ||
+      !ms__all_finite(s->prev_pos, 3 * np) || !ms__all_finite(s->prev_axes, 9 * np) ||
+      !ms__all_finite(s->prev_vel, 3 * np) || !ms__all_finite(s->prev_rot, 3 * np) ||
+      !ms__all_finite(s->inc, s->ndof) || !ms__all_finite(s->inc2, s->ndof) ||
+      !ms__all_finite(s->vel, 3 * np) || !ms__all_finite(s->rot, 3 * np))
     return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds a non-finite state");
   for (size_t l = 0; l < s->scene.nlinks; l++)
     if (!(s->penalty[l] > 0) || !isfinite(s->penalty[l]))
@@ -269,7 +263,7 @@ static ms_status plausible(ms_stepper *s) {
     if (!ms__mag_warm_valid(k == 0 ? s->mag : s->mag_solo[k - 1]))
       return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds an impossible dipole warm start");
   for (size_t i = 0; i < np; i++)
-    if (!(ms__frame_defect(s->axes + 9 * i) <= 1e-9))
+    if (!(ms__frame_defect(s->axes + 9 * i) <= MS_FRAME_TOL))
       return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint frame of particle %zu is not orthonormal", i);
   return MS_OK;
 }

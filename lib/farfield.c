@@ -9,12 +9,6 @@
 #include <float.h>
 #include <stdint.h>
 
-static int all_finite(const double *v, size_t k) {
-  for (size_t i = 0; i < k; i++) {
-    if (!isfinite(v[i])) return 0;
-  }
-  return 1;
-}
 
 /* G_kk / 3, summed as thirds so that a trace of large entries cannot
  * overflow before it is divided. */
@@ -55,11 +49,11 @@ static void add_rotlet(const double tau[3], double G[9]) {
 
 ms_status ms_farfield_dipole(const double *stresslet, const double torque[3], double G[9]) {
   if (!torque || !G) return MS_ERR_NULL;
-  if (!ms__finite3(torque) || (stresslet && !all_finite(stresslet, 9))) return MS_ERR_NONFINITE;
+  if (!ms__finite3(torque) || (stresslet && !ms__all_finite(stresslet, 9))) return MS_ERR_NONFINITE;
   double out[9] = {0};
   if (stresslet) sym_traceless(stresslet, out);
   add_rotlet(torque, out);
-  if (!all_finite(out, 9)) return MS_ERR_NONFINITE;
+  if (!ms__all_finite(out, 9)) return MS_ERR_NONFINITE;
   for (int k = 0; k < 9; k++) G[k] = out[k];
   return MS_OK;
 }
@@ -87,13 +81,13 @@ ms_status ms_farfield_total(size_t n, const double *pos, const double *force,
     }
     if (stresslet) {
       const double *Sp = stresslet + 9 * p;
-      if (!all_finite(Sp, 9)) return MS_ERR_NONFINITE;
+      if (!ms__all_finite(Sp, 9)) return MS_ERR_NONFINITE;
       double S[9];
       sym_traceless(Sp, S);
       for (int k = 0; k < 9; k++) G[k] += S[k];
     }
   }
-  if (!all_finite(G, 9) || !ms__finite3(F)) return MS_ERR_NONFINITE;
+  if (!ms__all_finite(G, 9) || !ms__finite3(F)) return MS_ERR_NONFINITE;
   for (int k = 0; k < 9; k++) GT[k] = G[k];
   if (ftot) {
     for (int i = 0; i < 3; i++) ftot[i] = F[i];
@@ -103,12 +97,12 @@ ms_status ms_farfield_total(size_t n, const double *pos, const double *force,
 
 ms_status ms_farfield_split(const double G[9], double GS[9], double GA[9], double *trace) {
   if (!G || !GS || !GA) return MS_ERR_NULL;
-  if (!all_finite(G, 9)) return MS_ERR_NONFINITE;
+  if (!ms__all_finite(G, 9)) return MS_ERR_NONFINITE;
   double S[9], A[9];
   sym_traceless(G, S);
   antisym(G, A);
   double tr = 3.0 * third_trace(G);
-  if (!all_finite(S, 9) || !isfinite(tr)) return MS_ERR_NONFINITE;
+  if (!ms__all_finite(S, 9) || !isfinite(tr)) return MS_ERR_NONFINITE;
   for (int k = 0; k < 9; k++) {
     GS[k] = S[k];
     GA[k] = A[k];
@@ -119,7 +113,7 @@ ms_status ms_farfield_split(const double G[9], double GS[9], double GA[9], doubl
 
 ms_status ms_farfield_torque(const double G[9], double T[3]) {
   if (!G || !T) return MS_ERR_NULL;
-  if (!all_finite(G, 9)) return MS_ERR_NONFINITE;
+  if (!ms__all_finite(G, 9)) return MS_ERR_NONFINITE;
   /* T_k = eps_kij G_ij inverts G^A_ij = (1/2) eps_ijk T_k. */
   double t[3] = {G[5] - G[7], G[6] - G[2], G[1] - G[3]};
   if (!ms__finite3(t)) return MS_ERR_NONFINITE;
@@ -149,7 +143,7 @@ ms_status ms_farfield_flow(const double GS[9], const double GA[9], double eta,
                            const double x[3], double v[3]) {
   if (!GS || !GA || !x || !v) return MS_ERR_NULL;
   ms_status st = MS_OK;
-  if (!all_finite(GS, 9) || !all_finite(GA, 9) || !ms__finite3(x)) return MS_ERR_NONFINITE;
+  if (!ms__all_finite(GS, 9) || !ms__all_finite(GA, 9) || !ms__finite3(x)) return MS_ERR_NONFINITE;
   if (!eta_ok(eta, &st)) return st;
   /* r and the direction from x scaled by its largest component: no
    * overflow of x.x for large x, no underflow for tiny x. */
@@ -162,7 +156,7 @@ ms_status ms_farfield_flow(const double GS[9], const double GA[9], double eta,
   double S[9], A[9];
   sym_traceless(GS, S);
   antisym(GA, A);
-  if (!all_finite(S, 9) || !all_finite(A, 9)) return MS_ERR_NONFINITE;
+  if (!ms__all_finite(S, 9) || !ms__all_finite(A, 9)) return MS_ERR_NONFINITE;
   /* (A4) with x = r e: v_i = (-2 A_ij e_j - 3 e_i (e.S.e)) / (8 pi eta r^2). */
   double Se[3];
   for (int i = 0; i < 3; i++) Se[i] = S[3 * i] * e[0] + S[3 * i + 1] * e[1] + S[3 * i + 2] * e[2];
@@ -180,7 +174,7 @@ ms_status ms_farfield_flow(const double GS[9], const double GA[9], double eta,
 /* Shared checks of (27)-(30): tensor, eta and the separation. */
 static ms_status prediction_args(const double G[9], double eta, double h, const double *v) {
   if (!G || !v) return MS_ERR_NULL;
-  if (!all_finite(G, 9) || !isfinite(h)) return MS_ERR_NONFINITE;
+  if (!ms__all_finite(G, 9) || !isfinite(h)) return MS_ERR_NONFINITE;
   ms_status st = MS_OK;
   if (!eta_ok(eta, &st)) return st;
   if (!(h > 0)) return MS_ERR_INVALID;
@@ -232,7 +226,7 @@ static void comp_add(double *s, double *c, double x) {
 }
 
 static int mean_finite(const ms_farfield_mean *m) {
-  return all_finite(m->sum, 9) && all_finite(m->sum_comp, 9) && isfinite(m->weight) &&
+  return ms__all_finite(m->sum, 9) && ms__all_finite(m->sum_comp, 9) && isfinite(m->weight) &&
          isfinite(m->weight_comp);
 }
 
@@ -251,7 +245,7 @@ ms_status ms_farfield_mean_reset(ms_farfield_mean *m) {
 ms_status ms_farfield_mean_add(ms_farfield_mean *m, const double X[9], double w) {
   if (!m || !X) return MS_ERR_NULL;
   if (!mode_known(m->mode) || m->mode == MS_FARFIELD_MEAN_TRAPEZOID) return MS_ERR_STATE;
-  if (!all_finite(X, 9) || !isfinite(w)) return MS_ERR_NONFINITE;
+  if (!ms__all_finite(X, 9) || !isfinite(w)) return MS_ERR_NONFINITE;
   if (!(w >= 0)) return MS_ERR_INVALID;
   ms_farfield_mean next = *m; /* committed only if every sum stays finite */
   for (int k = 0; k < 9; k++) comp_add(&next.sum[k], &next.sum_comp[k], w * X[k]);
@@ -266,7 +260,7 @@ ms_status ms_farfield_mean_add(ms_farfield_mean *m, const double X[9], double w)
 ms_status ms_farfield_mean_add_trapezoid(ms_farfield_mean *m, double t, const double X[9]) {
   if (!m || !X) return MS_ERR_NULL;
   if (!mode_known(m->mode) || m->mode == MS_FARFIELD_MEAN_WEIGHTED) return MS_ERR_STATE;
-  if (!all_finite(X, 9) || !isfinite(t)) return MS_ERR_NONFINITE;
+  if (!ms__all_finite(X, 9) || !isfinite(t)) return MS_ERR_NONFINITE;
   ms_farfield_mean next = *m;
   if (m->mode == MS_FARFIELD_MEAN_TRAPEZOID) {
     if (!(t > m->t_last)) return MS_ERR_INVALID;
@@ -295,7 +289,7 @@ ms_status ms_farfield_mean_get(const ms_farfield_mean *m, double mean[9], double
   if (!isfinite(W) || !(W > 0)) return MS_ERR_STATE;
   double out[9];
   for (int k = 0; k < 9; k++) out[k] = (m->sum[k] + m->sum_comp[k]) / W;
-  if (!all_finite(out, 9)) return MS_ERR_NONFINITE;
+  if (!ms__all_finite(out, 9)) return MS_ERR_NONFINITE;
   for (int k = 0; k < 9; k++) mean[k] = out[k];
   if (weight) *weight = W;
   return MS_OK;

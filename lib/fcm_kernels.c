@@ -126,39 +126,12 @@ void ms__fcm_radial(double r, double s, int method, double f[4]) {
 
 /* ---- derivative tensors ----------------------------------------------- */
 
-static inline double kd(int a, int b) { return a == b ? 1.0 : 0.0; }
-
 /* For a radial f with f_n = ((1/r) d/dr)^n f:
  *   d_a f             = f1 x_a
  *   d_a d_b f         = f1 d_ab + f2 x_a x_b
  *   d_a d_b d_c f     = f2 (d_ab x_c + d_ac x_b + d_bc x_a) + f3 x_a x_b x_c
- *   d_a d_b d_c d_d f = f2 (3 dd terms) + f3 (6 d x x terms) + f4 x_a x_b x_c x_d */
-static void tensors_from_radial(const double x[3], const double f[4], double D2[9], double D3[27],
-                                double D4[81]) {
-  const double f1 = f[0], f2 = f[1], f3 = f[2], f4 = f[3];
-  for (int a = 0; a < 3; a++)
-    for (int b = 0; b < 3; b++) {
-      if (D2) D2[3 * a + b] = f1 * kd(a, b) + f2 * x[a] * x[b];
-      for (int c = 0; c < 3; c++) {
-        if (D3)
-          D3[9 * a + 3 * b + c] = f2 * (kd(a, b) * x[c] + kd(a, c) * x[b] + kd(b, c) * x[a]) +
-                                  f3 * x[a] * x[b] * x[c];
-        if (!D4) continue;
-        for (int d = 0; d < 3; d++)
-          D4[27 * a + 9 * b + 3 * c + d] =
-              f2 * (kd(a, b) * kd(c, d) + kd(a, c) * kd(b, d) + kd(a, d) * kd(b, c)) +
-              f3 * (kd(a, b) * x[c] * x[d] + kd(a, c) * x[b] * x[d] + kd(a, d) * x[b] * x[c] +
-                    kd(b, c) * x[a] * x[d] + kd(b, d) * x[a] * x[c] + kd(c, d) * x[a] * x[b]) +
-              f4 * x[a] * x[b] * x[c] * x[d];
-      }
-    }
-}
-
-void ms__fcm_psi_tensors(const double x[3], double s, double D2[9], double D3[27], double D4[81]) {
-  double f[4];
-  ms__fcm_radial(ms__norm3(x), s, 0, f);
-  tensors_from_radial(x, f, D2, D3, D4);
-}
+ *   d_a d_b d_c d_d f = f2 (3 dd terms) + f3 (6 d x x terms) + f4 x_a x_b x_c x_d
+ * (the couplings below contract these in closed form). */
 
 /* ---- dipole bases ------------------------------------------------------ */
 
@@ -243,7 +216,7 @@ static void make_j1(const double x[3], double s, double J1[27]) {
 
 /* The gradient from a unit dipole G (traceless: every dipole of dip[]),
  * W_ab = J2_aebd G_de with J2_aebd = D4_aebd - d_bd D4_aecc. Contracting
- * the radial D4 (tensors_from_radial) and D4_aecc = t0 d_ae + t1 x_a x_e
+ * the radial D4 (above) and D4_aecc = t0 d_ae + t1 x_a x_e
  * (t0 = 5 f2 + f3 r^2, t1 = 7 f3 + f4 r^2) with G in closed form:
  *   W_ab = f2 (G_ab + G_ba) - t0 G_ba - t1 x_a (Gx)_b + f4 x_a x_b xGx
  *        + f3 [x_b ((xG)_a + (Gx)_a) + x_a ((xG)_b + (Gx)_b) + d_ab xGx]. */

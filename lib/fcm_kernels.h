@@ -44,10 +44,6 @@ void ms__fcm_radial(double r, double s, int method, double f[4]);
 /* Switch point r/s of order n (1..4) used by method 0. */
 double ms__fcm_switch(int n);
 
-/* Derivative tensors of psi_s at the separation x (3-vector):
- * D2[3a+b] = d_a d_b psi, D3[9a+3b+c], D4[27a+9b+3c+d]; any may be NULL. */
-void ms__fcm_psi_tensors(const double x[3], double s, double D2[9], double D3[27], double D4[81]);
-
 /* The coupling of receiver i (widths recv) to source j (widths src), with
  * x = Y_i - Y_j: B[11 rg' + c'] for the blocks set in mask (others zero),
  * rows (V, Omega, -E), columns (F, tau, S). A receiver width of 0 gives

@@ -258,12 +258,6 @@ static void ss_apply(ms__unbounded *u, const double *pos, const double *v, doubl
   pair_apply(u, pos, BLK_SS, BLK_SS, NULL, v, NULL, q);
 }
 
-static double dot(size_t m, const double *a, const double *b) {
-  double s = 0.0;
-  for (size_t k = 0; k < m; k++) s += a[k] * b[k];
-  return s;
-}
-
 /* Jacobi-preconditioned CG on M_SS s = b from the warm start in s. The
  * preconditioner is the exact self term, which takes out the a^3 scaling
  * between beads and the large sphere. Convergence is judged on the true
@@ -272,7 +266,7 @@ static double dot(size_t m, const double *a, const double *b) {
 static ms_status cg_solve(ms__unbounded *u, const double *pos, double *s, char *msg) {
   const size_t m = 5 * u->n;
   double *r = u->cr, *z = u->cz, *pv = u->cp, *q = u->cq;
-  const double bn = sqrt(dot(m, u->b, u->b));
+  const double bn = sqrt(ms__dot(m, u->b, u->b));
   u->last_iter = 0;
   if (bn == 0.0) {
     memset(s, 0, m * sizeof(double));
@@ -284,7 +278,7 @@ static ms_status cg_solve(ms__unbounded *u, const double *pos, double *s, char *
     /* (re)start from the true residual */
     ss_apply(u, pos, s, q);
     for (size_t k = 0; k < m; k++) r[k] = u->b[k] - q[k];
-    rel = sqrt(dot(m, r, r)) / bn;
+    rel = sqrt(ms__dot(m, r, r)) / bn;
     if (rel <= u->tol) {
       u->last_iter = it;
       return MS_OK;
@@ -294,10 +288,10 @@ static ms_status cg_solve(ms__unbounded *u, const double *pos, double *s, char *
       z[k] = r[k] / u->self[3 * (k / 5) + 2];
       pv[k] = z[k];
     }
-    double rz = dot(m, r, z);
+    double rz = ms__dot(m, r, z);
     while (it < u->iter_max) {
       ss_apply(u, pos, pv, q);
-      double pq = dot(m, pv, q);
+      double pq = ms__dot(m, pv, q);
       if (!(pq > 0.0))
         return ms__fail(msg, MS_ERR_LINALG,
                         "stresslet CG: matrix not positive definite (p.Mp = %g at iteration %d; "
@@ -309,9 +303,9 @@ static ms_status cg_solve(ms__unbounded *u, const double *pos, double *s, char *
         r[k] -= alpha * q[k];
       }
       it++;
-      if (sqrt(dot(m, r, r)) <= u->tol * bn) break; /* confirmed by the restart */
+      if (sqrt(ms__dot(m, r, r)) <= u->tol * bn) break; /* confirmed by the restart */
       for (size_t k = 0; k < m; k++) z[k] = r[k] / u->self[3 * (k / 5) + 2];
-      double rz1 = dot(m, r, z);
+      double rz1 = ms__dot(m, r, z);
       double beta = rz1 / rz;
       rz = rz1;
       for (size_t k = 0; k < m; k++) pv[k] = z[k] + beta * pv[k];

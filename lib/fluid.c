@@ -246,14 +246,8 @@ ms_status ms_fluid_get_params(const ms_fluid *f, ms_fluid_params *out) {
 const char *ms_fluid_last_error(const ms_fluid *f) { return f ? f->msg : ""; }
 
 ms_fcm_level ms__fluid_level(const ms_fluid *f) { return f ? f->p.level : MS_FCM_FULL; }
-ms_fluid_backend ms__fluid_backend(const ms_fluid *f) {
-  return f ? f->p.backend : MS_FLUID_UNBOUNDED;
-}
-double ms__fluid_viscosity(const ms_fluid *f) { return f ? f->p.viscosity : 0.0; }
 const double *ms__fluid_radii(const ms_fluid *f) { return f ? f->radii : NULL; }
 const ms__unbounded *ms__fluid_unbounded(const ms_fluid *f) { return f ? f->ub : NULL; }
-const double *ms__fluid_stresslets_ptr(const ms_fluid *f) { return f ? f->S9 : NULL; }
-int ms__fluid_has_solution(const ms_fluid *f) { return f ? f->solved : 0; }
 int ms__fluid_last_iterations(const ms_fluid *f) { return f ? f->last_iter : 0; }
 
 static ms_status check_finite(ms_fluid *f, const double *v, size_t len, const char *what) {

@@ -37,20 +37,8 @@ const ms__unbounded *ms__fluid_unbounded(const ms_fluid *f);
 /* The fluid's level (MS_FCM_FULL for NULL). */
 ms_fcm_level ms__fluid_level(const ms_fluid *f);
 
-/* The fluid's backend and viscosity. */
-ms_fluid_backend ms__fluid_backend(const ms_fluid *f);
-double ms__fluid_viscosity(const ms_fluid *f);
-
 /* The radii the fluid was created with (n), without copying. */
 const double *ms__fluid_radii(const ms_fluid *f);
-
-/* The stresslets of the last successful solve, 9n row-major 3 x 3 each,
- * without copying (zeros before the first solve and below FULL). The
- * pointer stays valid for the life of f; its contents change at each solve. */
-const double *ms__fluid_stresslets_ptr(const ms_fluid *f);
-
-/* Whether a solve has succeeded since creation. */
-int ms__fluid_has_solution(const ms_fluid *f);
 
 /* CG iterations of the last full-level solve (0 for a dense solve). */
 int ms__fluid_last_iterations(const ms_fluid *f);

@@ -123,4 +123,7 @@ double ms__clock(void);
  * right-handed: max over |R R^T - I| entries and |t x p - q|. */
 double ms__frame_defect(const double axes[9]);
 
+/* Largest frame defect a swimmer's axes or a restored checkpoint may have. */
+#define MS_FRAME_TOL 1e-9
+
 #endif

@@ -293,10 +293,9 @@ static void apply_B(const ms__mag *m, size_t s, size_t e, const double *v, doubl
     for (int k = 0; k < 3; k++) out[3 * i + k] = v[3 * i + k] - m->sq[i] * out[3 * i + k];
 }
 
+/* sum over the block [s, e) of a . b */
 static double dot_range(const double *a, const double *b, size_t s, size_t e) {
-  double acc = 0;
-  for (size_t i = 3 * s; i < 3 * e; i++) acc += a[i] * b[i];
-  return acc;
+  return ms__dot(3 * (e - s), a + 3 * s, b + 3 * s);
 }
 
 /* Conjugate gradients on block [s, e), from the warm start in w. The true
@@ -469,12 +468,6 @@ static void pair_forces(const ms__mag *m, const double *mu, double mu0, double *
   }
 }
 
-static int all_finite(const double *v, size_t n) {
-  for (size_t i = 0; i < n; i++)
-    if (!isfinite(v[i])) return 0;
-  return 1;
-}
-
 ms_status ms__mag_forces(ms__mag *m, const double *pos, const double H[3], double mu0,
                          double *force) {
   if (!m) return MS_ERR_NULL;
@@ -527,7 +520,7 @@ ms_status ms__mag_forces(ms__mag *m, const double *pos, const double H[3], doubl
     for (int k = 0; k < 3; k++) mu[3 * i + k] = m->sq[i] * m->w[3 * i + k];
   memset(m->f, 0, 3 * nm * sizeof(double));
   pair_forces(m, mu, mu0, m->f);
-  if (!all_finite(mu, 3 * nm) || !all_finite(m->f, 3 * nm))
+  if (!ms__all_finite(mu, 3 * nm) || !ms__all_finite(m->f, 3 * nm))
     return ms__fail(m->msg, MS_ERR_NONFINITE,
                     "magnetic moments or forces overflow (field %g too strong?)", ms__norm3(H));
 

@@ -4,9 +4,6 @@
 
 #include <magswim/swimmer.h>
 
-/* Largest departure of a frame from orthonormal that set_axes accepts. */
-#define MS_FRAME_TOL 1e-9
-
 struct ms_swimmer {
   ms_swimmer_params p;
   size_t np;    /* N + 1 */

@@ -19,8 +19,11 @@
  * (A4) from the Oseen tensor.
  *
  * Tensors are 9 doubles, row-major: G[3*i + j] = G_ij, indices 0, 1, 2 for
- * the paper's 1, 2, 3 (x, y, z). Particle arrays follow lib/scene.h:
- * pos[3n], force[3n], torque[3n], stresslet[9n], particle after particle.
+ * the paper's 1, 2, 3 (x, y, z). Particle arrays hold the particles one
+ * after another, in the order of ms_fluid_solve() and ms_stepper_evaluate()
+ * (each swimmer's beads, then its sphere): pos[3n], force[3n], torque[3n]
+ * with pos[3*i + k] component k of particle i, stresslet[9n] with particle
+ * i's tensor at 9*i.
  *
  * Units: any consistent set. G has units of force x length; the flows are
  * velocities for G in force x length and eta in force x time / length^2.
