@@ -4,17 +4,15 @@
 #ifndef MS_FCM_SPECTRAL_H
 #define MS_FCM_SPECTRAL_H
 
-#include "internal.h"
-
-#include <magswim/fluid.h>
+#include "spectral_grid.h"
 
 typedef struct ms__spectral ms__spectral;
 
-/* p is validated by the caller except for the periodic-specific checks,
- * which belong here (box vs support: MS_ERR_BOX; grid too coarse for
- * grid_tol: MS_ERR_GRID; both with a message in msg, of MS_MSG_LEN).
- * Chooses grid and support from p->grid_tol when p->grid / p->support are 0
- * and reports the choice through ms__spectral_grid. Plans and allocates. */
+/* p, n and radii as ms_fluid_create accepts them (ms_fluid_params_check);
+ * the periodic-specific checks are those of ms__spectral_choose
+ * (spectral_grid.h: MS_ERR_GRID, MS_ERR_BOX, MS_ERR_NOMEM, with a message in
+ * msg, of MS_MSG_LEN). The grid chosen is reported by ms__spectral_grid.
+ * Plans and allocates. */
 ms_status ms__spectral_create(const ms_fluid_params *p, size_t n, const double *radii,
                               ms__spectral **out, char *msg);
 void ms__spectral_destroy(ms__spectral *s);
@@ -73,14 +71,5 @@ ms_status ms__spectral_apply(ms__spectral *s, const double *pos, const double *f
 /* CG iterations and final relative residual of the last full-level solve
  * (0 and 0 below the full level). */
 void ms__spectral_stats(const ms__spectral *s, int *iterations, double *residual);
-
-/* The grid rule: for a requested relative accuracy tol at a level, the
- * smallest sigma_X,min / dx and the truncation half-width of the envelopes
- * in units of each particle's sigma_Delta (see docs/fcm_periodic.md). */
-void ms__spectral_rule(ms_fcm_level level, double tol, double *sigma_dx, double *half_width);
-
-/* Envelope widths of eqs. (14)-(15). */
-static inline double ms__sigma_delta(double a) { return a / sqrt(M_PI); }
-static inline double ms__sigma_xi(double a) { return a / cbrt(6.0 * sqrt(M_PI)); }
 
 #endif

@@ -246,6 +246,9 @@ ms_status ms_fluid_get_params(const ms_fluid *f, ms_fluid_params *out) {
 const char *ms_fluid_last_error(const ms_fluid *f) { return f ? f->msg : ""; }
 
 ms_fcm_level ms__fluid_level(const ms_fluid *f) { return f ? f->p.level : MS_FCM_FULL; }
+ms_fluid_backend ms__fluid_backend(const ms_fluid *f) {
+  return f ? f->p.backend : MS_FLUID_UNBOUNDED;
+}
 const double *ms__fluid_radii(const ms_fluid *f) { return f ? f->radii : NULL; }
 const ms__unbounded *ms__fluid_unbounded(const ms_fluid *f) { return f ? f->ub : NULL; }
 int ms__fluid_last_iterations(const ms_fluid *f) { return f ? f->last_iter : 0; }

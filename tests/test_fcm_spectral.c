@@ -777,25 +777,31 @@ static void test_refusals(void **state) {
   ms__spectral_grid(s, NULL, &sup, NULL);
   assert_int_equal(sup, 19);
   ms__spectral_destroy(s);
-  /* grid partly set, negative support, bad tolerance, bad radii, bad box */
+  /* grid partly set, negative support, bad tolerance, bad radii, bad box:
+   * the fluid refuses them before the backend is made (the backend takes
+   * parameters as ms_fluid_params_check accepts them) */
+  ms_fluid *fl = (ms_fluid *)&msg;
   p = sp_params(MS_FCM_TORQUES, 10, 10, 10, 1e-4);
   p.grid[1] = 32;
-  assert_status(ms__spectral_create(&p, 2, rad, &s, msg), MS_ERR_INVALID);
+  assert_status(ms_fluid_create_ex(&p, 2, rad, &fl, msg, sizeof msg), MS_ERR_INVALID);
+  assert_null(fl);
+  assert_non_null(strstr(msg, "grid"));
   p = sp_params(MS_FCM_TORQUES, 10, 10, 10, 1e-4);
   p.support = -1;
-  assert_status(ms__spectral_create(&p, 2, rad, &s, msg), MS_ERR_INVALID);
+  assert_status(ms_fluid_create_ex(&p, 2, rad, &fl, msg, sizeof msg), MS_ERR_INVALID);
   p = sp_params(MS_FCM_TORQUES, 10, 10, 10, 1e-13);
-  assert_status(ms__spectral_create(&p, 2, rad, &s, msg), MS_ERR_INVALID);
+  assert_status(ms_fluid_create_ex(&p, 2, rad, &fl, msg, sizeof msg), MS_ERR_INVALID);
   p = sp_params(MS_FCM_TORQUES, 10, -1, 10, 1e-4);
-  assert_status(ms__spectral_create(&p, 2, rad, &s, msg), MS_ERR_INVALID);
+  assert_status(ms_fluid_create_ex(&p, 2, rad, &fl, msg, sizeof msg), MS_ERR_INVALID);
   p = sp_params(MS_FCM_TORQUES, 10, NAN, 10, 1e-4);
-  assert_status(ms__spectral_create(&p, 2, rad, &s, msg), MS_ERR_NONFINITE);
+  assert_status(ms_fluid_create_ex(&p, 2, rad, &fl, msg, sizeof msg), MS_ERR_NONFINITE);
   p = sp_params(MS_FCM_TORQUES, 10, 10, 10, 1e-4);
   double badr[2] = {1.0, 0.0};
-  assert_status(ms__spectral_create(&p, 2, badr, &s, msg), MS_ERR_INVALID);
+  assert_status(ms_fluid_create_ex(&p, 2, badr, &fl, msg, sizeof msg), MS_ERR_INVALID);
   badr[1] = INFINITY;
-  assert_status(ms__spectral_create(&p, 2, badr, &s, msg), MS_ERR_NONFINITE);
-  assert_status(ms__spectral_create(&p, 0, rad, &s, msg), MS_ERR_INVALID);
+  assert_status(ms_fluid_create_ex(&p, 2, badr, &fl, msg, sizeof msg), MS_ERR_NONFINITE);
+  assert_status(ms_fluid_create_ex(&p, 0, rad, &fl, msg, sizeof msg), MS_ERR_INVALID);
+  assert_null(fl);
   assert_status(ms__spectral_create(NULL, 2, rad, &s, msg), MS_ERR_NULL);
   assert_status(ms__spectral_create(&p, 2, NULL, &s, msg), MS_ERR_NULL);
   assert_status(ms__spectral_create(&p, 2, rad, NULL, msg), MS_ERR_NULL);
@@ -808,7 +814,7 @@ static void test_refusals(void **state) {
   o.fftw_flags = 12345;
   assert_status(ms__spectral_create_ex(&p, 2, rad, &o, &s, msg), MS_ERR_INVALID);
   p.level = (ms_fcm_level)7;
-  assert_status(ms__spectral_create(&p, 2, rad, &s, msg), MS_ERR_INVALID);
+  assert_status(ms_fluid_create_ex(&p, 2, rad, &fl, msg, sizeof msg), MS_ERR_INVALID);
   ms__spectral_destroy(NULL);
 
   /* solve: NULLs, non-finite input, non-convergence; outputs untouched */
