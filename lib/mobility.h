@@ -28,8 +28,9 @@
  * storage of the single-precision one's inputs.
  *
  * Implementations (one per backend and level, chosen by ms__mobility_create):
- *   mobility_dense.c  the whole M assembled at freeze (unbounded FORCES and
- *                     TORQUES; unbounded FULL above dense_max from unit solves)
+ *   mobility_dense.c  the whole M assembled at freeze (unbounded and wall
+ *                     fluids at FORCES and TORQUES; unbounded FULL above
+ *                     dense_max from unit solves)
  *   mobility_split.c  unbounded FULL up to dense_max: M_UU and the Cholesky
  *                     factor of M_SS, exact apply in O(n^2), the O(n^3)
  *                     elimination only for a matrix form
