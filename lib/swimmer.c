@@ -33,6 +33,11 @@ ms_status ms_dimensionless_default(ms_dimensionless *d) {
   return MS_OK;
 }
 
+static int straight_touching(const ms_swimmer_params *p, size_t np, const double centre[3],
+                             const double frame[9], size_t *pi);
+static double chain_span(const ms_swimmer_params *p);
+static const double identity_frame[9];
+
 static ms_status check_swimmer(const ms_swimmer_params *p, char *msg) {
   if (p->n_beads < 1 || p->n_beads > MS_MAX_BEADS)
     return ms__fail(msg, MS_ERR_INVALID, "n_beads = %d must be in [1, %d]", p->n_beads,
@@ -61,6 +66,15 @@ static ms_status check_swimmer(const ms_swimmer_params *p, char *msg) {
   if (!isfinite(shear) || !(shear > 0))
     return ms__fail(msg, MS_ERR_INVALID, "swimmer link stiffness 12 kappa / l^3 = %g is out of range",
                     shear);
+  /* the straight chain where ms_swimmer_create() puts it must be resolved
+   * by the positions (a link far below the bead size is lost in them) */
+  const double centre[3] = {chain_span(p), 0, 0};
+  size_t i;
+  if (straight_touching(p, (size_t)p->n_beads + 1, centre, identity_frame, &i))
+    return ms__fail(msg, MS_ERR_INVALID,
+                    "swimmer link_length = %g is lost against positions up to %g: particles %zu "
+                    "and %zu of the straight chain would touch",
+                    p->link_length, centre[0], i, i + 1);
   return MS_OK;
 }
 
@@ -187,6 +201,35 @@ static void straight(const ms_swimmer_params *p, size_t np, const double centre[
 
 static const double identity_frame[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
 
+/* The one contact test of the swimmer calls: centres at most ri + rj apart. */
+static int touching(const double *pi, const double *pj, double ri, double rj) {
+  double d[3] = {pi[0] - pj[0], pi[1] - pj[1], pi[2] - pj[2]};
+  return ms__dot3(d, d) <= (ri + rj) * (ri + rj);
+}
+
+/* The first touching pair of the straight chain at `centre` (with the
+ * positions exactly as straight() rounds them), or 0. Only neighbours need
+ * testing: every coordinate of the rounded positions is monotonic along
+ * the chain (rounding is monotonic), so a pair further apart in the chain
+ * is at least as far apart in space as the neighbours between them. */
+static int straight_touching(const ms_swimmer_params *p, size_t np, const double centre[3],
+                             const double frame[9], size_t *pi) {
+  double span = chain_span(p);
+  double prev[3] = {0, 0, 0};
+  for (size_t i = 0; i < np; i++) {
+    double back = i + 1 == np ? 0.0 : span - (double)i * (2 * p->bead_radius + p->link_length);
+    double cur[3];
+    for (int k = 0; k < 3; k++) cur[k] = centre[k] - back * frame[k];
+    double ri = i + 1 == np ? p->sphere_radius : p->bead_radius;
+    if (i > 0 && touching(prev, cur, p->bead_radius, ri)) {
+      *pi = i - 1;
+      return 1;
+    }
+    memcpy(prev, cur, sizeof prev);
+  }
+  return 0;
+}
+
 ms_status ms_swimmer_create(const ms_swimmer_params *p, ms_swimmer **out) {
   if (out) *out = NULL;
   if (!p || !out) return MS_ERR_NULL;
@@ -224,12 +267,27 @@ ms_status ms_swimmer_get_params(const ms_swimmer *s, ms_swimmer_params *out) {
 size_t ms_swimmer_n_particles(const ms_swimmer *s) { return s ? s->np : 0; }
 
 ms_status ms_swimmer_place(ms_swimmer *s, const double sphere_centre[3], const double frame[9]) {
-  if (!s || !sphere_centre || !frame) return MS_ERR_NULL;
+  if (!s) return MS_ERR_NULL;
+  if (!sphere_centre || !frame)
+    return ms__fail(s->msg, MS_ERR_NULL, "place: %s is NULL", !frame ? "frame" : "sphere_centre");
   for (int k = 0; k < 9; k++)
-    if (!isfinite(frame[k])) return MS_ERR_NONFINITE;
-  if (!ms__finite3(sphere_centre)) return MS_ERR_NONFINITE;
-  if (!(ms__frame_defect(frame) <= MS_FRAME_TOL)) return MS_ERR_FRAME;
+    if (!isfinite(frame[k]))
+      return ms__fail(s->msg, MS_ERR_NONFINITE, "place: frame entry %d is not finite", k);
+  if (!ms__finite3(sphere_centre))
+    return ms__fail(s->msg, MS_ERR_NONFINITE, "place: sphere_centre is not finite");
+  double defect = ms__frame_defect(frame);
+  if (!(defect <= MS_FRAME_TOL))
+    return ms__fail(s->msg, MS_ERR_FRAME,
+                    "place: frame departs from orthonormal right-handed by %.3g (> %g)", defect,
+                    MS_FRAME_TOL);
+  size_t i;
+  if (straight_touching(&s->p, s->np, sphere_centre, frame, &i))
+    return ms__fail(s->msg, MS_ERR_OVERLAP,
+                    "place: at the centre (%.6g, %.6g, %.6g) positions cannot resolve the chain: "
+                    "particles %zu and %zu would touch",
+                    sphere_centre[0], sphere_centre[1], sphere_centre[2], i, i + 1);
   straight(&s->p, s->np, sphere_centre, frame, s->pos, s->axes);
+  s->msg[0] = '\0';
   return MS_OK;
 }
 
@@ -259,19 +317,28 @@ int ms__find_overlap(size_t n, const double *pos, const double *radius, size_t l
 }
 
 ms_status ms_swimmer_set_positions(ms_swimmer *s, const double *buf, size_t len) {
-  if (!s || !buf) return MS_ERR_NULL;
-  if (len != 3 * s->np) return MS_ERR_SIZE;
+  if (!s) return MS_ERR_NULL;
+  if (!buf) return ms__fail(s->msg, MS_ERR_NULL, "set_positions: buf is NULL");
+  if (len != 3 * s->np)
+    return ms__fail(s->msg, MS_ERR_SIZE, "set_positions: len = %zu, the swimmer has 3 x %zu", len,
+                    s->np);
   for (size_t i = 0; i < len; i++)
-    if (!isfinite(buf[i])) return MS_ERR_NONFINITE;
+    if (!isfinite(buf[i]))
+      return ms__fail(s->msg, MS_ERR_NONFINITE, "set_positions: particle %zu is not finite", i / 3);
   for (size_t i = 0; i < s->np; i++) {
     for (size_t j = i + 1; j < s->np; j++) {
-      double d[3] = {buf[3 * i] - buf[3 * j], buf[3 * i + 1] - buf[3 * j + 1],
-                     buf[3 * i + 2] - buf[3 * j + 2]};
-      double r = ms__swimmer_radius(s, i) + ms__swimmer_radius(s, j);
-      if (ms__dot3(d, d) <= r * r) return MS_ERR_OVERLAP;
+      double ri = ms__swimmer_radius(s, i), rj = ms__swimmer_radius(s, j);
+      if (touching(buf + 3 * i, buf + 3 * j, ri, rj)) {
+        double d[3] = {buf[3 * i] - buf[3 * j], buf[3 * i + 1] - buf[3 * j + 1],
+                       buf[3 * i + 2] - buf[3 * j + 2]};
+        return ms__fail(s->msg, MS_ERR_OVERLAP,
+                        "set_positions: particles %zu and %zu touch (distance %.6g, radii %g + %g)",
+                        i, j, ms__norm3(d), ri, rj);
+      }
     }
   }
   memcpy(s->pos, buf, len * sizeof(double));
+  s->msg[0] = '\0';
   return MS_OK;
 }
 
@@ -283,15 +350,25 @@ ms_status ms_swimmer_get_axes(const ms_swimmer *s, double *buf, size_t len) {
 }
 
 ms_status ms_swimmer_set_axes(ms_swimmer *s, const double *buf, size_t len) {
-  if (!s || !buf) return MS_ERR_NULL;
-  if (len != 9 * s->np) return MS_ERR_SIZE;
+  if (!s) return MS_ERR_NULL;
+  if (!buf) return ms__fail(s->msg, MS_ERR_NULL, "set_axes: buf is NULL");
+  if (len != 9 * s->np)
+    return ms__fail(s->msg, MS_ERR_SIZE, "set_axes: len = %zu, the swimmer has 9 x %zu", len, s->np);
   for (size_t i = 0; i < len; i++)
-    if (!isfinite(buf[i])) return MS_ERR_NONFINITE;
+    if (!isfinite(buf[i]))
+      return ms__fail(s->msg, MS_ERR_NONFINITE, "set_axes: frame of particle %zu is not finite",
+                      i / 9);
   for (size_t i = 0; i < s->np; i++)
-    if (!(ms__frame_defect(buf + 9 * i) <= MS_FRAME_TOL)) return MS_ERR_FRAME;
+    if (!(ms__frame_defect(buf + 9 * i) <= MS_FRAME_TOL))
+      return ms__fail(s->msg, MS_ERR_FRAME,
+                      "set_axes: frame of particle %zu departs from orthonormal right-handed by %.3g",
+                      i, ms__frame_defect(buf + 9 * i));
   memcpy(s->axes, buf, len * sizeof(double));
+  s->msg[0] = '\0';
   return MS_OK;
 }
+
+const char *ms_swimmer_last_error(const ms_swimmer *s) { return s ? s->msg : "NULL swimmer"; }
 
 ms_status ms_swimmer_sphere_centre(const ms_swimmer *s, double out[3]) {
   if (!s || !out) return MS_ERR_NULL;

@@ -2,6 +2,8 @@
 #ifndef MS_SWIMMER_INTERNAL_H
 #define MS_SWIMMER_INTERNAL_H
 
+#include "internal.h"
+
 #include <magswim/swimmer.h>
 
 struct ms_swimmer {
@@ -9,6 +11,7 @@ struct ms_swimmer {
   size_t np;    /* N + 1 */
   double *pos;  /* 3 np */
   double *axes; /* 9 np */
+  char msg[MS_MSG_LEN]; /* the last failure, ms_swimmer_last_error() */
 };
 
 /* Radius of particle i of a swimmer (beads a, the last one R). */

@@ -716,6 +716,75 @@ static void test_checkpoint_writers(void **state) {
   alarm(0);
 }
 
+/* ms_swimmer_place at a centre of 1e16 returned MS_OK with touching beads
+ * (positions there are 2 apart in steps of 2), while set_positions with
+ * the same positions returned MS_ERR_OVERLAP. One test now decides both:
+ * at every centre from 1 to 1e20, along each axis and a diagonal, a place
+ * that succeeds gives positions set_positions accepts, and the far centres
+ * are refused with a message naming the pair. */
+static void test_place_far_away(void **state) {
+  (void)state;
+  scene_opts o;
+  opts_default(&o);
+  ms_swimmer_params sp;
+  ms_field_params fp;
+  scene_params(&o, &sp, &fp);
+  ms_swimmer *w;
+  assert_status(ms_swimmer_create(&sp, &w), MS_OK);
+  size_t np = ms_swimmer_n_particles(w);
+  double *pos = malloc(3 * np * sizeof(double)), *keep = malloc(3 * np * sizeof(double));
+  const double dirs[4][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.6, -0.8, 0}};
+  int refused = 0;
+  for (int k = 0; k <= 20; k++) {
+    for (int d = 0; d < 4; d++) {
+      double c[3];
+      for (int j = 0; j < 3; j++) c[j] = pow(10.0, k) * dirs[d][j];
+      assert_status(ms_swimmer_get_positions(w, keep, 3 * np), MS_OK);
+      ms_status st = ms_swimmer_place(w, c, identity);
+      if (st == MS_OK) {
+        assert_status(ms_swimmer_get_positions(w, pos, 3 * np), MS_OK);
+        ms_status back = ms_swimmer_set_positions(w, pos, 3 * np);
+        if (back != MS_OK)
+          print_error("placed at 1e%d (direction %d), set_positions: %s\n", k, d,
+                      ms_swimmer_last_error(w));
+        assert_status(back, MS_OK);
+      } else {
+        assert_status(st, MS_ERR_OVERLAP);
+        assert_contains(ms_swimmer_last_error(w), "particles ");
+        assert_status(ms_swimmer_get_positions(w, pos, 3 * np), MS_OK);
+        assert_memory_equal(pos, keep, 3 * np * sizeof(double)); /* unchanged */
+        refused++;
+      }
+    }
+  }
+  /* beads 2 apart are lost in steps of 2 from 2^53 = 9e15 on */
+  const double far[3] = {1e16, 0, 0};
+  assert_status(ms_swimmer_place(w, far, identity), MS_ERR_OVERLAP);
+  test_note("%d of 84 far placements refused: %s\n", refused, ms_swimmer_last_error(w));
+  /* the chain runs along x (the identity frame): centres far along x or
+   * the diagonal lose it from 1e16 to 1e20, far along y or z they do not */
+  assert_int_equal(refused, 2 * 5);
+  /* set_positions names its pair too */
+  const double c0[3] = {0, 0, 0};
+  assert_status(ms_swimmer_place(w, c0, identity), MS_OK);
+  assert_status(ms_swimmer_get_positions(w, pos, 3 * np), MS_OK);
+  pos[3] = pos[0] + 1.0; /* bead 1 onto bead 0 */
+  assert_status(ms_swimmer_set_positions(w, pos, 3 * np), MS_ERR_OVERLAP);
+  assert_contains(ms_swimmer_last_error(w), "particles 0 and 1 touch");
+  /* a link lost against the chain's own positions is refused at create */
+  ms_swimmer_params tiny = sp;
+  tiny.link_length = 1e-16;
+  char msg[256];
+  assert_status(ms_swimmer_params_check(&tiny, msg, sizeof msg), MS_ERR_INVALID);
+  assert_contains(msg, "link_length");
+  ms_swimmer *t = (ms_swimmer *)&tiny;
+  assert_status(ms_swimmer_create(&tiny, &t), MS_ERR_INVALID);
+  assert_null(t);
+  free(pos);
+  free(keep);
+  ms_swimmer_destroy(w);
+}
+
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_create_names_overlapping_pair),
@@ -725,6 +794,7 @@ int main(int argc, char **argv) {
       cmocka_unit_test(test_checkpoint_of_another_scene),
       cmocka_unit_test(test_restore_keeps_callers_step),
       cmocka_unit_test(test_checkpoint_writers),
+      cmocka_unit_test(test_place_far_away),
   };
   if (argc > 1) cmocka_set_test_filter(argv[1]); /* one test by name, when debugging */
   return cmocka_run_group_tests(tests, NULL, NULL);

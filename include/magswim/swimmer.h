@@ -30,7 +30,10 @@ MS_BEGIN_DECLS
 typedef struct ms_swimmer_params {
   int n_beads;          /**< N, 1 <= N <= MS_MAX_BEADS. Default 15. */
   double bead_radius;   /**< a, > 0 (length). Default 1. */
-  double link_length;   /**< l, > 0 (length). Default 0.2. */
+  double link_length;   /**< l, > 0 (length), and large enough that the
+                             straight chain's positions resolve it (not
+                             below about 1e-15 of the filament length).
+                             Default 0.2. */
   double sphere_radius; /**< R of the tethered sphere, > 0 (length). Default 6. */
   double chi;           /**< magnetic susceptibility of a bead, >= 0. Default 1. */
   double kappa;         /**< bending modulus of one link, > 0 (force length^2).
@@ -143,7 +146,12 @@ MS_API size_t ms_swimmer_n_particles(const ms_swimmer *s);
  * @param s     the swimmer.
  * @param sphere_centre 3 doubles, finite.
  * @param frame 9 doubles, orthonormal and right-handed to 1e-9 (MS_ERR_FRAME).
- * @return MS_OK, MS_ERR_NULL, MS_ERR_NONFINITE or MS_ERR_FRAME; unchanged on failure.
+ * @return MS_OK, MS_ERR_NULL, MS_ERR_NONFINITE, MS_ERR_FRAME, or
+ *         MS_ERR_OVERLAP when two particles of the chain would touch as
+ *         ms_swimmer_set_positions() judges it (centre distance <= sum of
+ *         radii): far from the origin (a centre of 1e16 with unit beads)
+ *         the positions can no longer resolve the chain. Unchanged on
+ *         failure; ms_swimmer_last_error() explains.
  */
 MS_API ms_status ms_swimmer_place(ms_swimmer *s, const double sphere_centre[3],
                                   const double frame[9]);
@@ -163,7 +171,8 @@ MS_API ms_status ms_swimmer_get_positions(const ms_swimmer *s, double *buf, size
  * @param len must be 3 (N + 1).
  * @return MS_OK; MS_ERR_NULL, MS_ERR_SIZE, MS_ERR_NONFINITE, or MS_ERR_OVERLAP
  *         when two particles of the swimmer touch or overlap (centre distance
- *         <= sum of radii). The swimmer is unchanged on failure.
+ *         <= sum of radii). The swimmer is unchanged on failure;
+ *         ms_swimmer_last_error() names the pair.
  */
 MS_API ms_status ms_swimmer_set_positions(ms_swimmer *s, const double *buf, size_t len);
 
@@ -180,6 +189,13 @@ MS_API ms_status ms_swimmer_get_axes(const ms_swimmer *s, double *buf, size_t le
  *         The swimmer is unchanged on failure.
  */
 MS_API ms_status ms_swimmer_set_axes(ms_swimmer *s, const double *buf, size_t len);
+
+/**
+ * @brief The message of the swimmer's last failed call ("" if its last
+ *        place or set call succeeded): which particles touch, which frame is
+ *        broken. Never NULL; "NULL swimmer" for NULL.
+ */
+MS_API const char *ms_swimmer_last_error(const ms_swimmer *s);
 
 /** @brief Centre of the tethered sphere (the point whose motion defines the speed). */
 MS_API ms_status ms_swimmer_sphere_centre(const ms_swimmer *s, double out[3]);
