@@ -169,9 +169,10 @@ ms_status ms__spectral_create_ex(const ms_fluid_params *p, size_t n, const doubl
   if (fftw_nt > 0) fftw_plan_with_nthreads(fftw_nt);
 #endif
   if (!ok) {
+    ms__fail(msg, MS_ERR_NOMEM, "spectral: FFTW could not plan a %d x %d x %d transform",
+             s->g.ng[0], s->g.ng[1], s->g.ng[2]); /* before s is freed */
     ms__spectral_destroy(s);
-    return ms__fail(msg, MS_ERR_NOMEM, "spectral: FFTW could not plan a %d x %d x %d transform",
-                    s->g.ng[0], s->g.ng[1], s->g.ng[2]);
+    return MS_ERR_NOMEM;
   }
   /* Touch every page now (FFTW_ESTIMATE does not), so that page faults are
    * paid at create and not by the first solve. */

@@ -32,8 +32,8 @@ static inline size_t ms__harm_count(int p) {
 }
 
 static inline size_t ms__harm_index(int a, int b, int c) {
-  const int n = a + b + c;
-  return (size_t)(n * (n + 1) * (n + 2) / 6 + (n - a) * (n - a + 1) / 2 + c);
+  const size_t n = (size_t)(a + b + c), m = (size_t)(b + c);
+  return n * (n + 1) * (n + 2) / 6 + m * (m + 1) / 2 + (size_t)c;
 }
 
 /* t[index(alpha)] = t_alpha(R) for |alpha| <= order, R != 0; order <=
