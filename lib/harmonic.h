@@ -32,7 +32,7 @@ static inline size_t ms__harm_count(int p) {
 }
 
 static inline size_t ms__harm_index(int a, int b, int c) {
-  const size_t n = (size_t)(a + b + c), m = (size_t)(b + c);
+  const size_t m = (size_t)b + (size_t)c, n = (size_t)a + m;
   return n * (n + 1) * (n + 2) / 6 + m * (m + 1) / 2 + (size_t)c;
 }
 
