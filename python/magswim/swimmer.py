@@ -8,7 +8,7 @@ from ._arrays import as_input, output, ptr
 from ._handle import Handle
 from ._library import c_char_p, c_double, c_double_p, c_int, c_size_t, c_void_p, declare
 from ._params import Params
-from .errors import Status, check
+from .errors import check
 from .field import FieldKind, FieldParams
 
 
@@ -83,6 +83,7 @@ _set_positions = declare("ms_swimmer_set_positions", c_int, c_void_p, c_double_p
 _get_axes = declare("ms_swimmer_get_axes", c_int, c_void_p, c_double_p, c_size_t)
 _set_axes = declare("ms_swimmer_set_axes", c_int, c_void_p, c_double_p, c_size_t)
 _sphere_centre = declare("ms_swimmer_sphere_centre", c_int, c_void_p, c_double_p)
+_last_error = declare("ms_swimmer_last_error", c_char_p, c_void_p)
 
 
 def _dimensionless_message(d):
@@ -130,8 +131,7 @@ class Swimmer(Handle):
         the chain along -e1 of frame (rows e1, e2, e3, orthonormal)."""
         c = as_input(sphere_centre, 3, "sphere_centre")
         f = as_input(frame, 9, "frame")
-        check(_place(self._h, ptr(c), ptr(f)), "the frame must be orthonormal and right-handed"
-              " to 1e-9 and every value finite")
+        check(_place(self._h, ptr(c), ptr(f)), lambda: self.last_error)
 
     def get_positions(self, out=None):
         """The particle centres, (N + 1, 3); into `out` if given."""
@@ -143,9 +143,7 @@ class Swimmer(Handle):
         """Replaces the centres ((N + 1) x 3 values); refused (MS_ERR_OVERLAP)
         when two particles touch."""
         a = as_input(positions, 3 * self.n_particles, "positions")
-        st = _set_positions(self._h, ptr(a), a.size)
-        check(st, lambda: _touching(a.reshape(-1, 3), self.radii)
-              if st == Status.ERR_OVERLAP else "positions must be finite")
+        check(_set_positions(self._h, ptr(a), a.size), lambda: self.last_error)
 
     positions = property(get_positions, set_positions,
                          doc="The particle centres, an (N + 1, 3) array (a copy).")
@@ -160,10 +158,14 @@ class Swimmer(Handle):
         """Replaces the axes ((N + 1) x 9 values, each frame orthonormal and
         right-handed to 1e-9)."""
         a = as_input(axes, 9 * self.n_particles, "axes")
-        check(_set_axes(self._h, ptr(a), a.size),
-              "every frame must be orthonormal and right-handed to 1e-9, every value finite")
+        check(_set_axes(self._h, ptr(a), a.size), lambda: self.last_error)
 
     axes = property(get_axes, set_axes, doc="The body axes, an (N + 1, 3, 3) array (a copy).")
+
+    @property
+    def last_error(self):
+        """The message of the last failure ("" if none)."""
+        return _last_error(self._h).decode(errors="replace")
 
     @property
     def sphere_centre(self):
@@ -174,18 +176,6 @@ class Swimmer(Handle):
 
     def __repr__(self):
         return f"Swimmer({self._params!r})"
-
-
-def _touching(pos, radii):
-    n = len(radii)
-    for i in range(n):
-        d = np.linalg.norm(pos[i + 1:] - pos[i], axis=1)
-        hit = np.nonzero(d <= radii[i + 1:] + radii[i])[0]
-        if hit.size:
-            j = i + 1 + hit[0]
-            return f"particles {i} and {j} touch (centres {d[hit[0]]:.6g} apart)"
-    return "two particles touch"
-
 
 
 Swimmer._destroy = staticmethod(_destroy)
