@@ -1,8 +1,8 @@
 /* Periodic spectral FCM backend, slow suite: larger boxes, tighter
  * tolerances, more particles. The references (lattice sums, exact one-particle
- * results, bounds) are those of the default suite, included from it. */
-#define MS_SPECTRAL_SLOW 1
-#include "test_fcm_spectral.c"
+ * results, bounds) are those of the default suite (spectral_checks.h). */
+#include "ms_test.h"
+#include "spectral_checks.h"
 
 /* Exact one-particle results in large cubic boxes at grid_tol 1e-10: the
  * grid error is then the only error (the image-overlap remainder
