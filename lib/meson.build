@@ -10,6 +10,8 @@ ms_sources = files(
   'harmonic.c', 'group_tree.c', 'fcm_far.c', 'mag_far.c', 'near_pairs.c',
   # the stepper
   'stepper.c', 'stepper_explicit.c', 'stepper_implicit.c', 'checkpoint.c', 'stiffness.c')
+# the trajectory writer (include/magswim/trajectory.h)
+ms_sources += files('trajectory.c', 'trajectory_xyz.c', 'trajectory_vtk.c')
 
 ms_c_args = ['-DMS_BUILDING_LIBRARY']
 # The periodic backend is built when FFTW is found (meson option periodic).

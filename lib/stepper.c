@@ -393,6 +393,7 @@ ms_status ms__stepper_forces(ms_stepper *s, const double *pos, const double *axe
   s->prof[MS__P_MAG] += c1 - c0;
   if (st != MS_OK)
     return ms__fail(s->msg, st, "magnetic solve at t = %.17g: %s", t, ms__mag_error(s->mag));
+  if (s->mag_copy) memcpy(s->mag_copy, s->force, 3 * s->np * sizeof(double));
   memset(s->torque, 0, 3 * s->np * sizeof(double));
   ms__elastica_forces(s->scene.nlinks, s->scene.links, s->penalty, pos, axes, s->scene.radius,
                       s->force, s->torque, len_err);

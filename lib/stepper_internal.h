@@ -100,6 +100,8 @@ struct ms_stepper {
   double *u, *du, *res, *u_hist, *pred, *u_try, *res_try; /* ndof */
   double *fd_plus, *fd_minus;           /* 3np */
   void *snapshot;                       /* state at the start of a step */
+  double *mag_copy; /* if set (the trajectory writer), ms__stepper_forces copies the
+                       magnetic forces (3np) here before adding the elastic ones */
 };
 
 /* Forces (magnetic + elastic) and elastic torques at a state, into

@@ -12,6 +12,7 @@ unit_tests = ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernel
               'fcm_unbounded', 'fcm_levels', 'farfield', 'stepper', 'farfield_swimmer',
               'fluid_messages', 'pair', 'parallel', 'units', 'reliability', 'fcm_wall',
               'fcm_far', 'mag_far', 'near_pairs', 'mobility']
+unit_tests += ['trajectory']
 slow_tests = []
 if ms_have_spectral
   unit_tests += ['fcm_spectral']
@@ -64,3 +65,23 @@ subdir('python')
 # that two builds of the library can be compared bit for bit (run it against
 # each through LD_LIBRARY_PATH and diff the outputs; see the file's head).
 executable('trajectory_dump', 'trajectory_dump.c', dependencies : magswim_dep)
+
+# Trajectory files read back by independent readers: a C program writes them
+# with the state in memory beside them, ASE and VTK's Python reader (Debian's
+# python3-ase, python3-vtk9; .ci/deps.sh) read them. The python3 first on the
+# PATH may be one without Debian's modules: take the first that imports both.
+traj_writer = executable('test_trajectory_write', 'test_trajectory_write.c',
+  dependencies : magswim_dep)
+traj_python = find_program('python3')
+foreach cand : ['python3', '/usr/bin/python3']
+  p = find_program(cand, required : false)
+  if p.found() and run_command(p, '-c', 'import ase.io, vtkmodules.vtkIOXML',
+                                   check : false).returncode() == 0
+    traj_python = p
+    break
+  endif
+endforeach
+test('trajectory_readers', traj_python,
+  args : [files('test_trajectory_read.py'), traj_writer,
+          ms_have_spectral ? 'periodic' : 'no-periodic'],
+  suite : ['unit'], env : test_env, timeout : 300)

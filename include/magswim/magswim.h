@@ -30,5 +30,6 @@
 #include <magswim/fluid.h>
 #include <magswim/stepper.h>
 #include <magswim/farfield.h>
+#include <magswim/trajectory.h>
 
 #endif

@@ -8,6 +8,6 @@ version_h = configure_file(input : 'version.h.in', output : 'version.h',
                            configuration : version_conf)
 
 ms_public_headers = files('magswim.h', 'export.h', 'status.h', 'field.h', 'swimmer.h', 'fluid.h',
-                          'stepper.h', 'farfield.h')
+                          'stepper.h', 'farfield.h', 'trajectory.h')
 install_headers(ms_public_headers, version_h, subdir : 'magswim')
 ms_inc = include_directories('..', '.')

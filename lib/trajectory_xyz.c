@@ -1,0 +1,47 @@
+/* Extended XYZ frames (the format OVITO and ASE read): a line with the
+ * particle count, a comment line of key=value pairs (Lattice and pbc for a
+ * periodic box only, Time, Properties naming the columns), then one line
+ * per particle. */
+#include "trajectory_internal.h"
+
+#include <errno.h>
+#include <string.h>
+
+ms_status ms__traj_xyz_open(ms_trajectory *w) {
+  const char *name = ms__traj_name(w, ".xyz");
+  w->xyz = fopen(name, "w");
+  if (!w->xyz) return ms__fail(w->msg, MS_ERR_IO, "cannot create %s: %s", name, strerror(errno));
+  setvbuf(w->xyz, NULL, _IONBF, 0);
+  w->xyz_end = 0;
+  return MS_OK;
+}
+
+static void put_vec(ms_trajectory *w, const double *v) {
+  ms__traj_printf(w, " %.17g %.17g %.17g", v[0], v[1], v[2]);
+}
+
+ms_status ms__traj_xyz_frame(ms_trajectory *w) {
+  ms__traj_array extra[6];
+  size_t nextra = ms__traj_arrays(w, extra);
+  ms__traj_printf(w, "%zu\n", w->np);
+  if (w->periodic)
+    ms__traj_printf(w, "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" pbc=\"T T T\" ", w->box[0],
+                    w->box[1], w->box[2]);
+  ms__traj_printf(w,
+                  "Time=%.17g Properties=species:S:1:pos:R:3:radius:R:1:swimmer:I:1:particle:I:1"
+                  ":axis_t:R:3:axis_p:R:3:axis_q:R:3",
+                  w->t);
+  for (size_t k = 0; k < nextra; k++) ms__traj_printf(w, ":%s:R:3", extra[k].name);
+  ms__traj_printf(w, "\n");
+  for (size_t i = 0; i < w->np; i++) {
+    ms__traj_printf(w, "%s", w->sphere[i] ? "S" : "B");
+    put_vec(w, w->pos + 3 * i);
+    ms__traj_printf(w, " %.17g %d %d", w->radius[i], w->swimmer[i], w->index[i]);
+    for (int r = 0; r < 3; r++) put_vec(w, w->axes + 9 * i + 3 * r);
+    for (size_t k = 0; k < nextra; k++) put_vec(w, extra[k].data + 3 * i);
+    ms__traj_printf(w, "\n");
+  }
+  ms_status st = ms__traj_put_text(w, w->xyz, w->xyz_end, ms__traj_name(w, ".xyz"));
+  if (st == MS_OK) w->xyz_end = ftell(w->xyz);
+  return st;
+}
