@@ -22,7 +22,8 @@ if get_option('examples')
   foreach e : ['swim', 'fig1_speed_vs_sp', 'fig9_planar_dipole', 'fig10_rotating_dipole',
                'bench_stepper', 'bench_units', 'stability_map', 'accuracy_chart', 'fig2_side_planar',
                'fig3_side_rotating_snapshots', 'fig4_side_rotating', 'fig6_consecutive_snapshots',
-               'fig7_consecutive', 'fig8_no_magnetic', 'fig1_wall', 'bench_wall']
+               'fig7_consecutive', 'fig8_no_magnetic', 'fig1_wall', 'bench_wall',
+               'bench_trajectory']
     ex_programs += {e : executable(e, e + '.c', dependencies : [ex_support_dep, magswim_dep],
                                    install : false)}
   endforeach

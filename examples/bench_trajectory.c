@@ -1,0 +1,141 @@
+/* Benchmark of the trajectory writer (not a test): the paper's swimmer
+ * (planar field, Mn = 10, Sp = 3, h0 = 1, N = 15, R = 6a, full FCM,
+ * unbounded, the library's default stepper) run for P periods three ways,
+ * each from the same straight start:
+ *   plain   ms_stepper_advance, no output
+ *   files   ms_trajectory_advance, extended XYZ + VTP/PVD, 20 frames a period
+ *   fields  the same with moments, forces and velocities in every frame
+ * alternated round by round (plain, files, fields, then the reverse), and
+ * prints each variant's fastest round in CPU seconds and its ratio to the
+ * fastest plain round. Inside the recorded runs it also times the writer's
+ * own share directly: the wall time of ms_trajectory_advance minus the
+ * stepper's own (ms_profile.total), over the wall time of the run.
+ *
+ *   bench_trajectory [--periods=P] [--rounds=R] [--frames=F] [--dir=DIR]
+ *
+ * The files go to DIR (default: a fresh directory under TMPDIR or /tmp,
+ * removed at the end). */
+#include "support.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+typedef struct result {
+  double cpu;         /* CPU seconds of the run */
+  double wall;        /* wall seconds of the run */
+  double writer_wall; /* wall seconds outside the stepper's own steps */
+  uint64_t steps, frames;
+} result;
+
+enum { PLAIN, FILES, FIELDS, NVAR };
+static const char *const var_name[NVAR] = {"plain", "files", "fields"};
+
+static int run(int var, int periods, int frames, const char *dir, result *r) {
+  ex_config c;
+  ex_config_default(&c);
+  ex_sim s;
+  if (ex_sim_create(&c, &s) != MS_OK) return 1;
+  ms_trajectory *w = NULL;
+  char path[600];
+  snprintf(path, sizeof path, "%s/%s", dir, var_name[var]);
+  double c0 = ex_cpu(), w0 = ex_now();
+  ms_status st = MS_OK;
+  if (var != PLAIN) {
+    ms_trajectory_params p;
+    ms_trajectory_params_default(&p);
+    p.interval = s.T / frames;
+    if (var == FIELDS) p.fields = MS_TRAJ_MOMENTS | MS_TRAJ_FORCES | MS_TRAJ_VELOCITIES;
+    char msg[256];
+    st = ms_trajectory_create(&p, s.st, path, &w, msg, sizeof msg);
+    if (st != MS_OK) {
+      fprintf(stderr, "bench_trajectory: %s\n", msg);
+      ex_sim_destroy(&s);
+      return 1;
+    }
+  }
+  for (int k = 1; k <= periods && st == MS_OK; k++)
+    st = w ? ms_trajectory_advance(w, k * s.T) : ms_stepper_advance(s.st, k * s.T);
+  r->cpu = ex_cpu() - c0;
+  r->wall = ex_now() - w0;
+  if (st != MS_OK) {
+    fprintf(stderr, "bench_trajectory: %s: %s\n", var_name[var],
+            w ? ms_trajectory_last_error(w) : ms_stepper_last_error(s.st));
+    ms_trajectory_destroy(w);
+    ex_sim_destroy(&s);
+    return 1;
+  }
+  ms_profile prof;
+  ms_stepper_get_profile(s.st, &prof);
+  r->writer_wall = w ? r->wall - prof.total : 0.0;
+  r->steps = ms_stepper_steps(s.st);
+  r->frames = ms_trajectory_frames(w);
+  ms_trajectory_destroy(w);
+  ex_sim_destroy(&s);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  int periods = 1, rounds = 3, frames = 20;
+  const char *dir = NULL;
+  const ex_opt opts[] = {
+      {"periods", EX_INT, &periods, .help = "field periods per run", .min = 1,
+       .bounds = EX_GE_MIN},
+      {"rounds", EX_INT, &rounds, .help = "rounds of the three variants", .min = 1,
+       .bounds = EX_GE_MIN},
+      {"frames", EX_INT, &frames, .help = "frames per field period", .min = 1,
+       .bounds = EX_GE_MIN},
+      {"dir", EX_STRING, &dir, .arg = "DIR", .help = "directory for the files",
+       .deflt = "a fresh one under TMPDIR, removed"},
+      EX_OPT_END};
+  const ex_cli cli = {"bench_trajectory",
+                      "Cost of recording a trajectory at fixed output times.", opts, NULL};
+  int pr = ex_cli_parse(&cli, argc, argv);
+  if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
+  char tmpl[512];
+  int own_dir = dir == NULL;
+  if (own_dir) {
+    const char *base = getenv("TMPDIR");
+    snprintf(tmpl, sizeof tmpl, "%s/bench_trajectory_XXXXXX", base && *base ? base : "/tmp");
+    dir = mkdtemp(tmpl);
+    if (!dir) {
+      perror("bench_trajectory: mkdtemp");
+      return 1;
+    }
+  }
+  printf("scene = paper's swimmer, planar, full FCM, unbounded, default stepper\n");
+  printf("periods = %d\nrounds = %d\nframes_per_period = %d\n", periods, rounds, frames);
+  result best[NVAR];
+  double share[NVAR] = {0, 0, 0};
+  for (int v = 0; v < NVAR; v++) best[v].cpu = INFINITY;
+  for (int k = 0; k < rounds; k++) {
+    for (int j = 0; j < NVAR; j++) {
+      int v = k % 2 ? NVAR - 1 - j : j;
+      result r;
+      if (run(v, periods, frames, dir, &r)) return 1;
+      printf("round %d %s: cpu = %.3f s wall = %.3f s steps = %llu frames = %llu", k, var_name[v],
+             r.cpu, r.wall, (unsigned long long)r.steps, (unsigned long long)r.frames);
+      if (v != PLAIN) {
+        printf(" writer_share = %.3f %%", 100 * r.writer_wall / r.wall);
+        /* the largest share over the rounds: a bound, not a best case */
+        if (r.writer_wall / r.wall > share[v]) share[v] = r.writer_wall / r.wall;
+      }
+      printf("\n");
+      fflush(stdout);
+      if (r.cpu < best[v].cpu) best[v] = r;
+    }
+  }
+  for (int v = 0; v < NVAR; v++) {
+    printf("%s: best_cpu = %.3f s ratio = %.4f", var_name[v], best[v].cpu,
+           best[v].cpu / best[PLAIN].cpu);
+    if (v != PLAIN) printf(" max_writer_share = %.3f %%", 100 * share[v]);
+    printf("\n");
+  }
+  if (own_dir) {
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0) fprintf(stderr, "bench_trajectory: could not remove %s\n", dir);
+  }
+  return 0;
+}
