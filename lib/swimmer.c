@@ -85,27 +85,42 @@ ms_status ms_swimmer_params_check(const ms_swimmer_params *p, char *msg, size_t 
   return st;
 }
 
-static ms_status check_dimensionless(const ms_dimensionless *d) {
+static ms_status check_dimensionless(const ms_dimensionless *d, char *msg) {
   const double v[11] = {d->Mn,          d->Sp,          d->h0,  d->C_over_kappa,
                         d->R_over_L,    d->bead_radius, d->link_length, d->chi,
                         d->viscosity,   d->mu0,         d->omega};
+  static const char *const names[11] = {"Mn",          "Sp",          "h0",  "C_over_kappa",
+                                        "R_over_L",    "bead_radius", "link_length", "chi",
+                                        "viscosity",   "mu0",         "omega"};
   for (int i = 0; i < 11; i++)
-    if (!isfinite(v[i])) return MS_ERR_NONFINITE;
-  if (d->n_beads < 1 || d->n_beads > MS_MAX_BEADS) return MS_ERR_INVALID;
-  if (!(d->Mn > 0) || !(d->Sp > 0) || !(d->h0 >= 0) || !(d->C_over_kappa >= 0) ||
-      !(d->R_over_L > 0) || !(d->bead_radius > 0) || !(d->link_length > 0) ||
-      !(d->chi > 0 && d->chi < 6) || !(d->viscosity > 0) || !(d->mu0 > 0) || !(d->omega > 0))
-    return MS_ERR_INVALID;
+    if (!isfinite(v[i]))
+      return ms__fail(msg, MS_ERR_NONFINITE, "dimensionless %s is not finite", names[i]);
+  if (d->n_beads < 1 || d->n_beads > MS_MAX_BEADS)
+    return ms__fail(msg, MS_ERR_INVALID, "dimensionless n_beads = %d must be in [1, %d]",
+                    d->n_beads, MS_MAX_BEADS);
+  for (int i = 0; i < 11; i++) {
+    int may_be_zero = i == 2 || i == 3; /* h0 and C/kappa */
+    if (i == 7) continue;
+    if (may_be_zero ? !(v[i] >= 0) : !(v[i] > 0))
+      return ms__fail(msg, MS_ERR_INVALID, "dimensionless %s = %g must be %s", names[i], v[i],
+                      may_be_zero ? ">= 0" : "> 0");
+  }
+  if (!(d->chi > 0 && d->chi < 6))
+    return ms__fail(msg, MS_ERR_INVALID,
+                    "dimensionless chi = %g must be in (0, 6) (eq. 24 needs 1 - chi/6 > 0)", d->chi);
   return MS_OK;
 }
 
 /* The factor (1 - chi/6)(1 + chi/12) of eq. (24). */
 static double mn_chi_factor(double chi) { return (1 - chi / 6) * (1 + chi / 12); }
 
-ms_status ms_dimensionless_to_params(const ms_dimensionless *d, ms_swimmer_params *sw,
-                                     ms_field_params *field) {
-  if (!d || !sw) return MS_ERR_NULL;
-  ms_status st = check_dimensionless(d);
+/* The conversion, checked on both sides: the inputs, and the swimmer and
+ * field it gives against the checks their creates make, so that it never
+ * hands out parameters the library then refuses. with_field: the field is
+ * wanted (and checked). */
+static ms_status convert(const ms_dimensionless *d, ms_swimmer_params *sw, ms_field_params *fp,
+                         int with_field, char *msg) {
+  ms_status st = check_dimensionless(d, msg);
   if (st != MS_OK) return st;
   double a = d->bead_radius, l = d->link_length;
   double L = filament_length(d->n_beads, a, l);
@@ -122,17 +137,41 @@ ms_status ms_dimensionless_to_params(const ms_dimensionless *d, ms_swimmer_param
       .kappa = kappa,
       .twist_modulus = d->C_over_kappa * kappa,
   };
-  st = check_swimmer(&p, NULL); /* over- or underflow would show here */
-  if (st != MS_OK) return st;
-  if (field && !(isfinite(H0) && H0 > 0)) return MS_ERR_INVALID;
+  char why[MS_MSG_LEN];
+  st = check_swimmer(&p, why); /* over- or underflow shows here */
+  if (st != MS_OK)
+    return ms__fail(msg, st, "these numbers give a swimmer the library refuses: %s", why);
+  ms_field_params f;
+  ms_field_params_default(&f);
+  f.H0 = H0;
+  f.h0 = d->h0;
+  f.omega = d->omega;
+  f.mu0 = d->mu0;
+  if (with_field && (st = ms_field_params_check(&f, why, sizeof why)) != MS_OK)
+    return ms__fail(msg, MS_ERR_INVALID, "these numbers give a field the library refuses: %s", why);
   *sw = p;
-  if (field) {
-    field->H0 = H0;
-    field->h0 = d->h0;
-    field->omega = d->omega;
-    field->mu0 = d->mu0;
+  if (fp) {
+    fp->H0 = H0;
+    fp->h0 = d->h0;
+    fp->omega = d->omega;
+    fp->mu0 = d->mu0;
   }
   return MS_OK;
+}
+
+ms_status ms_dimensionless_to_params(const ms_dimensionless *d, ms_swimmer_params *sw,
+                                     ms_field_params *field) {
+  if (!d || !sw) return MS_ERR_NULL;
+  return convert(d, sw, field, field != NULL, NULL);
+}
+
+ms_status ms_dimensionless_check(const ms_dimensionless *d, char *msg, size_t msglen) {
+  char buf[MS_MSG_LEN] = "";
+  ms_swimmer_params sw;
+  ms_status st = d ? convert(d, &sw, NULL, 1, buf)
+                   : ms__fail(buf, MS_ERR_NULL, "dimensionless numbers are NULL");
+  ms__copy_msg(msg, msglen, buf);
+  return st;
 }
 
 ms_status ms_dimensionless_from_params(const ms_swimmer_params *sw, const ms_field_params *field,

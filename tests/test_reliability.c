@@ -785,6 +785,77 @@ static void test_place_far_away(void **state) {
   ms_swimmer_destroy(w);
 }
 
+/* ms_dimensionless_to_params returned MS_OK for omega = 4.9e-324 and
+ * ms_field_create then refused the field it wrote ("period overflows"); and
+ * Sp = -3 was refused with no word of which number was wrong. The
+ * conversion now checks what it gives as the creates would: over a sweep
+ * of extreme but finite inputs, a conversion that succeeds gives a swimmer
+ * and a field that are created, ms_dimensionless_check() returns the same
+ * status, and its message names the input and its range. */
+static void test_conversion_gives_accepted_params(void **state) {
+  (void)state;
+  const double extremes[] = {4.9e-324, 1e-310, 1e-300, 1e-150, 1e-20, 1e20, 1e150, 1e300, 1.7e308};
+  const size_t ne = sizeof extremes / sizeof extremes[0];
+  int converted = 0, refused = 0;
+  for (int field = 0; field < 11; field++) {
+    if (field == 7) continue; /* chi: (0, 6) only */
+    for (size_t k = 0; k < ne; k++) {
+      ms_dimensionless d;
+      ms_dimensionless_default(&d);
+      double *v[11] = {&d.Mn, &d.Sp, &d.h0, &d.C_over_kappa, &d.R_over_L, &d.bead_radius,
+                       &d.link_length, &d.chi, &d.viscosity, &d.mu0, &d.omega};
+      *v[field] = extremes[k];
+      ms_swimmer_params sp;
+      ms_field_params fp;
+      ms_field_params_default(&fp);
+      ms_status st = ms_dimensionless_to_params(&d, &sp, &fp);
+      char msg[256];
+      assert_status(ms_dimensionless_check(&d, msg, sizeof msg), st);
+      if (st != MS_OK) {
+        assert_true(strlen(msg) > 10);
+        refused++;
+        continue;
+      }
+      converted++;
+      ms_swimmer *w;
+      ms_field *f;
+      ms_status sw = ms_swimmer_create(&sp, &w), sf = ms_field_create(&fp, &f);
+      if (sw != MS_OK || sf != MS_OK) {
+        char why[256] = "";
+        if (sf != MS_OK) ms_field_params_check(&fp, why, sizeof why);
+        else ms_swimmer_params_check(&sp, why, sizeof why);
+        print_error("input %d = %g converted, then refused: %s\n", field, extremes[k], why);
+      }
+      assert_status(sw, MS_OK);
+      assert_status(sf, MS_OK);
+      ms_swimmer_destroy(w);
+      ms_field_destroy(f);
+    }
+  }
+  test_note("%d extreme inputs converted, %d refused\n", converted, refused);
+  ms_dimensionless d;
+  ms_dimensionless_default(&d);
+  d.omega = 4.9e-324;
+  char msg[256];
+  assert_status(ms_dimensionless_check(&d, msg, sizeof msg), MS_ERR_INVALID);
+  assert_contains(msg, "period");
+  ms_dimensionless_default(&d);
+  d.Sp = -3;
+  assert_status(ms_dimensionless_check(&d, msg, sizeof msg), MS_ERR_INVALID);
+  assert_contains(msg, "Sp = -3 must be > 0");
+  ms_dimensionless_default(&d);
+  d.chi = 7;
+  assert_status(ms_dimensionless_check(&d, msg, sizeof msg), MS_ERR_INVALID);
+  assert_contains(msg, "chi = 7 must be in (0, 6)");
+  d.chi = NAN;
+  assert_status(ms_dimensionless_check(&d, msg, sizeof msg), MS_ERR_NONFINITE);
+  assert_contains(msg, "chi is not finite");
+  ms_dimensionless_default(&d);
+  assert_status(ms_dimensionless_check(&d, msg, sizeof msg), MS_OK);
+  assert_string_equal(msg, "");
+  assert_status(ms_dimensionless_check(NULL, msg, sizeof msg), MS_ERR_NULL);
+}
+
 int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_create_names_overlapping_pair),
@@ -795,6 +866,7 @@ int main(int argc, char **argv) {
       cmocka_unit_test(test_restore_keeps_callers_step),
       cmocka_unit_test(test_checkpoint_writers),
       cmocka_unit_test(test_place_far_away),
+      cmocka_unit_test(test_conversion_gives_accepted_params),
   };
   if (argc > 1) cmocka_set_test_filter(argv[1]); /* one test by name, when debugging */
   return cmocka_run_group_tests(tests, NULL, NULL);

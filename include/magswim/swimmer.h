@@ -85,10 +85,30 @@ MS_API ms_status ms_dimensionless_default(ms_dimensionless *d);
 MS_API ms_status ms_swimmer_params_check(const ms_swimmer_params *p, char *msg, size_t msglen);
 
 /**
+ * @brief Checks dimensionless numbers as ms_dimensionless_to_params() does,
+ *        and says what is wrong.
+ * The inputs are checked (each field and its range), and so are the swimmer
+ * and field they give, against ms_swimmer_params_check() and
+ * ms_field_params_check(): numbers that pass give parameters the library
+ * accepts.
+ * @param d      the numbers to check.
+ * @param msg    out: one line ("" when valid), naming the field and its
+ *               range, e.g. "dimensionless Sp = -3 must be > 0"; may be NULL.
+ * @param msglen size of msg in bytes (the text is truncated to fit).
+ * @return the status ms_dimensionless_to_params(d, sw, field) returns with
+ *         a field: MS_OK, MS_ERR_NULL, MS_ERR_NONFINITE or MS_ERR_INVALID.
+ */
+MS_API ms_status ms_dimensionless_check(const ms_dimensionless *d, char *msg, size_t msglen);
+
+/**
  * @brief Physical parameters from dimensionless ones (docs/model.md, Parameters:
  *        K_b = 4 pi eta omega L^4 / Sp^4, kappa = l K_b / (2a + l), H0 from (24),
  *        R = (R/L) L, C = (C/kappa) kappa).
- * @param d     the dimensionless description; validated (MS_ERR_INVALID, MS_ERR_NONFINITE).
+ * @param d     the dimensionless description; validated (MS_ERR_INVALID, MS_ERR_NONFINITE),
+ *              and so are the swimmer and (when asked for) the field it gives:
+ *              numbers whose swimmer or field the library would refuse (an
+ *              omega so small that the period overflows, say) are refused
+ *              here. ms_dimensionless_check() says why.
  * @param sw    out: all fields written.
  * @param field out, may be NULL: H0, h0, omega and mu0 written; kind, phase,
  *              callback and user are left as the caller set them.
