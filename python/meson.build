@@ -7,7 +7,7 @@ py = pymod.find_installation(required : get_option('python'))
 ms_have_python = py.found() and get_option('default_library') != 'static'
 if ms_have_python
   ms_py_sources = ['__init__.py', '_arrays.py', '_handle.py', '_library.py', '_params.py', 'errors.py',
-                   'farfield.py', 'field.py', 'fluid.py', 'stepper.py', 'swimmer.py',
+                   'farfield.py', 'field.py', 'fluid.py', 'stepper.py', 'swimmer.py', 'trajectory.py',
                    'threads.py']
   ms_py_dir = py.get_install_dir() / 'magswim'
   ms_py_files = []

@@ -4,7 +4,7 @@ The C library's objects as classes: Swimmer, Field (also with a Python
 callback for H(t)), Fluid, Stepper (with checkpoints); their parameter
 structures (SwimmerParams, Dimensionless, FieldParams, FluidParams,
 StepperParams) filled with the library's defaults; the far-field analysis
-in magswim.farfield. Arrays are NumPy float64, one row per particle. A failed
+in magswim.farfield; the trajectory writer (Trajectory). Arrays are NumPy float64, one row per particle. A failed
 call raises MagswimError carrying the library's status and message.
 """
 
@@ -16,11 +16,13 @@ from .fluid import Backend, Fluid, FluidParams, Level
 from .stepper import Evaluation, Method, Stepper, StepperParams
 from .swimmer import Dimensionless, Swimmer, SwimmerParams
 from .threads import blas_threads
+from .trajectory import Trajectory, TrajectoryParams
 
 #: The version of the loaded C library, "MAJOR.MINOR.PATCH".
 __version__ = lib.ms_version_string().decode()
 
 __all__ = ["Backend", "Dimensionless", "Evaluation", "Field", "FieldKind", "FieldParams",
            "Fluid", "FluidParams", "LIBRARY_ENV", "Level", "MagswimError", "Method", "Status",
-           "Stepper", "StepperParams", "Swimmer", "SwimmerParams", "blas_threads", "farfield",
+           "Stepper", "StepperParams", "Swimmer", "SwimmerParams", "Trajectory",
+           "TrajectoryParams", "blas_threads", "farfield",
            "library_path", "strerror"]

@@ -13,7 +13,7 @@ if ms_have_python and get_option('b_sanitize') == 'none'
       'OPENBLAS_NUM_THREADS' : '1', 'OMP_NUM_THREADS' : '1', 'OMP_WAIT_POLICY' : 'passive',
       'MPLBACKEND' : 'Agg'})
     py_test_deps = [libmagswim.get_shared_lib(), ms_py_build]
-    foreach t : ['layout', 'params', 'errors', 'swimmer', 'field', 'fluid', 'stepper', 'farfield',
+    foreach t : ['layout', 'params', 'errors', 'swimmer', 'field', 'fluid', 'stepper', 'farfield', 'trajectory',
                  'docs']
       test('python_' + t, py_test,
         args : ['-m', 'pytest', '-q', '-p', 'no:cacheprovider',

@@ -11,7 +11,7 @@ import subprocess
 import pytest
 
 import magswim as ms
-from magswim import farfield, stepper
+from magswim import farfield, stepper, trajectory
 
 STRUCTS = {
     "ms_swimmer_params": ms.SwimmerParams,
@@ -22,6 +22,7 @@ STRUCTS = {
     "ms_evaluation": stepper._Evaluation,
     "ms_profile": stepper._Profile,
     "ms_farfield_mean": farfield.Mean,
+    "ms_trajectory_params": trajectory.TrajectoryParams,
 }
 
 
