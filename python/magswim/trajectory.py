@@ -32,14 +32,16 @@ class TrajectoryParams(Params):
 
     def __setattr__(self, name, value):
         # flags: a Format/Fields value, an int, or names ("xyz|vtp", ["xyz", "vtp"])
-        if name in ("formats", "fields") and not isinstance(value, int):
-            kind = Format if name == "formats" else Fields
-            names = value.split("|") if isinstance(value, str) else value
-            flags = kind(0)
-            for n in names:
-                flags |= kind[n.strip().upper()]
-            value = flags
-        super().__setattr__(name, int(value))
+        if name in ("formats", "fields"):
+            if not isinstance(value, int):
+                kind = Format if name == "formats" else Fields
+                names = value.split("|") if isinstance(value, str) else value
+                flags = kind(0)
+                for n in names:
+                    flags |= kind[n.strip().upper()]
+                value = flags
+            value = int(value)
+        super().__setattr__(name, value)
 
 
 _P = ctypes.POINTER
