@@ -101,10 +101,8 @@ static void scene_free(scene *s) {
 
 /* The complete integrator state as bytes, to prove a failed call changed nothing. */
 static unsigned char *state_bytes(const ms_stepper *st, size_t *len) {
-  *len = ms_stepper_state_size(st);
-  unsigned char *b = malloc(*len);
+  unsigned char *b = tf_state_bytes(st, len);
   assert_non_null(b);
-  assert_status(ms_stepper_save(st, b, *len), MS_OK);
   return b;
 }
 
@@ -1032,17 +1030,6 @@ static void test_field_callback_failure(void **state) {
   }
 }
 
-/* FNV-1a, the checksum of the checkpoint format (lib/checkpoint.c), so the
- * test can forge a checkpoint whose checksum is right and whose content is not. */
-static uint64_t fnv1a(const unsigned char *p, size_t n) {
-  uint64_t h = 14695981039346656037ULL;
-  for (size_t i = 0; i < n; i++) {
-    h ^= p[i];
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 static void test_checkpoint_memory_misuse(void **state) {
   (void)state;
   scene a, b, c, d;
@@ -1108,7 +1095,7 @@ static void test_checkpoint_memory_misuse(void **state) {
   memcpy(bad, ck, len);
   double neg = -0.01;
   memcpy(bad + 32 + 19 * 8 + 8, &neg, sizeof neg);
-  uint64_t sum = fnv1a(bad, len - 8);
+  uint64_t sum = tf_fnv1a(bad, len - 8);
   memcpy(bad + len - 8, &sum, 8);
   st = ms_stepper_restore(a.st, bad, len);
   /* Once failed: the restored content is not validated (dt, t, finiteness,

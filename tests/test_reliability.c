@@ -30,6 +30,7 @@ typedef struct scene {
   ms_fluid *fluid;
   ms_stepper *st;
   size_t np;
+  tf_scene tf; /* what owns them */
 } scene;
 
 typedef struct scene_opts {
@@ -84,7 +85,7 @@ static ms_status scene_try(scene *s, const scene_opts *o, char *msg, size_t msgl
   if (o->tweak) o->tweak(&spec);
   tf_scene f;
   ms_status st = tf_scene_make(&spec, &f, msg, msglen);
-  if (st == MS_OK) *s = (scene){f.sw[0], f.field, f.fluid, f.st, f.np};
+  if (st == MS_OK) *s = (scene){f.sw[0], f.field, f.fluid, f.st, f.np, f};
   return st;
 }
 
@@ -96,18 +97,14 @@ static void scene_make(scene *s, const scene_opts *o) {
 }
 
 static void scene_free(scene *s) {
-  ms_stepper_destroy(s->st);
-  ms_fluid_destroy(s->fluid);
-  ms_field_destroy(s->field);
-  ms_swimmer_destroy(s->sw);
+  tf_scene_free(&s->tf);
   memset(s, 0, sizeof *s);
 }
 
+/* The complete integrator state as bytes, to prove a failed call changed nothing. */
 static unsigned char *state_bytes(const ms_stepper *st, size_t *len) {
-  *len = ms_stepper_state_size(st);
-  unsigned char *b = malloc(*len);
+  unsigned char *b = tf_state_bytes(st, len);
   assert_non_null(b);
-  assert_status(ms_stepper_save(st, b, *len), MS_OK);
   return b;
 }
 
@@ -181,17 +178,6 @@ static void test_create_names_overlapping_pair(void **state) {
   ms_swimmer_destroy(two[1]);
 }
 
-/* FNV-1a, the checkpoint checksum, so that a test can forge a checkpoint
- * whose checksum is right and whose content is not. */
-static uint64_t fnv1a(const unsigned char *p, size_t n) {
-  uint64_t h = 14695981039346656037ULL;
-  for (size_t i = 0; i < n; i++) {
-    h ^= p[i];
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 /* Replaces the one occurrence of the double `was` in a saved state by
  * `now` and fixes the checksum (the last 8 bytes). */
 static void forge_double(unsigned char *b, size_t len, double was, double now) {
@@ -204,7 +190,7 @@ static void forge_double(unsigned char *b, size_t len, double was, double now) {
     }
   assert_int_equal(found, 1);
   memcpy(b + at, &now, 8);
-  uint64_t sum = fnv1a(b, len - 8);
+  uint64_t sum = tf_fnv1a(b, len - 8);
   memcpy(b + len - 8, &sum, 8);
 }
 

@@ -2,6 +2,7 @@
 #include "fixture.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void tf_spec_default(tf_spec *s) {
@@ -77,4 +78,23 @@ ms_status tf_scene_make(const tf_spec *spec, tf_scene *s, char *msg, size_t len)
   st = ms_stepper_create_ex(&tp, s->sw, n, s->field, s->fluid, &s->st, msg, len);
   if (st != MS_OK) return failed(s, st, "stepper", msg, len);
   return MS_OK;
+}
+
+unsigned char *tf_state_bytes(const ms_stepper *st, size_t *len) {
+  *len = ms_stepper_state_size(st);
+  unsigned char *b = *len ? malloc(*len) : NULL;
+  if (b && ms_stepper_save(st, b, *len) != MS_OK) {
+    free(b);
+    b = NULL;
+  }
+  return b;
+}
+
+uint64_t tf_fnv1a(const unsigned char *p, size_t n) {
+  uint64_t h = 14695981039346656037ULL;
+  for (size_t i = 0; i < n; i++) {
+    h ^= p[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
 }

@@ -9,6 +9,7 @@
 #include <magswim/magswim.h>
 
 #include <stddef.h>
+#include <stdint.h>
 
 typedef struct tf_spec {
   ms_dimensionless d;        /* the swimmer and the units [ms_dimensionless_default] */
@@ -51,5 +52,13 @@ ms_status tf_scene_make(const tf_spec *spec, tf_scene *s, char *msg, size_t len)
 
 /* Destroys the scene (a zeroed or partly made one too). */
 void tf_scene_free(tf_scene *s);
+
+/* The stepper's saved state (ms_stepper_save) in a new buffer of *len
+ * bytes, for comparing states to the bit; NULL if it cannot be made. */
+unsigned char *tf_state_bytes(const ms_stepper *st, size_t *len);
+
+/* FNV-1a over n bytes, the checkpoint checksum (lib/checkpoint.c), so that
+ * a test can forge a checkpoint whose checksum is right. */
+uint64_t tf_fnv1a(const unsigned char *p, size_t n);
 
 #endif
