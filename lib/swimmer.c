@@ -147,7 +147,7 @@ static ms_status convert(const ms_dimensionless *d, ms_swimmer_params *sw, ms_fi
   f.h0 = d->h0;
   f.omega = d->omega;
   f.mu0 = d->mu0;
-  if (with_field && (st = ms_field_params_check(&f, why, sizeof why)) != MS_OK)
+  if (with_field && ms_field_params_check(&f, why, sizeof why) != MS_OK)
     return ms__fail(msg, MS_ERR_INVALID, "these numbers give a field the library refuses: %s", why);
   *sw = p;
   if (fp) {
