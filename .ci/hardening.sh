@@ -111,8 +111,11 @@ check_swim() {
   # One period never converges (it needs two to compare): exit status 3 is
   # the expected outcome; 1 is a valgrind error or a failed run.
   valgrind --leak-check=full --error-exitcode=1 -q "$bdir/examples/swim" --periods=1 \
-    --min-periods=2 --quiet --output="$tmp/traj.xyz" || rc=$?
-  [ -s "$tmp/traj.xyz" ] || rc=1
+    --min-periods=2 --quiet --output="$tmp/traj" --frames-per-period=4 \
+    --output-fields=moments,forces,velocities || rc=$?
+  # both formats: the XYZ and five frames (t = 0, T/4, ..., T) in the index
+  [ -s "$tmp/traj.xyz" ] && [ -s "$tmp/traj_000004.vtp" ] || rc=1
+  [ "$(grep -c '<DataSet ' "$tmp/traj.pvd")" -eq 5 ] || rc=1
   rm -rf "$tmp"
   echo "swim exit status $rc (3: not converged after one period, expected)"
   [ "$rc" -eq 3 ] || [ "$rc" -eq 0 ]

@@ -137,7 +137,6 @@ typedef struct progress {
 
 static ms_status show_progress(double t, double t_end, uint64_t steps, void *user) {
   progress *p = user;
-  if (p->sim->on_step) p->sim->on_step(p->sim, steps, p->sim->on_step_user);
   if (p->sim->quiet) return MS_OK;
   double w = ex_now();
   if (w - p->last_print < 0.5 && t < t_end) return MS_OK;
@@ -150,13 +149,13 @@ static ms_status show_progress(double t, double t_end, uint64_t steps, void *use
 
 ms_status ex_sim_period(ex_sim *s, double *U) {
   progress prog = {ex_now(), 0, s->T, s};
-  if (!s->quiet || s->on_step) ms_stepper_set_progress(s->st, show_progress, &prog);
+  if (!s->quiet) ms_stepper_set_progress(s->st, show_progress, &prog);
   double t_end = ms_stepper_time(s->st) + s->T;
-  ms_status st = ms_stepper_advance(s->st, t_end);
+  ms_status st = s->traj ? ms_trajectory_advance(s->traj, t_end) : ms_stepper_advance(s->st, t_end);
   ms_stepper_set_progress(s->st, NULL, NULL);
   if (st != MS_OK) {
     fprintf(stderr, "\nstopped at t = %.6g: %s: %s\n", ms_stepper_time(s->st), ms_strerror(st),
-            ms_stepper_last_error(s->st));
+            s->traj ? ms_trajectory_last_error(s->traj) : ms_stepper_last_error(s->st));
     return st;
   }
   double c[3];

@@ -47,9 +47,10 @@ typedef struct ex_sim {
   size_t np;      /* particles */
   int quiet;      /* no progress lines */
   double x_start; /* sphere x at the start of the current period */
-  /* called after every accepted step inside ex_sim_period, if set */
-  void (*on_step)(struct ex_sim *s, uint64_t steps, void *user);
-  void *on_step_user;
+  /* if set, ex_sim_period advances through this writer (on st), which
+   * records its frames on the way; the caller creates and destroys it, and
+   * destroys it before ex_sim_switch replaces st */
+  ms_trajectory *traj;
 } ex_sim;
 
 /* Builds the scene: the sphere at the origin, the chain along +x behind it.
@@ -63,8 +64,9 @@ void ex_sim_destroy(ex_sim *s);
  * The stepper's history restarts. */
 ms_status ex_sim_switch(ex_sim *s, const ex_config *c);
 
-/* Advances one field period and returns its scaled speed
- * U = -(x_end - x_start) / (T L omega) of the sphere's centre. */
+/* Advances one field period (with ms_trajectory_advance when s->traj is
+ * set) and returns its scaled speed U = -(x_end - x_start) / (T L omega)
+ * of the sphere's centre. */
 ms_status ex_sim_period(ex_sim *s, double *U);
 
 /* Runs periods until |U_p - U_{p-1}| <= tol |U_p| (after min_periods) or

@@ -3,37 +3,24 @@
  * period by period until its scaled speed U = V / (L omega) has converged,
  * with progress on stderr, and prints a summary of `key = value` lines.
  * V is the velocity of the tethered sphere's centre along -x, averaged over
- * one field period. */
+ * one field period. --output records the run with the library's trajectory
+ * writer. */
 #include "swim_options.h"
 
-#include <math.h>
-#include <stdlib.h>
-
-typedef struct trajectory {
-  FILE *f;
-  int every;
-  double *pos, *ax;
-} trajectory;
-
-/* One extended-XYZ frame: species B (bead) or S (sphere), position, radius
- * and the body axis t. */
-static void write_frame(const ex_sim *s, trajectory *tr) {
-  ms_swimmer_get_positions(s->sw, tr->pos, 3 * s->np);
-  ms_swimmer_get_axes(s->sw, tr->ax, 9 * s->np);
-  fprintf(tr->f, "%zu\nTime=%.10g Properties=species:S:1:pos:R:3:radius:R:1:t:R:3\n", s->np,
-          ms_stepper_time(s->st));
-  for (size_t i = 0; i < s->np; i++) {
-    int sphere = i + 1 == s->np;
-    fprintf(tr->f, "%s %.10g %.10g %.10g %.6g %.8g %.8g %.8g\n", sphere ? "S" : "B", tr->pos[3 * i],
-            tr->pos[3 * i + 1], tr->pos[3 * i + 2],
-            sphere ? s->sp.sphere_radius : s->sp.bead_radius, tr->ax[9 * i], tr->ax[9 * i + 1],
-            tr->ax[9 * i + 2]);
+/* --output: the library's writer at frames_per_period frames a field
+ * period, from the start; ex_sim_period then advances through it. */
+static int open_output(const swim_options *o, ex_sim *s) {
+  ms_trajectory_params p;
+  ms_trajectory_params_default(&p);
+  p.formats = o->output_formats;
+  p.fields = o->output_fields;
+  p.interval = s->T / o->frames_per_period;
+  char msg[256];
+  if (ms_trajectory_create(&p, s->st, o->output, &s->traj, msg, sizeof msg) != MS_OK) {
+    fprintf(stderr, "swim: --output=%s: %s\n", o->output, msg);
+    return 1;
   }
-}
-
-static void frame_hook(ex_sim *s, uint64_t steps, void *user) {
-  trajectory *tr = user;
-  if (steps % (uint64_t)tr->every == 0) write_frame(s, tr);
+  return 0;
 }
 
 int main(int argc, char **argv) {
@@ -41,24 +28,10 @@ int main(int argc, char **argv) {
   int pr = swim_parse(argc, argv, &o);
   if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   ex_sim s;
-  trajectory tr = {0};
   int rc = 1;
   if (ex_sim_create(&o.c, &s) != MS_OK) goto done;
   s.quiet = o.quiet;
-  if (o.output) {
-    tr.f = fopen(o.output, "w");
-    tr.pos = malloc(3 * s.np * sizeof(double));
-    tr.ax = malloc(9 * s.np * sizeof(double));
-    if (!tr.f || !tr.pos || !tr.ax) {
-      fprintf(stderr, "swim: cannot write %s\n", o.output);
-      goto done;
-    }
-    tr.every = o.output_every ? o.output_every : (int)(s.T / (20 * ms_stepper_dt(s.st)) + 0.5);
-    if (tr.every < 1) tr.every = 1;
-    write_frame(&s, &tr);
-    s.on_step = frame_hook;
-    s.on_step_user = &tr;
-  }
+  if (o.output && open_output(&o, &s)) goto done;
   double t0 = ex_now(), U, U_prev;
   int periods, converged;
   if (ex_sim_converge(&s, o.min_periods, o.periods, o.converge, &U, &U_prev, &periods,
@@ -87,6 +60,8 @@ int main(int argc, char **argv) {
   ms_stepper_link_extremes(s.st, &rot, &ten);
   printf("max_length_error = %.3g\nmax_link_rotation = %.3g\nmax_tension_number = %.3g\n",
          ms_stepper_max_length_error(s.st), rot, ten);
+  if (s.traj)
+    printf("frames = %llu\n", (unsigned long long)ms_trajectory_frames(s.traj));
   printf("wall_s = %.3f\n", wall);
   if (converged) {
     rc = 0;
@@ -95,9 +70,8 @@ int main(int argc, char **argv) {
     rc = 3;
   }
 done:
-  if (tr.f) fclose(tr.f);
-  free(tr.pos);
-  free(tr.ax);
+  ms_trajectory_destroy(s.traj);
+  s.traj = NULL;
   ex_sim_destroy(&s);
   return rc;
 }

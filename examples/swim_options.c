@@ -1,12 +1,52 @@
 /* swim's option table; see swim_options.h. */
 #include "swim_options.h"
 
+#include <string.h>
+
+/* The trajectory's formats and fields from --output, --output-format and
+ * --output-fields; the format options without --output are refused, and so
+ * is a format that contradicts FILE's ending. */
+static int output_choice(const ex_cli *cli, swim_options *o, int format, const int *fields,
+                         size_t n_fields, int frames_given) {
+  for (size_t k = 0; k < n_fields; k++) o->output_fields |= (unsigned)fields[k];
+  if (!o->output) {
+    if (format || n_fields || frames_given)
+      return ex_cli_error(cli, "--%s needs --output=FILE",
+                          format     ? "output-format"
+                          : n_fields ? "output-fields"
+                                     : "frames-per-period");
+    return EX_CLI_RUN;
+  }
+  size_t n = strlen(o->output);
+  const char *end = n >= 4 ? o->output + n - 4 : "";
+  unsigned named = !strcmp(end, ".xyz")                           ? MS_TRAJ_XYZ
+                   : !strcmp(end, ".pvd") || !strcmp(end, ".vtp") ? MS_TRAJ_VTP
+                                                                  : 0;
+  if (format && named && (unsigned)format != named)
+    return ex_cli_error(cli, "--output=%s names %s files, not --output-format=%s", o->output,
+                        named == MS_TRAJ_XYZ ? "XYZ" : "ParaView",
+                        format == MS_TRAJ_XYZ   ? "xyz"
+                        : format == MS_TRAJ_VTP ? "vtp"
+                                                : "both");
+  o->output_formats = format ? (unsigned)format : named ? named : MS_TRAJ_XYZ | MS_TRAJ_VTP;
+  return EX_CLI_RUN;
+}
+
 int swim_parse(int argc, char **argv, swim_options *o) {
-  *o = (swim_options){.converge = 1e-4, .periods = 12, .min_periods = 3};
+  *o = (swim_options){.converge = 1e-4, .periods = 12, .min_periods = 3, .frames_per_period = 20};
   ex_config *c = &o->c;
   ex_config_default(c);
   int field = c->field, level = c->level, backend = c->backend, method = c->method;
-  int tol_given = 0;
+  int tol_given = 0, frames_given = 0;
+  enum { FMT_AUTO, FMT_XYZ = MS_TRAJ_XYZ, FMT_VTP = MS_TRAJ_VTP, FMT_BOTH = FMT_XYZ | FMT_VTP };
+  static const ex_choice formats[] = {
+      {"auto", FMT_AUTO}, {"xyz", FMT_XYZ}, {"vtp", FMT_VTP}, {"both", FMT_BOTH}, {NULL, 0}};
+  static const ex_choice field_choices[] = {{"moments", MS_TRAJ_MOMENTS},
+                                            {"forces", MS_TRAJ_FORCES},
+                                            {"velocities", MS_TRAJ_VELOCITIES},
+                                            {NULL, 0}};
+  int format = FMT_AUTO, fields[3];
+  size_t n_fields = 0;
   const ex_opt opts[] = {
       {"field", EX_CHOICE, &field, .choices = ex_field_choices,
        .help = "applied field, eq. (23) or (26)"},
@@ -38,12 +78,18 @@ int swim_parse(int argc, char **argv, swim_options *o) {
       {"box", EX_DOUBLE, &c->box, .help = "periodic box side in bead radii", .deflt = "8 L",
        EX_POSITIVE},
       {"grid-tol", EX_DOUBLE, &c->grid_tol, .help = "periodic grid tolerance", EX_POSITIVE},
-      {"output", EX_STRING, &o->output,
-       .help = "trajectory as XYZ frames with extra columns (see docs/swim.md)"},
-      {"output-every", EX_INT, &o->output_every,
-       .help = "accepted steps between trajectory frames (adaptive steps:\n"
-               "frames at uneven times)",
-       .deflt = "T / (20 first dt)", .min = 1, .bounds = EX_GE_MIN},
+      {"output", EX_STRING, &o->output, .arg = "FILE",
+       .help = "record the run: FILE.xyz extended XYZ (OVITO, ASE), FILE.pvd\n"
+               "ParaView (a .vtp per frame); see docs/swim.md"},
+      {"output-format", EX_CHOICE, &format, .choices = formats,
+       .help = "trajectory format; auto: from FILE's ending (.xyz: xyz,\n"
+               ".pvd or .vtp: vtp, otherwise both)"},
+      {"frames-per-period", EX_INT, &o->frames_per_period, .given = &frames_given,
+       .help = "trajectory frames per field period, at fixed times", .min = 1, .max = 10000,
+       .bounds = EX_GE_MIN | EX_LE_MAX},
+      {"output-fields", EX_CHOICES, fields, .choices = field_choices, .count = &n_fields,
+       .max_count = 3, .distinct = 1,
+       .help = "optional per-particle data in every frame", .deflt = "none"},
       {"quiet", EX_FLAG, &o->quiet, .help = "no progress on stderr"},
       EX_OPT_END};
   const ex_cli cli = {"swim",
@@ -65,5 +111,5 @@ int swim_parse(int argc, char **argv, swim_options *o) {
     return ex_cli_error(&cli,
                         "--stepper=explicit needs --dt (stable below about 3e-7 at the "
                         "defaults)");
-  return EX_CLI_RUN;
+  return output_choice(&cli, o, format, fields, n_fields, frames_given);
 }

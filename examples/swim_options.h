@@ -11,8 +11,10 @@ typedef struct swim_options {
   int periods;        /* most periods */
   int min_periods;    /* periods before convergence is judged */
   int quiet;          /* no progress on stderr */
-  int output_every;   /* steps between trajectory frames; 0: about 20 frames a period */
-  const char *output; /* trajectory file, or NULL */
+  const char *output; /* trajectory file (prefix), or NULL */
+  int frames_per_period;  /* trajectory frames per field period, at fixed times */
+  unsigned output_formats; /* ms_trajectory_format flags, from --output-format or FILE */
+  unsigned output_fields;  /* ms_trajectory_field flags */
 } swim_options;
 
 /* Parses swim's command line into o (defaults first): EX_CLI_RUN,

@@ -85,3 +85,10 @@ test('trajectory_readers', traj_python,
   args : [files('test_trajectory_read.py'), traj_writer,
           ms_have_spectral ? 'periodic' : 'no-periodic'],
   suite : ['unit'], env : test_env, timeout : 300)
+
+# examples/swim --output read back by the same readers (one period, thrice).
+if get_option('examples')
+  test('swim_output', traj_python,
+    args : [files('test_swim_output.py'), ex_programs['swim']],
+    suite : ['unit'], env : test_env, timeout : 600)
+endif

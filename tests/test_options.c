@@ -292,13 +292,76 @@ static void test_swim_line(void **state) {
       "--Sp=",     "--h0=",           "--N=",        "--R=",       "--tol=X",
       "[3e-5",     "--dt=",           "adaptive",    "--penalty=", "--periods=",
       "[12]",      "--min-periods=",  "--converge=", "--box=",     "--grid-tol=",
-      "--output=", "--output-every=", "--quiet",     "--version"};
+      "--output=FILE", "--output-format=", "--frames-per-period=", "[20]",   "--output-fields=",
+      "--quiet",     "--version"};
   for (size_t i = 0; i < sizeof shown / sizeof shown[0]; i++)
     if (!strstr(c.out, shown[i])) {
       print_error("swim --help lacks '%s':\n%s\n", shown[i], c.out);
       fail();
     }
   assert_null(strstr(c.out, "T/1000"));
+  assert_null(strstr(c.out, "--output-every")); /* frames at fixed times, not step counts */
+}
+
+/* --output picks the trajectory's formats from FILE's ending or
+ * --output-format; the format options alone, or contradicting FILE, are
+ * refused before anything runs. */
+static void test_swim_output(void **state) {
+  (void)state;
+  swim_options o;
+  captured c = run_captured(parse_swim, &o, 1, (char *[]){"swim", NULL});
+  assert_null(o.output);
+  assert_int_equal(o.frames_per_period, 20);
+  assert_int_equal(o.output_formats, 0);
+  static const struct {
+    const char *arg[3];
+    unsigned formats;
+  } picks[] = {
+      {{"--output=run.xyz"}, MS_TRAJ_XYZ},
+      {{"--output=out/run.pvd"}, MS_TRAJ_VTP},
+      {{"--output=run.vtp"}, MS_TRAJ_VTP},
+      {{"--output=run"}, MS_TRAJ_XYZ | MS_TRAJ_VTP},
+      {{"--output=run.dat"}, MS_TRAJ_XYZ | MS_TRAJ_VTP},
+      {{"--output=run", "--output-format=xyz"}, MS_TRAJ_XYZ},
+      {{"--output=run", "--output-format=vtp"}, MS_TRAJ_VTP},
+      {{"--output=run.xyz", "--output-format=xyz"}, MS_TRAJ_XYZ},
+      {{"--output=run.pvd", "--output-format=auto"}, MS_TRAJ_VTP},
+  };
+  for (size_t i = 0; i < sizeof picks / sizeof picks[0]; i++) {
+    char *argv[4] = {"swim", (char *)picks[i].arg[0], (char *)picks[i].arg[1], NULL};
+    c = run_captured(parse_swim, &o, picks[i].arg[1] ? 3 : 2, argv);
+    assert_int_equal(c.rc, EX_CLI_RUN);
+    if (o.output_formats != picks[i].formats) {
+      print_error("%s %s: formats %u, want %u\n", argv[1], argv[2] ? argv[2] : "",
+                  o.output_formats, picks[i].formats);
+      fail();
+    }
+    assert_int_equal(o.output_fields, 0);
+  }
+  c = SWIM(o, "--output=run", "--frames-per-period=7", "--output-fields=velocities,moments");
+  assert_int_equal(c.rc, EX_CLI_RUN);
+  assert_int_equal(o.frames_per_period, 7);
+  assert_int_equal(o.output_fields, MS_TRAJ_VELOCITIES | MS_TRAJ_MOMENTS);
+  c = SWIM(o, "--output=run", "--output-fields=forces");
+  assert_int_equal(o.output_fields, MS_TRAJ_FORCES);
+  c = SWIM(o, "--output=run.xyz", "--output-format=vtp");
+  assert_refused(&c, "--output-format=vtp", "run.xyz");
+  c = SWIM(o, "--output=run.pvd", "--output-format=both");
+  assert_refused(&c, "--output-format=both", "run.pvd");
+  c = SWIM(o, "--frames-per-period=5");
+  assert_refused(&c, "--frames-per-period", "--output");
+  c = SWIM(o, "--output-format=xyz");
+  assert_refused(&c, "--output-format", "--output");
+  c = SWIM(o, "--output-fields=forces");
+  assert_refused(&c, "--output-fields", "--output");
+  c = SWIM(o, "--output=run", "--frames-per-period=0");
+  assert_refused(&c, "--frames-per-period", "'0'");
+  c = SWIM(o, "--output=run", "--output-format=pdb");
+  assert_refused(&c, "--output-format", "'pdb'");
+  c = SWIM(o, "--output=run", "--output-fields=moments,moments");
+  assert_refused(&c, "--output-fields", "moments");
+  c = SWIM(o, "--output=run", "--output-every=3");
+  assert_refused(&c, "'--output-every'", NULL);
 }
 
 int main(void) {
@@ -306,7 +369,7 @@ int main(void) {
       cmocka_unit_test(test_values_land),       cmocka_unit_test(test_defaults_kept),
       cmocka_unit_test(test_unknown_and_stray), cmocka_unit_test(test_numbers_refused),
       cmocka_unit_test(test_lists_refused),     cmocka_unit_test(test_help_shows_defaults),
-      cmocka_unit_test(test_swim_line),
+      cmocka_unit_test(test_swim_line),         cmocka_unit_test(test_swim_output),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

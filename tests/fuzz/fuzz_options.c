@@ -89,7 +89,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
                    isfinite(c->dt) && isfinite(c->box) && isfinite(o.converge),
                "parse accepted a non-finite value");
     FZ_REQUIRE(c->N >= 1 && c->N <= MS_MAX_BEADS, "N = %d", c->N);
-    FZ_REQUIRE(o.periods >= 1 && o.min_periods >= 2 && o.output_every >= 0, "counts");
+    FZ_REQUIRE(o.periods >= 1 && o.min_periods >= 2, "counts");
+    /* the writer's parameters swim would pass: valid, or no output at all */
+    FZ_REQUIRE(o.frames_per_period >= 1 && o.frames_per_period <= 10000, "frames %d",
+               o.frames_per_period);
+    if (o.output) {
+      ms_trajectory_params tp;
+      ms_trajectory_params_default(&tp);
+      tp.formats = o.output_formats;
+      tp.fields = o.output_fields;
+      tp.interval = 2 * M_PI / o.frames_per_period;
+      FZ_REQUIRE(ms_trajectory_params_check(&tp, NULL, 0) == MS_OK, "trajectory params %u %u",
+                 o.output_formats, o.output_fields);
+    } else {
+      FZ_REQUIRE(o.output_formats == 0 && o.output_fields == 0, "formats without --output");
+    }
     FZ_REQUIRE(c->level >= MS_FCM_FORCES && c->level <= MS_FCM_FULL, "level");
     FZ_REQUIRE(c->method != MS_METHOD_EXPLICIT || c->dt > 0, "explicit without dt");
     /* what ex_sim_create() does first: the dimensionless mapping must
