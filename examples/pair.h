@@ -133,9 +133,12 @@ ms_status pair_run(const pair_config *c, const pair_isolated *iso, const pair_po
  * of the two spheres at that state (x, y, z) and at the first one (xa, ya,
  * za), and its radius, are written to out as CSV lines
  * "k,t_over_T,swimmer,particle,x,y,z,xa,ya,za,radius" after that header.
- * r receives the sampled period's measurement (a one-period window). */
+ * r receives the sampled period's measurement (a one-period window).
+ * With traj (else NULL), the same states also go to the library's
+ * trajectory writer, in absolute coordinates: traj names the file as
+ * ex_output_formats() reads it. */
 ms_status pair_snapshots(const pair_config *c, const pair_isolated *iso, const pair_point *p,
-                         int n_snap, FILE *out, pair_result *r);
+                         int n_snap, FILE *out, const char *traj, pair_result *r);
 
 /* "planar" / "rotating", "side" / "consecutive". */
 const char *pair_field_name(ms_field_kind f);

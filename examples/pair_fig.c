@@ -17,6 +17,7 @@ int pair_cli_parse(int argc, char **argv, const char *prog, const char *what, in
   o->retry_failed = o->fresh = o->quiet = 0;
   o->plot = 1;
   o->snapshots = 8;
+  o->trajectory = NULL;
   o->trace = 0;
   static const ex_choice starts[] = {{"straight", 1}, {"warm", 0}, {NULL, 0}};
   int level = o->cfg.swimmer.level, no_plot = 0;
@@ -49,7 +50,10 @@ int pair_cli_parse(int argc, char **argv, const char *prog, const char *what, in
       {"sep", EX_DOUBLES, o->sep, .count = &o->n_sep, .max_count = 1, .arg = "X",
        .help = "initial separation", .deflt = "the figure's", EX_POSITIVE},
       {"snapshots", EX_INT, &o->snapshots, .help = "states over the period", .min = 1, .max = 64,
-       .bounds = EX_GE_MIN | EX_LE_MAX}};
+       .bounds = EX_GE_MIN | EX_LE_MAX},
+      {"trajectory", EX_STRING, &o->trajectory, .arg = "FILE",
+       .help = "the same states as a trajectory: FILE.xyz extended XYZ,\n"
+               "FILE.pvd ParaView, no ending both (docs/trajectory.md)"}};
   enum { N_COMMON = sizeof common / sizeof common[0] };
   ex_opt opts[N_COMMON + 5];
   memcpy(opts, common, sizeof common);
@@ -181,7 +185,7 @@ int pair_snapshot_main(int argc, char **argv, const char *prog, const char *name
     return 1;
   }
   pair_result r;
-  ms_status st = pair_snapshots(&o.cfg, &iso, &p, o.snapshots, f, &r);
+  ms_status st = pair_snapshots(&o.cfg, &iso, &p, o.snapshots, f, o.trajectory, &r);
   int bad = fclose(f) != 0;
   if (st != MS_OK || bad || rename(tmp, csv) != 0) {
     fprintf(stderr, "%s: %s\n", prog, st != MS_OK ? ms_strerror(st) : "cannot write the CSV");
@@ -212,6 +216,7 @@ int pair_snapshot_main(int argc, char **argv, const char *prog, const char *name
     else
       printf("png = %s/%s.png\n", o.out_dir, name);
   }
+  if (o.trajectory) printf("trajectory = %s\n", o.trajectory);
   printf("wall_s = %.1f\n", ex_now() - w0);
   pair_isolated_free(&iso);
   return ret;

@@ -18,6 +18,7 @@ typedef struct pair_cli {
   const char *gp;      /* gnuplot script; NULL: the figure's own in docs/figures */
   int jobs;            /* [2] */
   int snapshots;       /* snapshot programs: states over the period [8] */
+  const char *trajectory; /* snapshot programs: the states as a trajectory file, or NULL */
   int trace;           /* --trace: per-period lines on stderr */
   int retry_failed, fresh, plot, quiet;
 } pair_cli;

@@ -382,8 +382,22 @@ ms_status pair_run(const pair_config *c, const pair_isolated *iso, const pair_po
   return st;
 }
 
+/* The snapshots' writer: frame 0 now, the others written as they come
+ * (the snapshot times are its schedule, T / n_snap apart). */
+static ms_status open_trajectory(pair_scene *ps, const char *path, int n_snap,
+                                 ms_trajectory **w) {
+  ms_trajectory_params tp;
+  ms_trajectory_params_default(&tp);
+  tp.formats = ex_output_formats(path);
+  tp.interval = ps->T / n_snap;
+  char msg[256];
+  ms_status st = ms_trajectory_create(&tp, ps->st, path, w, msg, sizeof msg);
+  if (st != MS_OK) fprintf(stderr, "pair: %s: %s\n", path, msg);
+  return st;
+}
+
 ms_status pair_snapshots(const pair_config *c, const pair_isolated *iso, const pair_point *p,
-                         int n_snap, FILE *out, pair_result *r) {
+                         int n_snap, FILE *out, const char *traj, pair_result *r) {
   double w0 = ex_now();
   *r = (pair_result){0};
   ms_status st = check_point(c, iso, p);
@@ -403,10 +417,14 @@ ms_status pair_snapshots(const pair_config *c, const pair_isolated *iso, const p
     for (int d = 0; d < 3; d++) mid0[d] = 0.5 * (a.c[0][d] + a.c[1][d]);
     fprintf(out, "k,t_over_T,swimmer,particle,x,y,z,xa,ya,za,radius\n");
   }
+  ms_trajectory *w = NULL;
+  if (st == MS_OK && traj) st = open_trajectory(&ps, traj, n_snap, &w);
   const size_t np = iso->np;
   for (int k = 0; k <= n_snap && st == MS_OK; k++) {
     double t = t_a + k * ps.T / n_snap;
     if (k > 0) st = advance(&ps, iso, p, t);
+    if (st == MS_OK && w && k > 0 && (st = ms_trajectory_write(w)) != MS_OK)
+      fprintf(stderr, "pair: %s: %s\n", traj, ms_trajectory_last_error(w));
     if (st != MS_OK) break;
     const pair_track *now = &ps.k.now;
     double mid[3];
@@ -421,6 +439,7 @@ ms_status pair_snapshots(const pair_config *c, const pair_isolated *iso, const p
       }
     }
   }
+  ms_trajectory_destroy(w);
   if (st == MS_OK && ps.k.err != MS_OK) st = ps.k.err;
   if (st == MS_OK) {
     /* the sampled period as a window of one period (no half-window) */

@@ -165,6 +165,14 @@ ms_status ex_sim_period(ex_sim *s, double *U) {
   return MS_OK;
 }
 
+unsigned ex_output_formats(const char *file) {
+  size_t n = strlen(file);
+  const char *end = n >= 4 ? file + n - 4 : "";
+  if (!strcmp(end, ".xyz")) return MS_TRAJ_XYZ;
+  if (!strcmp(end, ".pvd") || !strcmp(end, ".vtp")) return MS_TRAJ_VTP;
+  return MS_TRAJ_XYZ | MS_TRAJ_VTP;
+}
+
 ms_status ex_sim_converge(ex_sim *s, int min_periods, int max_periods, double tol, double *U,
                           double *U_prev, int *periods, int *converged) {
   double u = 0, up = 0;

@@ -75,6 +75,11 @@ ms_status ex_sim_period(ex_sim *s, double *U);
 ms_status ex_sim_converge(ex_sim *s, int min_periods, int max_periods, double tol, double *U,
                           double *U_prev, int *periods, int *converged);
 
+/* The trajectory formats a file name asks for (ms_trajectory_format flags):
+ * MS_TRAJ_XYZ for a name ending in .xyz, MS_TRAJ_VTP for .pvd or .vtp,
+ * both for any other. */
+unsigned ex_output_formats(const char *file);
+
 /* Option choices (options.h) for the enums, values the enums' own, and
  * the names they print as. */
 extern const ex_choice ex_field_choices[];   /* planar, rotating */

@@ -1,8 +1,6 @@
 /* swim's option table; see swim_options.h. */
 #include "swim_options.h"
 
-#include <string.h>
-
 /* The trajectory's formats and fields from --output, --output-format and
  * --output-fields; the format options without --output are refused, and so
  * is a format that contradicts FILE's ending. */
@@ -17,11 +15,8 @@ static int output_choice(const ex_cli *cli, swim_options *o, int format, const i
                                      : "frames-per-period");
     return EX_CLI_RUN;
   }
-  size_t n = strlen(o->output);
-  const char *end = n >= 4 ? o->output + n - 4 : "";
-  unsigned named = !strcmp(end, ".xyz")                           ? MS_TRAJ_XYZ
-                   : !strcmp(end, ".pvd") || !strcmp(end, ".vtp") ? MS_TRAJ_VTP
-                                                                  : 0;
+  unsigned named = ex_output_formats(o->output);
+  if (named == (MS_TRAJ_XYZ | MS_TRAJ_VTP)) named = 0; /* no ending: the option decides */
   if (format && named && (unsigned)format != named)
     return ex_cli_error(cli, "--output=%s names %s files, not --output-format=%s", o->output,
                         named == MS_TRAJ_XYZ ? "XYZ" : "ParaView",

@@ -49,6 +49,7 @@ BAD = [
     ("fig3_side_rotating_snapshots", ["--sep=14,20"], "'14,20'"),
     ("fig4_side_rotating", ["--window=3"], "'3'"),
     ("fig6_consecutive_snapshots", ["--snapshots=0"], "'0'"),
+    ("fig6_consecutive_snapshots", ["--trajectory="], "--trajectory"),
     ("fig7_consecutive", ["--jobs=0"], "'0'"),
     ("fig8_no_magnetic", ["--level=bogus"], "'bogus'"),
     ("fig9_planar_dipole", ["--samples=7"], "'7'"),

@@ -86,9 +86,11 @@ test('trajectory_readers', traj_python,
           ms_have_spectral ? 'periodic' : 'no-periodic'],
   suite : ['unit'], env : test_env, timeout : 300)
 
-# examples/swim --output read back by the same readers (one period, thrice).
+# The example programs' trajectories read back by the same readers: swim
+# --output (one period, thrice), a snapshot figure's --trajectory.
 if get_option('examples')
-  test('swim_output', traj_python,
-    args : [files('test_swim_output.py'), ex_programs['swim']],
+  test('example_trajectories', traj_python,
+    args : [files('test_example_trajectories.py'), ex_programs['swim'],
+            ex_programs['fig3_side_rotating_snapshots']],
     suite : ['unit'], env : test_env, timeout : 600)
 endif

@@ -1,11 +1,17 @@
-"""examples/swim --output, run for real and read back with ASE and VTK's XML
-reader: frames fall at the fixed times k T / K of --frames-per-period=K
-(under the default adaptive steps too), the format follows the file name,
-both formats hold the same numbers, and the last frame is the state the
-summary's U was measured on.
+"""The example programs' trajectories, run for real and read back with ASE
+and VTK's XML reader.
 
-Usage: test_swim_output.py PATH/TO/swim
+examples/swim --output: frames fall at the fixed times k T / K of
+--frames-per-period=K (under the default adaptive steps too), the format
+follows the file name, both formats hold the same numbers, and the last
+frame is the state the summary's U was measured on.
+
+fig3_side_rotating_snapshots --trajectory: the frames are the snapshots of
+its CSV (the same states, there relative to the spheres' midpoint).
+
+Usage: test_example_trajectories.py PATH/TO/swim PATH/TO/fig3_side_rotating_snapshots
 """
+import csv
 import os
 import subprocess
 import sys
@@ -23,6 +29,7 @@ except ImportError as e:
     sys.exit(1)
 
 SWIM = None
+FIG3 = None
 DIR = None
 T = 2 * np.pi  # the field period in swim's units (times in 1/omega)
 
@@ -98,12 +105,47 @@ class SwimOutput(unittest.TestCase):
         self.assertEqual(made, ["only.xyz", "para.pvd", "para_000000.vtp", "para_000001.vtp"])
 
 
+class SnapshotTrajectory(unittest.TestCase):
+    def test_frames_are_the_snapshots(self):
+        out = os.path.join(DIR, "fig3")
+        os.mkdir(out)
+        # the shortest run the program allows: one period of pre-run, two
+        # snapshot intervals (about 2 s of CPU)
+        p = subprocess.run([FIG3, "--pre=1", "--snapshots=2", "--no-plot", "--quiet",
+                            f"--out-dir={out}", f"--trajectory={out}/pair"],
+                           capture_output=True, text=True, timeout=900)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        frames = ase.io.read(f"{out}/pair.xyz", index=":", format="extxyz")
+        entries = pvd_entries(f"{out}/pair.pvd")
+        self.assertEqual(len(frames), 3)
+        self.assertEqual([t for t, _ in entries], [a.info["Time"] for a in frames])
+        with open(f"{out}/fig3.csv") as f:
+            rows = list(csv.DictReader(f))
+        t0 = frames[0].info["Time"]
+        for k, a in enumerate(frames):
+            # the writer's schedule is the snapshots': T / 2 apart
+            self.assertAlmostEqual(a.info["Time"], t0 + k * T / 2, delta=1e-12 * T)
+            mine = [r for r in rows if int(r["k"]) == k]
+            self.assertEqual(len(mine), len(a))
+            self.assertEqual([int(r["swimmer"]) for r in mine], list(a.arrays["swimmer"]))
+            self.assertEqual([int(r["particle"]) for r in mine], list(a.arrays["particle"]))
+            spheres = a.positions[np.array(a.get_chemical_symbols()) == "S"]
+            self.assertEqual(len(spheres), 2)
+            rel = a.positions - spheres.mean(axis=0)
+            got = np.array([[float(r[c]) for c in "xyz"] for r in mine])
+            # the CSV prints 6 decimals: half a unit of the last, plus the
+            # rounding of the midpoint subtraction on coordinates of ~50 a
+            np.testing.assert_allclose(rel, got, rtol=0, atol=0.5e-6 + 1e-12)
+            vtp = read_vtp(os.path.join(out, entries[k][1]))
+            np.testing.assert_array_equal(vtk_to_numpy(vtp.GetPoints().GetData()), a.positions)
+
+
 def main():
-    global SWIM, DIR
-    if len(sys.argv) != 2:
+    global SWIM, FIG3, DIR
+    if len(sys.argv) != 3:
         print(__doc__)
         return 2
-    SWIM = sys.argv[1]
+    SWIM, FIG3 = sys.argv[1:3]
     with tempfile.TemporaryDirectory() as d:
         DIR = d
         prog = unittest.main(argv=[sys.argv[0], "-v"], exit=False)
