@@ -9,6 +9,7 @@
 #   clang-tidy  lib/ clean under the curated .clang-tidy
 #   tsan        the thread test under ThreadSanitizer
 #   fuzz        each libFuzzer target for a few seconds (tests/fuzz/run.sh)
+#   clang-sanitize  unit tests under clang's ASan + UBSan (the fuzz build)
 # Works on a fresh Debian 12 machine as root (installs what is missing).
 # Logs go to build-hardening-logs/. Ends with one line:
 #   hardening: N passed, M failed
@@ -33,6 +34,7 @@ tidy_baseline=(
   # va_start(ap, fmt) precedes vsnprintf; the analyzer loses it through the
   # format attribute
   "lib/internal.c clang-analyzer-valist.Uninitialized"
+  "lib/trajectory.c clang-analyzer-valist.Uninitialized"
   # Ps/Pc are filled for every n that reads them: switch_x is increasing,
   # so x < switch_x[n] implies x < switch_x[3] (need_series) and vice versa
   "lib/fcm_kernels.c clang-analyzer-core.uninitialized.Assign"
@@ -174,16 +176,39 @@ check_tsan() {
   TSAN_OPTIONS=halt_on_error=1 "$t/tests/test_threads"
 }
 
-check_fuzz() {
-  local f=build-hardening-fuzz
+fuzz_dir=build-hardening-fuzz
+setup_fuzz() {
   # run.sh's own setup, serial (see setup_main); it reuses a configured dir
-  [ -f "$f/build.ninja" ] || CC=clang meson setup "$f" -Dwerror=true -Db_sanitize=address,undefined \
-    -Db_lundef=false -Dbuildtype=debugoptimized -Dc_args=-fsanitize=fuzzer-no-link \
-    -Dopenmp=disabled >/dev/null
-  FUZZ_BUILD_DIR=$f bash tests/fuzz/run.sh "$fuzz_seconds"
+  [ -f "$fuzz_dir/build.ninja" ] || CC=clang meson setup "$fuzz_dir" -Dwerror=true \
+    -Db_sanitize=address,undefined -Db_lundef=false -Dbuildtype=debugoptimized \
+    -Dc_args=-fsanitize=fuzzer-no-link -Dopenmp=disabled >/dev/null
 }
 
-all_checks=(docs build valgrind swim cxx cppcheck clang_tidy tsan fuzz)
+check_fuzz() {
+  setup_fuzz
+  FUZZ_BUILD_DIR=$fuzz_dir bash tests/fuzz/run.sh "$fuzz_seconds"
+}
+
+# clang's UBSan instruments what gcc's leaves out at -O2 (pointer arithmetic
+# that wraps, as a periodic stencil indexed below its row once did): the
+# unit tests that reach the grid and stepping code, in the fuzz build.
+clang_tests=(status field swimmer magnetics elastica fcm_kernels fcm_levels fcm_unbounded
+  fcm_spectral fcm_wall farfield misuse stepper reliability mobility near_pairs mag_far trajectory)
+
+check_clang_sanitize() {
+  setup_fuzz
+  ninja -C "$fuzz_dir" -j2 >/dev/null
+  local have names=()
+  have=$(meson test -C "$fuzz_dir" --list 2>/dev/null | sed 's/.* \/ //')
+  for t in "${clang_tests[@]}"; do
+    if grep -qx "$t" <<<"$have"; then names+=("$t"); fi
+  done
+  [ ${#names[@]} -gt 0 ]
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 meson test -C "$fuzz_dir" --print-errorlogs \
+    --num-processes 2 --timeout-multiplier 4 "${names[@]}"
+}
+
+all_checks=(docs build valgrind swim cxx cppcheck clang_tidy tsan fuzz clang_sanitize)
 
 if [ "${1:-}" = "--one" ]; then
   # A check runs in its own shell, so `set -e` stops it at its first failure.

@@ -260,10 +260,11 @@ void ms__spreader_interp(const ms__spreader *s, const double *g0, double *V, dou
       for (int b = 0; b < Py; b++) {
         const double *r0 = g0 + (ra + (size_t)s->wi[oy + b]) * nzp;
         double sd0 = 0, sd1 = 0, sd2 = 0, sx0 = 0, sx1 = 0, sx2 = 0, sp0 = 0, sp1 = 0, sp2 = 0;
-        const double *q0 = r0 + iz[0];
         for (int k = 0; k < Pz; k++) {
-          size_t z = wz ? (size_t)iz[k] - (size_t)iz[0] : (size_t)k; /* q0-relative */
-          double u0 = q0[z], u1 = q0[z + m], u2 = q0[z + 2 * m];
+          /* indexed from the row's start: a wrapped stencil's iz[k] may lie
+           * below iz[0], and a pointer may not step before its array */
+          size_t z = wz ? (size_t)iz[k] : (size_t)iz[0] + (size_t)k;
+          double u0 = r0[z], u1 = r0[z + m], u2 = r0[z + 2 * m];
           sd0 += u0 * dz[k];
           sd1 += u1 * dz[k];
           sd2 += u2 * dz[k];

@@ -308,7 +308,12 @@ static void test_set_get_validation(void **state) {
   assert_true(got[0] == 1.0);
   ms_swimmer_params back;
   assert_status(ms_swimmer_get_params(s, &back), MS_OK);
-  assert_true(memcmp(&back, &p, sizeof p) == 0);
+  /* field by field: the padding after n_beads is not part of the value
+   * (memcmp read it uninitialised under memcheck) */
+  assert_int_equal(back.n_beads, p.n_beads);
+  assert_true(back.bead_radius == p.bead_radius && back.link_length == p.link_length &&
+              back.sphere_radius == p.sphere_radius && back.chi == p.chi &&
+              back.kappa == p.kappa && back.twist_modulus == p.twist_modulus);
   assert_int_equal(ms_swimmer_n_particles(NULL), 0);
   ms_swimmer_destroy(s);
 }

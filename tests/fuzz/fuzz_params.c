@@ -125,8 +125,11 @@ static void fuzz_swimmer(fz *f) {
   for (int k = 0; k < 3; k++) centre[k] = fz_double(f);
   for (int k = 0; k < 9; k++) frame[k] = (fz_u8(f) & 1) ? fz_double(f) : (k % 4 == 0);
   ms_status pl = ms_swimmer_place(w, centre, frame);
-  FZ_REQUIRE(pl == MS_OK || pl == MS_ERR_NONFINITE || pl == MS_ERR_FRAME, "place: %s",
-             ms_status_name(pl));
+  /* OVERLAP: a centre so far out that the positions no longer resolve the
+   * chain (documented in swimmer.h) */
+  FZ_REQUIRE(pl == MS_OK || pl == MS_ERR_NONFINITE || pl == MS_ERR_FRAME ||
+                 pl == MS_ERR_OVERLAP,
+             "place: %s", ms_status_name(pl));
   FZ_REQUIRE(ms_swimmer_get_positions(w, pos, 3 * np) == MS_OK, "get_positions");
   FZ_REQUIRE(ms_swimmer_get_axes(w, axes, 9 * np) == MS_OK, "get_axes");
   if (fz_strict()) FZ_REQUIRE(fz_all_finite(pos, 3 * np), "non-finite positions");
