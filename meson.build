@@ -41,6 +41,10 @@ if ms_have_openmp
 endif
 
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+# Every rounding as written: a compiler may otherwise fuse a * b + c into one
+# FMA (clang folds constants that way even on targets without FMA), and the
+# default swimmer's R = 6 came out 2 ulp short under clang.
+add_project_arguments(cc.get_supported_arguments('-ffp-contract=off'), language : 'c')
 
 subdir('include/magswim')
 subdir('lib')
