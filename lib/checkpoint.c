@@ -7,12 +7,9 @@
  *   8  total size in bytes      8  particle fingerprint (FNV-1a of radii,
  *                                  susceptibilities, swimmers and links)
  *   8 x 19  the scene record (scene_record(): method, fluid, field, penalty)
- *   ... the state, doubles and counters, in the order of visit_state()
+ *   ... the state, doubles and counters, in the order of stepper_state.c
  *   8  FNV-1a checksum of every byte before it
- * Everything that influences later steps is saved, including the cached
- * magnetic Jacobian and its age and the warm starts of the iterative dipole
- * solves, so a restored run continues bit-for-bit. (Version 1 had no warm
- * starts, version 2 no scene record.) */
+ * (Version 1 had no warm starts, version 2 no scene record.) */
 #include "stepper_internal.h"
 
 #include <errno.h>
@@ -42,15 +39,16 @@ static uint64_t fnv1a(uint64_t h, const void *data, size_t n) {
  * counts and parameters are in the scene record, compared one by one). */
 static uint64_t fingerprint(const ms_stepper *s) {
   uint64_t h = FNV_SEED;
-  size_t np = s->np, nl = s->scene.nlinks;
-  h = fnv1a(h, s->scene.radius, np * sizeof(double));
-  h = fnv1a(h, s->scene.chi, np * sizeof(double));
-  for (size_t k = 0; k <= s->nswim; k++) {
-    uint64_t f = s->scene.first[k];
+  const ms__scene *sc = &s->scene.sc;
+  size_t np = sc->np, nl = sc->nlinks;
+  h = fnv1a(h, sc->radius, np * sizeof(double));
+  h = fnv1a(h, sc->chi, np * sizeof(double));
+  for (size_t k = 0; k <= sc->nswim; k++) {
+    uint64_t f = sc->first[k];
     h = fnv1a(h, &f, sizeof f);
   }
   for (size_t l = 0; l < nl; l++) {
-    const ms__link *L = &s->scene.links[l];
+    const ms__link *L = &sc->links[l];
     double v[3] = {L->length, L->kappa, L->twist};
     uint64_t ij[2] = {L->i, L->j};
     h = fnv1a(h, v, sizeof v);
@@ -78,88 +76,20 @@ static const char *const scene_names[SCENE_ITEMS] = {
 static void scene_record(const ms_stepper *s, double v[SCENE_ITEMS]) {
   ms_fluid_params q;
   ms_field_params f;
-  ms_fluid_get_params(s->fluid, &q);
-  ms_field_get_params(s->field, &f);
+  ms_fluid_get_params(s->scene.fluid, &q);
+  ms_field_get_params(s->scene.field, &f);
   int cb = f.kind == MS_FIELD_CALLBACK; /* H0, h0 and phase unused */
   const double r[SCENE_ITEMS] = {
-      (double)s->p.method, (double)s->np, (double)s->scene.nlinks, (double)s->nswim,
+      (double)s->p.method, (double)s->scene.np, (double)s->scene.sc.nlinks, (double)s->scene.nswim,
       (double)q.backend, (double)q.level, q.viscosity, q.box[0], q.box[1], q.box[2],
       (double)f.kind, f.omega, f.mu0, cb ? 0.0 : f.h0, cb ? 0.0 : f.phase, cb ? 0.0 : f.H0,
       s->p.penalty_scale, s->p.length_tol, (double)s->p.magnetic_cross_coupling};
   memcpy(v, r, sizeof r);
 }
 
-/* The state as (pointer, bytes) pieces, in file order, handed one by one
- * to a visitor: one list serves the file, the size and the snapshots. */
-typedef struct visitor {
-  unsigned char *buf; /* NULL: only count */
-  size_t off;
-  int load; /* 0: state -> buf; 1: buf -> state */
-} visitor;
-
-static void visit(visitor *v, void *ptr, size_t bytes) {
-  if (!bytes) return;
-  if (v->buf) {
-    if (v->load)
-      memcpy(ptr, v->buf + v->off, bytes);
-    else
-      memcpy(v->buf + v->off, ptr, bytes);
-  }
-  v->off += bytes;
-}
-
-/* Every piece of the state; the cached magnetic Jacobian only with
- * with_kmag (a step never overwrites it in place: see Kmag_spare). */
-static void visit_state(ms_stepper *s, visitor *v, int with_kmag) {
-  size_t np = s->np, nd = s->ndof;
-  int imp = s->p.method == MS_METHOD_IMPLICIT;
-  visit(v, &s->t, sizeof s->t);
-  visit(v, s->ck_step, sizeof s->ck_step);
-  visit(v, &s->last_h, sizeof s->last_h);
-  visit(v, &s->steps, sizeof s->steps);
-  visit(v, &s->rhs_evals, sizeof s->rhs_evals);
-  visit(v, &s->jac_builds, sizeof s->jac_builds);
-  visit(v, &s->rejected, sizeof s->rejected);
-  visit(v, &s->max_len_err, sizeof s->max_len_err);
-  visit(v, &s->max_rotation, sizeof s->max_rotation);
-  visit(v, &s->max_tension, sizeof s->max_tension);
-  visit(v, s->pos, 3 * np * sizeof(double));
-  visit(v, s->axes, 9 * np * sizeof(double));
-  visit(v, s->prev_pos, 3 * np * sizeof(double));
-  visit(v, s->prev_axes, 9 * np * sizeof(double));
-  visit(v, s->prev_vel, 3 * np * sizeof(double));
-  visit(v, s->prev_rot, 3 * np * sizeof(double));
-  visit(v, s->inc, nd * sizeof(double));
-  visit(v, s->inc2, nd * sizeof(double));
-  visit(v, &s->last_h2, sizeof s->last_h2);
-  visit(v, &s->h_next, sizeof s->h_next);
-  visit(v, &s->hist, sizeof s->hist);
-  visit(v, s->vel, 3 * np * sizeof(double));
-  visit(v, s->rot, 3 * np * sizeof(double));
-  visit(v, &s->have_kmag, sizeof s->have_kmag);
-  visit(v, &s->kmag_age, sizeof s->kmag_age);
-  /* the tension penalties, which the creating stepper derived from the
-   * field's peak over the period after its t0 */
-  visit(v, s->penalty, s->scene.nlinks * sizeof(double));
-  if (imp && with_kmag) visit(v, s->Kmag, nd * nd * sizeof(double));
-  /* the warm starts of the iterative dipole solves (none with the dense one) */
-  for (size_t k = 0; k <= (s->mag_solo ? s->nswim : 0); k++) {
-    void *ptr[3];
-    size_t bytes[3];
-    size_t n = ms__mag_warm_pieces(k == 0 ? s->mag : s->mag_solo[k - 1], ptr, bytes);
-    for (size_t i = 0; i < n; i++) visit(v, ptr[i], bytes[i]);
-  }
-}
-
-static size_t state_bytes(ms_stepper *s, int with_kmag) {
-  visitor v = {NULL, 0, 0};
-  visit_state(s, &v, with_kmag);
-  return v.off;
-}
-
 size_t ms_stepper_state_size(const ms_stepper *s) {
   if (!s) return 0;
-  return CK_HEADER + SCENE_ITEMS * sizeof(double) + state_bytes((ms_stepper *)s, 1) + 8;
+  return CK_HEADER + SCENE_ITEMS * sizeof(double) + ms__state_bytes((ms_stepper *)s, 1) + 8;
 }
 
 ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len) {
@@ -178,11 +108,10 @@ ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len) {
   scene_record(s, rec);
   memcpy(b + CK_HEADER, rec, sizeof rec);
   ms_stepper *w = (ms_stepper *)s; /* ck_step is scratch, filled here */
-  w->ck_step[0] = s->dt;
-  w->ck_step[1] = s->p.tol;
-  visitor v = {b + CK_HEADER + sizeof rec, 0, 0};
-  visit_state(w, &v, 1);
-  size_t off = CK_HEADER + sizeof rec + v.off;
+  w->st.ck_step[0] = s->st.dt;
+  w->st.ck_step[1] = s->p.tol;
+  ms__state_copy(w, b + CK_HEADER + sizeof rec, 0, 1);
+  size_t off = need - 8;
   uint64_t sum = fnv1a(FNV_SEED, b, off);
   memcpy(b + off, &sum, 8);
   return MS_OK;
@@ -233,41 +162,6 @@ static ms_status validate(ms_stepper *s, const unsigned char *b, size_t len) {
   return MS_OK;
 }
 
-/* The restored content: times and steps, the state, the history. */
-static ms_status plausible(ms_stepper *s) {
-  size_t np = s->np;
-  if (!isfinite(s->t) || !(s->ck_step[0] > 0) || !isfinite(s->ck_step[0]) ||
-      !(s->ck_step[1] >= 0) || !isfinite(s->ck_step[1]) || !(s->last_h >= 0) ||
-      !isfinite(s->last_h) || !(s->last_h2 >= 0) || !isfinite(s->last_h2) ||
-      !(s->h_next > 0) || !isfinite(s->h_next))
-    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds an impossible time or step size");
-  if (!ms__time_resolves(s->t, s->p.tol > 0 ? s->h_next : s->dt))
-    return ms__fail(s->msg, MS_ERR_FORMAT,
-                    "checkpoint time t = %.17g is more than 2^32 steps of %g from 0: the time "
-                    "cannot follow such steps",
-                    s->t, s->p.tol > 0 ? s->h_next : s->dt);
-  if (s->have_kmag != 0 && s->have_kmag != 1) return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint flag out of range");
-  if (s->hist < 0 || s->hist > 2) return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint history length out of range");
-  if (!(s->max_len_err >= 0) || !(s->max_rotation >= 0) || !(s->max_tension >= 0))
-    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint diagnostics out of range");
-  if (!ms__all_finite(s->pos, 3 * np) || !ms__all_finite(s->axes, 9 * np) ||
-      !ms__all_finite(s->prev_pos, 3 * np) || !ms__all_finite(s->prev_axes, 9 * np) ||
-      !ms__all_finite(s->prev_vel, 3 * np) || !ms__all_finite(s->prev_rot, 3 * np) ||
-      !ms__all_finite(s->inc, s->ndof) || !ms__all_finite(s->inc2, s->ndof) ||
-      !ms__all_finite(s->vel, 3 * np) || !ms__all_finite(s->rot, 3 * np))
-    return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds a non-finite state");
-  for (size_t l = 0; l < s->scene.nlinks; l++)
-    if (!(s->penalty[l] > 0) || !isfinite(s->penalty[l]))
-      return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint penalty of link %zu is impossible", l);
-  for (size_t k = 0; k <= (s->mag_solo ? s->nswim : 0); k++)
-    if (!ms__mag_warm_valid(k == 0 ? s->mag : s->mag_solo[k - 1]))
-      return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint holds an impossible dipole warm start");
-  for (size_t i = 0; i < np; i++)
-    if (!(ms__frame_defect(s->axes + 9 * i) <= MS_FRAME_TOL))
-      return ms__fail(s->msg, MS_ERR_FORMAT, "checkpoint frame of particle %zu is not orthonormal", i);
-  return MS_OK;
-}
-
 ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len) {
   if (!s || !buf) return MS_ERR_NULL;
   const unsigned char *b = buf;
@@ -276,31 +170,19 @@ ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len) {
   /* a checksum only proves the bytes are those written: check that they
    * describe a state this stepper can continue from, and put the old state
    * back if not */
-  visitor keep = {s->snapshot, 0, 0};
-  visit_state(s, &keep, 1);
-  visitor v = {(unsigned char *)b + CK_HEADER + SCENE_ITEMS * sizeof(double), 0, 1};
-  visit_state(s, &v, 1);
+  ms__state_copy(s, s->snapshot, 0, 1);
+  ms__state_copy(s, (unsigned char *)b + CK_HEADER + SCENE_ITEMS * sizeof(double), 1, 1);
   /* the step settings are this stepper's: the controller's next step
    * carries over only when they are those the state was saved with */
-  if (!(s->ck_step[0] == s->dt && s->ck_step[1] == s->p.tol)) s->h_next = s->dt;
-  st = plausible(s);
+  ms__state *state = &s->st;
+  if (!(state->ck_step[0] == state->dt && state->ck_step[1] == s->p.tol)) state->h_next = state->dt;
+  st = ms__state_plausible(s);
   if (st != MS_OK) {
-    keep.off = 0;
-    keep.load = 1;
-    visit_state(s, &keep, 1);
+    ms__state_copy(s, s->snapshot, 1, 1);
     return st;
   }
-  ms__stepper_scatter(s); /* the swimmers follow the restored state */
+  ms__scene_scatter(&s->scene, state->pos, state->axes); /* the swimmers follow */
   return MS_OK;
-}
-
-/* The snapshot buffer holds the whole state (a restore that fails puts it
- * all back); a step's snapshot leaves the magnetic Jacobian out. */
-size_t ms__stepper_snapshot_size(ms_stepper *s) { return state_bytes(s, 1); }
-
-void ms__stepper_snapshot(ms_stepper *s, void *buf, int restore) {
-  visitor v = {buf, 0, restore};
-  visit_state(s, &v, 0);
 }
 
 /* A temporary file beside path that no other writer uses: path.tmp.<pid>.<8

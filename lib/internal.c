@@ -40,3 +40,34 @@ double ms__clock(void) {
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+
+void ms__orthonormalise(double a[9]) {
+  double n = ms__norm3(a);
+  for (int k = 0; k < 3; k++) a[k] /= n;
+  double d = ms__dot3(a, a + 3);
+  for (int k = 0; k < 3; k++) a[3 + k] -= d * a[k];
+  n = ms__norm3(a + 3);
+  for (int k = 0; k < 3; k++) a[3 + k] /= n;
+  ms__cross3(a, a + 3, a + 6);
+}
+
+void ms__rotate_frame(const double phi[3], const double in[9], double out[9]) {
+  double th = ms__norm3(phi);
+  /* Rodrigues: v' = v + s (phi x v) + c phi x (phi x v), with s = sin(th)/th
+   * and c = (1 - cos th)/th^2, by series below th = 1e-4 (error < th^4/120) */
+  double sc, cc;
+  if (th < 1e-4) {
+    sc = 1 - th * th / 6;
+    cc = 0.5 - th * th / 24;
+  } else {
+    sc = sin(th) / th;
+    cc = (1 - cos(th)) / (th * th);
+  }
+  for (int r = 0; r < 3; r++) {
+    double c1[3], c2[3];
+    ms__cross3(phi, in + 3 * r, c1);
+    ms__cross3(phi, c1, c2);
+    for (int k = 0; k < 3; k++) out[3 * r + k] = in[3 * r + k] + sc * c1[k] + cc * c2[k];
+  }
+  ms__orthonormalise(out);
+}

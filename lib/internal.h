@@ -126,4 +126,11 @@ double ms__frame_defect(const double axes[9]);
 /* Largest frame defect a swimmer's axes or a restored checkpoint may have. */
 #define MS_FRAME_TOL 1e-9
 
+/* Gram-Schmidt: t normalised, p made orthogonal to t and normalised, q = t x p. */
+void ms__orthonormalise(double axes[9]);
+
+/* Rotates every axis of a frame by the rotation vector phi (Rodrigues), then
+ * re-orthonormalises (Gram-Schmidt in the order t, p; q = t x p). */
+void ms__rotate_frame(const double phi[3], const double in[9], double out[9]);
+
 #endif

@@ -9,6 +9,8 @@ ms_sources = files(
   # the far field between groups of particles (many swimmers)
   'harmonic.c', 'group_tree.c', 'fcm_far.c', 'mag_far.c', 'near_pairs.c',
   # the stepper
+  'jacobian.c', 'newton.c', 'newton_matrix.c',
+  'stepper_scene.c', 'stepper_state.c', 'stepper_rhs.c',
   'stepper.c', 'stepper_explicit.c', 'stepper_implicit.c', 'checkpoint.c', 'stiffness.c')
 # the trajectory writer (include/magswim/trajectory.h)
 ms_sources += files('trajectory.c', 'trajectory_xyz.c', 'trajectory_vtk.c')

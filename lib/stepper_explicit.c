@@ -10,37 +10,25 @@
 
 #include <string.h>
 
-ms_status ms__step_explicit(ms_stepper *s, double h) {
-  size_t np = s->np;
-  double len_err;
-  ms_status st = ms__stepper_forces(s, s->pos, s->axes, s->t, &len_err);
-  if (st != MS_OK) return st;
-  /* V^k, Omega^k into the trial buffers first: s->vel keeps the last
-   * reported velocities until the step is accepted */
-  double *v = s->xpos, *w = s->w; /* 3np each (w has 6np) */
-  double c0 = ms__clock();
-  st = ms_fluid_solve(s->fluid, s->pos, s->force, s->torque, v, w);
-  s->prof[MS__P_MOBILITY] += ms__clock() - c0;
-  if (st != MS_OK) return ms__fail(s->msg, st, "fluid solve: %s", ms_fluid_last_error(s->fluid));
-
-  /* as in the implicit method, a step more than twice the last restarts */
-  int first = s->last_h == 0.0 || h > 2.0 * s->last_h;
-  double r = first ? 0.0 : h / s->last_h;
-  double g = (1 + r) / (1 + 2 * r);        /* overall factor */
+/* The new state from the state (y, axes) with velocities (v, w), the
+ * previous step's (yp, axesp, vp, wp) and the step ratio r = h / h_prev
+ * (first: an Euler step). */
+static void advance(size_t np, double h, int first, double r, const double *y, const double *A0,
+                    const double *v, const double *w, const double *yp, const double *Ap0,
+                    const double *vp, const double *wp, double *y1, double *A1) {
+  double g = (1 + r) / (1 + 2 * r);           /* overall factor */
   double cy = (1 + r), cym = r * r / (1 + r); /* coefficients of y^k, y^{k-1} */
   double cf = (1 + r), cfm = r;               /* of f^k, f^{k-1} */
   for (size_t i = 0; i < 3 * np; i++) {
-    s->tpos[i] = first ? s->pos[i] + h * v[i]
-                       : g * (cy * s->pos[i] - cym * s->prev_pos[i] +
-                              h * (cf * v[i] - cfm * s->prev_vel[i]));
+    y1[i] = first ? y[i] + h * v[i] : g * (cy * y[i] - cym * yp[i] + h * (cf * v[i] - cfm * vp[i]));
   }
   for (size_t i = 0; i < np; i++) {
-    const double *A = s->axes + 9 * i, *Ap = s->prev_axes + 9 * i;
-    double *out = s->taxes + 9 * i;
+    const double *A = A0 + 9 * i, *Ap = Ap0 + 9 * i;
+    double *out = A1 + 9 * i;
     for (int a = 0; a < 3; a++) {
       double f[3], fp[3];
       ms__cross3(w + 3 * i, A + 3 * a, f);
-      ms__cross3(s->prev_rot + 3 * i, Ap + 3 * a, fp);
+      ms__cross3(wp + 3 * i, Ap + 3 * a, fp);
       for (int k = 0; k < 3; k++) {
         int j = 3 * a + k;
         out[j] = first ? A[j] + h * f[k]
@@ -49,16 +37,37 @@ ms_status ms__step_explicit(ms_stepper *s, double h) {
     }
     ms__orthonormalise(out);
   }
-  double new_err = ms__elastica_length_error(s->scene.nlinks, s->scene.links, s->tpos, s->taxes,
-                                             s->scene.radius);
-  st = ms__stepper_check_state(s, s->tpos, s->taxes, new_err);
-  if (st != MS_OK) return st;
-  memcpy(s->prev_pos, s->pos, 3 * np * sizeof(double));
-  memcpy(s->prev_axes, s->axes, 9 * np * sizeof(double));
-  memcpy(s->prev_vel, v, 3 * np * sizeof(double));
-  memcpy(s->prev_rot, w, 3 * np * sizeof(double));
-  memcpy(s->vel, v, 3 * np * sizeof(double));
-  memcpy(s->rot, w, 3 * np * sizeof(double));
-  ms__stepper_accept(s, s->tpos, s->taxes, h, new_err);
+}
+
+ms_status ms__step_explicit(ms_stepper *s, double h) {
+  ms__state *st = &s->st;
+  ms__rhs *rhs = &s->rhs;
+  const ms__stepper_scene *sc = &s->scene;
+  const size_t np = sc->np;
+  double len_err;
+  ms_status e = ms__stepper_forces(s, st->pos, st->axes, st->t, rhs->force, rhs->torque, &len_err);
+  if (e != MS_OK) return e;
+  /* V^k, Omega^k: st->vel keeps the last reported velocities until the
+   * step is accepted */
+  double c0 = ms__clock();
+  e = ms_fluid_solve(sc->fluid, st->pos, rhs->force, rhs->torque, rhs->vel, rhs->rot);
+  ms__prof_add(&s->prof, MS__P_MOBILITY, c0);
+  if (e != MS_OK) return ms__fail(s->msg, e, "fluid solve: %s", ms_fluid_last_error(sc->fluid));
+  /* as in the implicit method, a step more than twice the last restarts */
+  int first = st->last_h == 0.0 || h > 2.0 * st->last_h;
+  double r = first ? 0.0 : h / st->last_h;
+  advance(np, h, first, r, st->pos, st->axes, rhs->vel, rhs->rot, st->prev_pos, st->prev_axes,
+          st->prev_vel, st->prev_rot, s->exp.pos, s->exp.axes);
+  double new_err = ms__elastica_length_error(sc->sc.nlinks, sc->sc.links, s->exp.pos, s->exp.axes,
+                                             sc->sc.radius);
+  e = ms__stepper_check_state(s, s->exp.pos, s->exp.axes, new_err);
+  if (e != MS_OK) return e;
+  memcpy(st->prev_pos, st->pos, 3 * np * sizeof(double));
+  memcpy(st->prev_axes, st->axes, 9 * np * sizeof(double));
+  memcpy(st->prev_vel, rhs->vel, 3 * np * sizeof(double));
+  memcpy(st->prev_rot, rhs->rot, 3 * np * sizeof(double));
+  memcpy(st->vel, rhs->vel, 3 * np * sizeof(double));
+  memcpy(st->rot, rhs->rot, 3 * np * sizeof(double));
+  ms__stepper_accept(s, s->exp.pos, s->exp.axes, h, new_err);
   return MS_OK;
 }

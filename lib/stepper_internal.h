@@ -1,20 +1,35 @@
-/* The stepper's state, shared by its units (stepper.c: handle and driver;
- * stepper_explicit.c; stepper_implicit.c; checkpoint.c). */
+/* The stepper's parts, each with one owner:
+ *   scene  the swimmers flattened, built at create, read only after
+ *          (stepper_scene.c)
+ *   state  the accepted state, its history and the work counters: all a
+ *          checkpoint or a rollback keeps (stepper_state.c)
+ *   rhs    the dipole solvers and the buffers of one right-hand side:
+ *          forces and torques, and the velocities they give
+ *          (stepper_rhs.c)
+ *   imp    the implicit method's mobility, force Jacobian, Newton
+ *          iteration and Newton matrix, and its trial states
+ *          (stepper_implicit.c)
+ *   exp    the explicit method's new state (stepper_explicit.c)
+ *   prof   seconds per phase, added at the phase boundaries of the step
+ *          logic (the numerical units do not time themselves)
+ * stepper.c holds the handle, the driver and the getters. Functions that
+ * read a trial state take it as arguments; members are for what persists
+ * between calls. */
 #ifndef MS_STEPPER_INTERNAL_H
 #define MS_STEPPER_INTERNAL_H
 
 #include "internal.h"
+#include "jacobian.h"
 #include "magnetics.h"
 #include "mobility.h"
+#include "newton.h"
+#include "newton_matrix.h"
 #include "scene.h"
+#include "workspace.h"
 
 #include <magswim/stepper.h>
 
 #include <stdint.h>
-
-/* Profile phases (ms_profile's fields, in order). */
-enum { MS__P_MAG, MS__P_LINKS, MS__P_MOBILITY, MS__P_JACOBIAN, MS__P_LINALG, MS__P_CHECKS,
-       MS__P_TOTAL, MS__P_N };
 
 /* The automatic Newton tolerance (ms_stepper_params.newton_tol = 0). With
  * fixed steps the iteration runs to near round-off of the positions. With
@@ -39,119 +54,162 @@ static inline int ms__time_resolves(double t, double h) {
   return h > 0 && fabs(t) <= MS_TIME_STEPS_MAX * h;
 }
 
-struct ms_stepper {
-  ms_stepper_params p;
-  char msg[MS_MSG_LEN];
+/* Profile phases (ms_profile's fields, in order). */
+enum { MS__P_MAG, MS__P_LINKS, MS__P_MOBILITY, MS__P_JACOBIAN, MS__P_LINALG, MS__P_CHECKS,
+       MS__P_TOTAL, MS__P_N };
+
+typedef struct ms__profile {
+  double t[MS__P_N]; /* seconds */
+} ms__profile;
+
+/* A phase boundary: t0 = ms__clock() before the phase, then this after it. */
+static inline void ms__prof_add(ms__profile *p, int phase, double t0) {
+  p->t[phase] += ms__clock() - t0;
+}
+
+typedef struct ms__stepper_scene {
   /* borrowed */
   size_t nswim;
-  ms_swimmer **swimmers;
+  ms_swimmer **swimmers; /* a copy of the caller's list */
   const ms_field *field;
   ms_fluid *fluid;
-  ms_progress_fn progress;
-  void *progress_user;
-  /* the scene, flattened */
-  ms__scene scene;
-  double *penalty; /* nlinks tension stiffnesses */
-  ms__mag *mag;
-  ms__mag **mag_solo; /* nswim > 1: each swimmer's dipoles alone (Jacobian) */
-  ms__mobility *mob; /* implicit: the fluid's mobility, frozen once a step */
-  int wall_check; /* a wall fluid: every centre stays at least its radius above z = 0 */
-  size_t np;
+  /* the flattened scene (scene.h) and the links' tension stiffnesses */
+  ms__scene sc;
+  double *penalty;
+  size_t np, ndof;   /* particles, unknowns (6 np) */
   double min_radius;
-  double period;
+  double period;     /* the field's */
   double mu0;        /* the field's permeability */
-  /* accepted state */
+  int wall_check;    /* a wall fluid: every centre stays at least its radius above z = 0 */
+  double *unit;      /* ndof: the unit of each unknown (the smallest radius for a
+                        position, one radian for a rotation): every norm and the
+                        Newton matrix see the unknowns in these units, so that a
+                        scene and its rescaled copy take the same steps */
+  ms__wksp wk;
+} ms__stepper_scene;
+
+typedef struct ms__state {
   double t, dt;
+  double ck_step[2]; /* checkpoints: the dt and tol a state was saved with (the
+                        state holds these, not dt: a restoring stepper keeps its own) */
+  double last_h;  /* size of the last accepted step (0 before the first) */
+  double last_h2; /* the one before */
+  double h_next;  /* the adaptive controller's next step */
+  int hist;       /* implicit increments valid since the last (re)start */
   uint64_t steps, rhs_evals, jac_builds, rejected;
   double max_len_err;
   double max_rotation, max_tension; /* link diagnostics over accepted states */
-  double prof[MS__P_N]; /* seconds per phase */
-  double *pos, *axes; /* 3np, 9np */
-  double last_h;      /* size of the last accepted step (0 before the first) */
+  double *pos, *axes;               /* 3np, 9np */
   /* explicit history: state and velocities of the previous step */
   double *prev_pos, *prev_axes, *prev_vel, *prev_rot;
-  /* implicit history: the last two increments (dY_i, psi_i) per particle
-   * (6np each), the step before the last, how many increments are valid
-   * since the last (re)start, and the adaptive controller's next step */
-  double *inc, *inc2;
-  double last_h2, h_next;
-  int hist;
-  /* last velocities (what ms_stepper_last_velocities reports) */
-  double *vel, *rot;
-  /* scratch, sized at create */
-  double *force, *torque, *gen, *w;    /* 3np, 3np, 6np, 6np */
-  double *tpos, *taxes;                /* trial state 3np, 9np */
-  double *xpos, *xaxes;                /* extrapolated state for the mobility */
-  /* implicit: force Jacobian, Newton matrix (LU) */
-  size_t ndof;                          /* 6np */
-  double *K, *Kmag, *J;                 /* ndof x ndof, column-major */
-  float *Jf, *rf;                       /* J in single precision (ndof^2), a vector (ndof) */
-  float *Kf;                            /* one swimmer's block of K in single */
-  int *ipiv;
-  int lu_single;                        /* the factorisation in ipiv is that of Jf */
-  int have_kmag;                        /* Kmag holds a magnetic Jacobian */
-  uint64_t kmag_age;                    /* steps since it was computed */
-  /* a step that recomputes Kmag writes into the spare buffer and swaps, so
-   * that a failed step can put the last good one back (kmag_guard: inside
-   * a step; kmag_swapped: this step has swapped) */
-  double *Kmag_spare;
-  int kmag_guard, kmag_swapped;
-  double ck_step[2];                    /* checkpoints: the dt and tol a state was saved with */
-  double *u, *du, *res, *u_hist, *pred, *u_try, *res_try; /* ndof */
-  double *fd_plus, *fd_minus;           /* 3np */
-  void *snapshot;                       /* state at the start of a step */
+  /* implicit history: the last two increments (dY_i, psi_i) per particle */
+  double *inc, *inc2; /* ndof */
+  double *vel, *rot;  /* the last velocities (ms_stepper_last_velocities) */
+} ms__state;
+
+typedef struct ms__rhs {
+  ms__mag *mag;       /* the scene's dipoles */
+  ms__mag **mag_solo; /* implicit with several swimmers: each swimmer's dipoles alone */
+  double *force, *torque, *vel, *rot; /* 3np each */
   double *mag_copy; /* if set (the trajectory writer), ms__stepper_forces copies the
                        magnetic forces (3np) here before adding the elastic ones */
+} ms__rhs;
+
+typedef struct ms__implicit {
+  ms__mobility *mob;        /* the fluid's, frozen once an attempt */
+  ms__jacobian *jac;        /* K, with the cached magnetic part */
+  ms__newton *newton;       /* the iteration */
+  ms__newton_matrix *nmat;  /* its linear solver */
+  double *u, *u_hist, *pred; /* ndof: the iterate, the history term, the predictor */
+  double *gen, *w;           /* ndof: generalised forces and velocities */
+  double *xpos, *xaxes;      /* the state extrapolated to the new time (the mobility's) */
+  double *tpos, *taxes;      /* a trial state */
+  double tn, ch;             /* the attempt under way: new time, c h */
+} ms__implicit;
+
+typedef struct ms__explicit {
+  double *pos, *axes; /* the new state */
+} ms__explicit;
+
+struct ms_stepper {
+  ms_stepper_params p;
+  char msg[MS_MSG_LEN];
+  ms_progress_fn progress;
+  void *progress_user;
+  ms__stepper_scene scene;
+  ms__state st;
+  ms__rhs rhs;
+  ms__implicit imp;
+  ms__explicit exp;
+  ms__profile prof;
+  void *snapshot;    /* the whole state at the start of a step */
+  ms__wksp wk;       /* the buffers of st, rhs, imp, exp and the snapshot */
 };
 
-/* Forces (magnetic + elastic) and elastic torques at a state, into
- * s->force / s->torque; the largest relative length error into *len_err.
- * Counts one right-hand-side evaluation. */
-ms_status ms__stepper_forces(ms_stepper *s, const double *pos, const double *axes, double t,
-                             double *len_err);
+/* ---- stepper_scene.c ---- */
 
-/* Checks a candidate state: finite, length error within tolerance, no
- * touching particles, none touching a wall. Sets the message on failure. */
+/* Flattens the swimmers into sc->sc and the penalties (sc->field, p set).
+ * MS_ERR_NOMEM, or a link refused by ms__elastica_validate (msg). */
+ms_status ms__scene_build(ms__stepper_scene *sc, const ms_stepper_params *p,
+                          ms_swimmer *const *sw, char *msg);
+void ms__scene_release(ms__stepper_scene *sc);
+
+/* The swimmers' positions and axes into (pos, axes), and back. */
+void ms__scene_gather(const ms__stepper_scene *sc, double *pos, double *axes);
+void ms__scene_scatter(const ms__stepper_scene *sc, const double *pos, const double *axes);
+
+/* Checks a candidate state reached after time t: finite, length error
+ * within length_tol, no touching particles, none touching a wall. */
+ms_status ms__scene_check(const ms__stepper_scene *sc, double length_tol, double t,
+                          const double *pos, const double *axes, double len_err, char *msg);
+
+/* ---- stepper_rhs.c ---- */
+
+/* The forces (magnetic + elastic) and elastic torques at the state
+ * (pos, axes) and time t into (force, torque); the largest relative length
+ * error into *len_err. Counts one right-hand-side evaluation. */
+ms_status ms__stepper_forces(ms_stepper *s, const double *pos, const double *axes, double t,
+                             double *force, double *torque, double *len_err);
+
+/* ms__scene_check on the stepper's scene, timed as a check. */
 ms_status ms__stepper_check_state(ms_stepper *s, const double *pos, const double *axes,
                                   double len_err);
 
-/* Accepts (pos, axes) as the new state after a step of size h. */
+/* ---- stepper_state.c ---- */
+
+/* The trial state (pos, axes) for increments scale * u from the accepted
+ * state: Y_i + scale dY_i, every axis rotated by scale phi_i. */
+void ms__state_trial(const ms__state *st, size_t np, const double *u, double scale, double *pos,
+                     double *axes);
+
+/* Accepts (pos, axes) as the new state after a step of size h, and writes
+ * it into the swimmers. */
 void ms__stepper_accept(ms_stepper *s, const double *pos, const double *axes, double h,
                         double len_err);
 
-/* Size of, and copy to (restore = 0) or from (restore = 1) a buffer of, the
- * integrator state without the cached magnetic Jacobian (which a step never
- * overwrites in place, see Kmag_spare), for rolling back a failed step. */
-size_t ms__stepper_snapshot_size(ms_stepper *s);
-void ms__stepper_snapshot(ms_stepper *s, void *buf, int restore);
+/* The state as bytes: ms__state_bytes of it (with or without the cached
+ * magnetic Jacobian), written to (load = 0) or read from (load = 1) buf,
+ * in the checkpoint's order. */
+size_t ms__state_bytes(ms_stepper *s, int with_kmag);
+void ms__state_copy(ms_stepper *s, void *buf, int load, int with_kmag);
+
+/* Whether a state read from elsewhere can be continued from (message in
+ * s->msg otherwise). The tension penalties are part of the state (a
+ * stepper derives them from the field's peak after its t0, which a
+ * restored run must not re-derive). */
+ms_status ms__state_plausible(ms_stepper *s);
 
 /* Around a step, or a call that must not change the state: begin takes
  * the snapshot; end with a failure status puts the whole state back, the
  * magnetic Jacobian included, keeping the work counters, and writes it
- * back into the swimmers (nothing with MS_OK). */
+ * back into the swimmers (nothing with MS_OK). ms__stepper_put_back
+ * restores the snapshot keeping the work counters. */
 void ms__stepper_begin(ms_stepper *s);
 void ms__stepper_end(ms_stepper *s, ms_status st);
-/* Restores the snapshot in s->snapshot (taken by ms__stepper_snapshot),
- * keeping the work counters, for diagnostics that must not change the run. */
+void ms__stepper_snapshot(ms_stepper *s);
 void ms__stepper_put_back(ms_stepper *s);
 
-/* Writes the stepper's state back into the swimmers. */
-void ms__stepper_scatter(ms_stepper *s);
-
-/* Rotates every axis of a frame by the rotation vector phi (Rodrigues), then
- * re-orthonormalises (Gram-Schmidt in the order t, p; q = t x p). */
-void ms__rotate_frame(const double phi[3], const double in[9], double out[9]);
-
-/* Gram-Schmidt: t normalised, p made orthogonal to t and normalised, q = t x p. */
-void ms__orthonormalise(double axes[9]);
-
-/* Implicit method internals, exposed for the tests: the trial state
- * (pos, axes) for increments scale * u, and the force Jacobian
- * K = d(F, tau)/du at the trial state of u and time t, into s->K
- * (column-major, ndof x ndof). */
-void ms__implicit_trial_state(const ms_stepper *s, const double *u, double scale, double *pos,
-                              double *axes);
-ms_status ms__implicit_force_jacobian(ms_stepper *s, double t, const double *u);
+/* ---- the methods ---- */
 
 ms_status ms__step_explicit(ms_stepper *s, double h);
 ms_status ms__step_implicit(ms_stepper *s, double h);

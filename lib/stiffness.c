@@ -9,42 +9,48 @@
 #include "lapack.h"
 #include "stepper_internal.h"
 
-#include <stdlib.h>
 #include <string.h>
 
 ms_status ms_stepper_stiffness(ms_stepper *s, double *rate, double *imag_ratio) {
   if (!s || !rate) return MS_ERR_NULL;
-  size_t nd = s->ndof;
+  const ms__stepper_scene *sc = &s->scene;
+  const size_t nd = sc->ndof, np = sc->np;
   int n = (int)nd, lwork = -1, info = 0;
   double q;
   dgeev_("N", "N", &n, NULL, &n, NULL, NULL, NULL, &n, NULL, &n, &q, &lwork, &info);
   lwork = info == 0 && q > 8.0 * nd ? (int)q : (int)(8 * nd);
-  /* workspace of its own: this diagnostic runs rarely and the explicit
-   * method keeps no dense matrices (K and kmag zeroed: the Jacobians write
-   * only the swimmers' own blocks) */
-  double *M = malloc(nd * nd * sizeof(double)), *K = calloc(nd * nd, sizeof(double));
-  double *A = malloc(nd * nd * sizeof(double)), *wr = malloc(nd * sizeof(double));
-  double *wi = malloc(nd * sizeof(double)), *work = malloc((size_t)lwork * sizeof(double));
-  double *keepK = s->K, *keepKmag = s->Kmag, *kmag = calloc(nd * nd, sizeof(double));
-  ms_status st = MS_ERR_NOMEM;
-  if (M && K && A && wr && wi && work && kmag) {
-    st = ms__fluid_mobility_matrix(s->fluid, s->pos, M);
-    if (st != MS_OK) ms__fail(s->msg, st, "mobility: %s", ms_fluid_last_error(s->fluid));
+  /* workspace of its own: this diagnostic runs rarely, and its Jacobian
+   * leaves the stepper's cached one untouched */
+  double *M, *K, *A, *wr, *wi, *work, *pos, *axes, *u0;
+  const ms__wksp_item items[] = {MS__WK(M, nd * nd), MS__WK(K, nd * nd),  MS__WK(A, nd * nd),
+                                 MS__WK(wr, nd),     MS__WK(wi, nd),      MS__WK(work, (size_t)lwork),
+                                 MS__WK(pos, 3 * np), MS__WK(axes, 9 * np), MS__WK(u0, nd)};
+  ms__wksp wk;
+  if (ms__wksp_reserve(&wk, items, sizeof items / sizeof items[0]) != MS_OK) return MS_ERR_NOMEM;
+  ms__jacobian *jac = NULL;
+  ms_status st = ms__jacobian_create(&sc->sc, sc->penalty, s->rhs.mag, s->rhs.mag_solo, &jac);
+  if (st == MS_OK) {
+    st = ms__fluid_mobility_matrix(sc->fluid, s->st.pos, M);
+    if (st != MS_OK) ms__fail(s->msg, st, "mobility: %s", ms_fluid_last_error(sc->fluid));
   }
   if (st == MS_OK) {
-    /* the force Jacobian at u = 0 into our own buffers, leaving the
-     * stepper's cached magnetic Jacobian untouched */
-    ms__stepper_snapshot(s, s->snapshot, 0); /* the flags and the dipoles' warm starts */
-    s->K = K;
-    s->Kmag = kmag;
-    memset(s->pred, 0, nd * sizeof(double));
-    st = ms__implicit_force_jacobian(s, s->t, s->pred);
-    s->K = keepK;
-    s->Kmag = keepKmag;
+    /* the force Jacobian at the state itself (the trial state of u = 0); the
+     * dipole solves move their warm starts, which are put back */
+    double H[3];
+    ms__stepper_snapshot(s);
+    ms__state_trial(&s->st, np, u0, 1.0, pos, axes);
+    ms__jacobian_links(jac, pos, axes);
+    st = ms_field_eval(sc->field, s->st.t, H);
+    if (st != MS_OK)
+      ms__fail(s->msg, st, "field evaluation at t = %.17g failed", s->st.t);
+    else
+      st = ms__jacobian_magnetic(jac, pos, H, sc->mu0, s->msg);
+    if (st == MS_OK) ms__jacobian_add_magnetic(jac);
     ms__stepper_put_back(s);
   }
   if (st == MS_OK) {
     double one = 1.0, zero = 0.0;
+    ms__jacobian_dense(jac, K);
     dgemm_("N", "N", &n, &n, &n, &one, M, &n, K, &n, &zero, A, &n);
     dgeev_("N", "N", &n, A, &n, wr, wi, NULL, &n, NULL, &n, work, &lwork, &info);
     if (info != 0) {
@@ -62,12 +68,7 @@ ms_status ms_stepper_stiffness(ms_stepper *s, double *rate, double *imag_ratio) 
       if (imag_ratio) *imag_ratio = bi;
     }
   }
-  free(M);
-  free(K);
-  free(A);
-  free(wr);
-  free(wi);
-  free(work);
-  free(kmag);
+  ms__jacobian_destroy(jac);
+  ms__wksp_release(&wk);
   return st;
 }

@@ -169,17 +169,17 @@ static double *alloc3(size_t np, int want, int *fail) {
 /* Fills the frame's time, state and optional data from the stepper. */
 static ms_status gather(ms_trajectory *w) {
   ms_stepper *s = w->s;
-  w->t = s->t;
-  memcpy(w->pos, s->pos, 3 * w->np * sizeof(double));
-  memcpy(w->axes, s->axes, 9 * w->np * sizeof(double));
+  w->t = s->st.t;
+  memcpy(w->pos, s->st.pos, 3 * w->np * sizeof(double));
+  memcpy(w->axes, s->st.axes, 9 * w->np * sizeof(double));
   if (!w->p.fields) return MS_OK;
   /* one evaluation at the state: the stepper's total force goes into
    * f_hydro (negated below), its magnetic part is copied out by the hook
    * (NULL members of ev and a NULL hook are skipped) */
   ms_evaluation ev = {.force = w->f_hydro, .moment = w->moment, .vel = w->vel, .rot = w->rot};
-  s->mag_copy = w->f_mag;
+  s->rhs.mag_copy = w->f_mag;
   ms_status st = ms_stepper_evaluate(s, &ev, w->np);
-  s->mag_copy = NULL;
+  s->rhs.mag_copy = NULL;
   if (st != MS_OK)
     return ms__fail(w->msg, st, "evaluation for the frame at t = %.17g: %s", w->t,
                     ms_stepper_last_error(s));
@@ -189,8 +189,8 @@ static ms_status gather(ms_trajectory *w) {
     double len_err;
     memset(w->f_elas, 0, 3 * w->np * sizeof(double));
     memset(w->torque, 0, 3 * w->np * sizeof(double));
-    ms__elastica_forces(s->scene.nlinks, s->scene.links, s->penalty, s->pos, s->axes,
-                        s->scene.radius, w->f_elas, w->torque, &len_err);
+    ms__elastica_forces(s->scene.sc.nlinks, s->scene.sc.links, s->scene.penalty, s->st.pos, s->st.axes,
+                        s->scene.sc.radius, w->f_elas, w->torque, &len_err);
     for (size_t i = 0; i < 3 * w->np; i++) w->f_hydro[i] = 0.0 - w->f_hydro[i]; /* no -0 */
   }
   return MS_OK;
@@ -248,9 +248,9 @@ ms_status ms_trajectory_create(const ms_trajectory_params *p, ms_stepper *steppe
   }
   w->p = *p;
   w->s = stepper;
-  w->np = stepper->np;
-  w->t0 = stepper->t;
-  w->radius = stepper->scene.radius;
+  w->np = stepper->scene.np;
+  w->t0 = stepper->st.t;
+  w->radius = stepper->scene.sc.radius;
   const size_t np = w->np;
   const unsigned f = p->fields;
   int fail = 0;
@@ -266,7 +266,7 @@ ms_status ms_trajectory_create(const ms_trajectory_params *p, ms_stepper *steppe
   w->swimmer = malloc(np * sizeof(int));
   w->index = malloc(np * sizeof(int));
   w->sphere = malloc(np * sizeof(int));
-  w->nlinks = stepper->scene.nlinks;
+  w->nlinks = stepper->scene.sc.nlinks;
   w->link_i = malloc((w->nlinks ? w->nlinks : 1) * sizeof(size_t));
   w->link_j = malloc((w->nlinks ? w->nlinks : 1) * sizeof(size_t));
   w->prefix_len = plen;
@@ -286,7 +286,7 @@ ms_status ms_trajectory_create(const ms_trajectory_params *p, ms_stepper *steppe
   w->name[plen] = '\0';
   memcpy(w->name_part, path, plen);
   w->name_part[plen] = '\0';
-  const ms__scene *sc = &stepper->scene;
+  const ms__scene *sc = &stepper->scene.sc;
   for (size_t k = 0; k < sc->nswim; k++)
     for (size_t i = sc->first[k]; i < sc->first[k + 1]; i++) {
       w->swimmer[i] = (int)k;
@@ -297,9 +297,9 @@ ms_status ms_trajectory_create(const ms_trajectory_params *p, ms_stepper *steppe
     w->link_i[l] = sc->links[l].i;
     w->link_j[l] = sc->links[l].j;
   }
-  if (ms__fluid_backend(stepper->fluid) == MS_FLUID_PERIODIC) {
+  if (ms__fluid_backend(stepper->scene.fluid) == MS_FLUID_PERIODIC) {
     ms_fluid_params fp;
-    ms_fluid_get_params(stepper->fluid, &fp);
+    ms_fluid_get_params(stepper->scene.fluid, &fp);
     w->periodic = 1;
     memcpy(w->box, fp.box, sizeof w->box);
   }
@@ -319,9 +319,9 @@ ms_status ms_trajectory_create(const ms_trajectory_params *p, ms_stepper *steppe
 ms_status ms_trajectory_write(ms_trajectory *w) {
   if (!w) return MS_ERR_NULL;
   w->msg[0] = '\0';
-  if (!(w->s->t > w->t_last))
+  if (!(w->s->st.t > w->t_last))
     return ms__fail(w->msg, MS_ERR_STATE,
-                    "frame at t = %.17g is not after the last frame (t = %.17g)", w->s->t,
+                    "frame at t = %.17g is not after the last frame (t = %.17g)", w->s->st.t,
                     w->t_last);
   return write_frame(w);
 }
@@ -331,26 +331,28 @@ ms_status ms_trajectory_advance(ms_trajectory *w, double t_end) {
   w->msg[0] = '\0';
   ms_stepper *s = w->s;
   if (!isfinite(t_end)) return ms__fail(w->msg, MS_ERR_NONFINITE, "t_end is not finite");
-  if (t_end < s->t)
+  if (t_end < ms_stepper_time(s))
     return ms__fail(w->msg, MS_ERR_INVALID, "t_end = %.17g is before the stepper's time %.17g",
-                    t_end, s->t);
+                    t_end, ms_stepper_time(s));
   const double slack = MS_TRAJ_TIME_SLACK * w->p.interval;
   for (;;) {
     double tk = w->t0 + (double)w->k_next * w->p.interval;
     if (tk > t_end + slack) break;
-    if (s->t > tk + slack)
+    if (ms_stepper_time(s) > tk + slack)
       return ms__fail(w->msg, MS_ERR_STATE,
                       "the stepper is at t = %.17g, past the next frame's time %.17g: advance "
                       "it through ms_trajectory_advance(), or write with ms_trajectory_write()",
-                      s->t, tk);
-    ms_status st = ms_stepper_advance(s, tk > s->t ? tk : s->t);
+                      ms_stepper_time(s), tk);
+    double now = ms_stepper_time(s);
+    ms_status st = ms_stepper_advance(s, tk > now ? tk : now);
     if (st != MS_OK)
       return ms__fail(w->msg, st, "stepping to the frame at t = %.17g: %s", tk,
                       ms_stepper_last_error(s));
     st = write_frame(w);
     if (st != MS_OK) return st;
   }
-  ms_status st = ms_stepper_advance(s, t_end > s->t ? t_end : s->t);
+  double now = ms_stepper_time(s);
+  ms_status st = ms_stepper_advance(s, t_end > now ? t_end : now);
   if (st != MS_OK)
     return ms__fail(w->msg, st, "stepping to t_end = %.17g: %s", t_end,
                     ms_stepper_last_error(s));
