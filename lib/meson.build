@@ -5,15 +5,15 @@ ms_sources = files(
   'magnetics.c', 'elastica.c', 'farfield.c',
   # the fluid: kernels, the unbounded backend, the handle, the stepper's mobility
   'fcm_kernels.c', 'fcm_unbounded.c', 'fcm_wall.c', 'fluid.c',
-  'mobility.c', 'mobility_dense.c', 'mobility_split.c', 'mobility_solve.c',
+  'mobility_create.c', 'mobility_dense.c', 'mobility_split.c', 'mobility_solve.c',
   # the far field between groups of particles (many swimmers)
   'harmonic.c', 'group_tree.c', 'fcm_far.c', 'mag_far.c', 'near_pairs.c',
   # the stepper
   'jacobian.c', 'newton.c', 'newton_matrix.c',
   'stepper_scene.c', 'stepper_state.c', 'stepper_rhs.c',
-  'stepper.c', 'stepper_explicit.c', 'stepper_implicit.c', 'checkpoint.c', 'stiffness.c')
-# the trajectory writer (include/magswim/trajectory.h)
-ms_sources += files('trajectory.c', 'trajectory_xyz.c', 'trajectory_vtk.c')
+  'stepper_handle.c', 'stepper_explicit.c', 'stepper_implicit.c', 'checkpoint.c', 'stiffness.c',
+  # the trajectory writer (include/magswim/trajectory.h)
+  'trajectory.c', 'trajectory_xyz.c', 'trajectory_vtk.c')
 
 ms_c_args = ['-DMS_BUILDING_LIBRARY']
 # The periodic backend is built when FFTW is found (meson option periodic).

@@ -12,7 +12,7 @@
  *   exp    the explicit method's new state (stepper_explicit.c)
  *   prof   seconds per phase, added at the phase boundaries of the step
  *          logic (the numerical units do not time themselves)
- * stepper.c holds the handle, the driver and the getters. Functions that
+ * stepper_handle.c holds the handle, the driver and the getters. Functions that
  * read a trial state take it as arguments; members are for what persists
  * between calls. */
 #ifndef MS_STEPPER_INTERNAL_H
