@@ -109,6 +109,24 @@ static inline int ms__all_finite(const double *v, size_t n) {
   return ms__first_nonfinite(v, n) == n;
 }
 
+/* Generalised vectors (a_i, b_i) per particle at 6i..6i+5 (forces and
+ * torques, velocities and rotation rates) from and to two 3n arrays. */
+static inline void ms__pack6(size_t n, const double *a, const double *b, double *g) {
+  for (size_t i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) {
+      g[6 * i + k] = a[3 * i + k];
+      g[6 * i + 3 + k] = b[3 * i + k];
+    }
+}
+
+static inline void ms__unpack6(size_t n, const double *g, double *a, double *b) {
+  for (size_t i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) {
+      a[3 * i + k] = g[6 * i + k];
+      b[3 * i + k] = g[6 * i + 3 + k];
+    }
+}
+
 /* sum_k a[k] b[k], in ascending k. */
 static inline double ms__dot(size_t n, const double *a, const double *b) {
   double s = 0.0;

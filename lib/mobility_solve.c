@@ -39,19 +39,10 @@ static ms_status solve_freeze(ms__mobility *m, const double *pos) {
 
 static ms_status solve_apply(ms__mobility *m, const double *x, double *y) {
   solve *s = (solve *)m;
-  const size_t n = m->n;
-  for (size_t i = 0; i < n; i++)
-    for (int k = 0; k < 3; k++) {
-      s->F[3 * i + k] = x[6 * i + k];
-      s->T[3 * i + k] = x[6 * i + 3 + k];
-    }
+  ms__unpack6(m->n, x, s->F, s->T);
   ms_status st = ms_fluid_solve(s->f, s->pos, s->F, s->T, s->V, s->O);
   if (st != MS_OK) return ms__fail(m->msg, st, "fluid solve: %s", ms_fluid_last_error(s->f));
-  for (size_t i = 0; i < n; i++)
-    for (int k = 0; k < 3; k++) {
-      y[6 * i + k] = s->V[3 * i + k];
-      y[6 * i + 3 + k] = s->O[3 * i + k];
-    }
+  ms__pack6(m->n, s->V, s->O, y);
   return MS_OK;
 }
 

@@ -32,22 +32,6 @@
 /* Steps the cached magnetic Jacobian may serve before it is refreshed. */
 #define MS_KMAG_MAX_AGE 20
 
-static void pack(size_t np, const double *a, const double *b, double *g) {
-  for (size_t i = 0; i < np; i++)
-    for (int k = 0; k < 3; k++) {
-      g[6 * i + k] = a[3 * i + k];
-      g[6 * i + 3 + k] = b[3 * i + k];
-    }
-}
-
-static void unpack(size_t np, const double *g, double *a, double *b) {
-  for (size_t i = 0; i < np; i++)
-    for (int k = 0; k < 3; k++) {
-      a[3 * i + k] = g[6 * i + k];
-      b[3 * i + k] = g[6 * i + 3 + k];
-    }
-}
-
 /* ---- The Newton hooks (newton.h) of one attempt: the new time tn and c h
  * are in s->imp. */
 
@@ -63,7 +47,7 @@ static ms_status residual(void *ctx, const double *u, double *res) {
                                     &len_err);
   if (st != MS_OK) return st;
   double c0 = ms__clock();
-  pack(np, s->rhs.force, s->rhs.torque, im->gen);
+  ms__pack6(np, s->rhs.force, s->rhs.torque, im->gen);
   st = ms__mobility_apply(im->mob, im->gen, im->w);
   ms__prof_add(&s->prof, MS__P_MOBILITY, c0);
   if (st != MS_OK) return ms__fail(s->msg, st, "%s", ms__mobility_error(im->mob));
@@ -199,7 +183,7 @@ static ms_status attempt(ms_stepper *s, double h, double tol, double *err) {
   if (e != MS_OK) return e;
   /* the generalised velocity the step used: W = (u - u_hist) / (c h) */
   for (size_t i = 0; i < nd; i++) im->w[i] = (im->u[i] - im->u_hist[i]) / im->ch;
-  unpack(np, im->w, st->vel, st->rot);
+  ms__unpack6(np, im->w, st->vel, st->rot);
   memcpy(st->inc2, st->inc, nd * sizeof(double));
   memcpy(st->inc, im->u, nd * sizeof(double));
   st->hist = first ? 1 : (st->hist < 2 ? st->hist + 1 : 2);

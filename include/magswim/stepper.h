@@ -30,7 +30,8 @@
  * and only the work counters (ms_stepper_rhs_evals(), ...) count the failed
  * attempts.
  *
- * Nothing allocates after ms_stepper_create() except the file checkpoint calls.
+ * Nothing allocates after ms_stepper_create() except the file checkpoint calls and the
+ * ms_stepper_stiffness() diagnostic.
  */
 #ifndef MAGSWIM_STEPPER_H
 #define MAGSWIM_STEPPER_H
@@ -259,7 +260,8 @@ MS_API ms_status ms_stepper_evaluate(ms_stepper *s, const ms_evaluation *out, si
 typedef struct ms_profile {
   double magnetics;      /**< dipole solves and magnetic forces of right-hand sides. */
   double links;          /**< link forces and torques of right-hand sides. */
-  double mobility;       /**< mobility matrices (implicit) or fluid solves (explicit). */
+  double mobility;       /**< implicit: the step's mobility frozen, applied in the residuals
+                              and formed for the Newton matrix; explicit: fluid solves. */
   double jacobian;       /**< force Jacobians: links (analytic), magnetic (differences). */
   double linear_algebra; /**< Newton matrix products and factorisations, solves, residuals. */
   double checks;         /**< state checks (finite, length error, contact). */
