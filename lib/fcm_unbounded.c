@@ -13,6 +13,7 @@
 
 #include "fcm_kernels.h"
 #include "lapack.h"
+#include "workspace.h"
 
 #include <limits.h>
 #include <stdlib.h>
@@ -33,6 +34,7 @@ struct ms__unbounded {
   double *D; /* 5n x 5n, M_SS */
   double *W; /* 5n x 6n, M_SU (ld 5n) */
   int last_iter;
+  ms__wksp wk; /* every array above */
 };
 
 static const int g_off[3] = {0, 3, 6}; /* offsets of the groups in an 11-vector */
@@ -40,19 +42,7 @@ static const int g_size[3] = {3, 3, 5};
 
 void ms__unbounded_destroy(ms__unbounded *u) {
   if (!u) return;
-  free(u->w);
-  free(u->self);
-  free(u->xu);
-  free(u->yu);
-  free(u->xs);
-  free(u->ys);
-  free(u->b);
-  free(u->cr);
-  free(u->cz);
-  free(u->cp);
-  free(u->cq);
-  free(u->D);
-  free(u->W);
+  ms__wksp_release(&u->wk);
   free(u);
 }
 
@@ -67,26 +57,14 @@ ms_status ms__unbounded_create(const ms_fluid_params *p, size_t n, const double 
   u->tol = p->stresslet_tol;
   u->iter_max = p->stresslet_iter_max;
   u->dense = p->level == MS_FCM_FULL && n <= p->dense_max;
-  u->w = malloc(n * sizeof *u->w);
-  u->self = malloc(3 * n * sizeof(double));
-  u->xu = calloc(6 * n, sizeof(double));
-  u->yu = calloc(6 * n, sizeof(double));
-  u->xs = calloc(5 * n, sizeof(double));
-  u->ys = calloc(5 * n, sizeof(double));
-  u->b = calloc(5 * n, sizeof(double));
-  u->cr = calloc(5 * n, sizeof(double));
-  u->cz = calloc(5 * n, sizeof(double));
-  u->cp = calloc(5 * n, sizeof(double));
-  u->cq = calloc(5 * n, sizeof(double));
-  int ok = u->w && u->self && u->xu && u->yu && u->xs && u->ys && u->b && u->cr && u->cz &&
-           u->cp && u->cq;
-  if (ok && u->dense) {
-    u->D = malloc(25 * n * n * sizeof(double));
-    u->W = malloc(30 * n * n * sizeof(double));
-    ok = u->D && u->W;
-  }
-  if (!ok) {
-    ms__unbounded_destroy(u);
+  const size_t nn = u->dense ? n * n : 0; /* the dense workspaces, full level up to dense_max */
+  const ms__wksp_item items[] = {
+      MS__WK(u->w, n),      MS__WK(u->self, 3 * n), MS__WK(u->xu, 6 * n), MS__WK(u->yu, 6 * n),
+      MS__WK(u->xs, 5 * n), MS__WK(u->ys, 5 * n),   MS__WK(u->b, 5 * n),  MS__WK(u->cr, 5 * n),
+      MS__WK(u->cz, 5 * n), MS__WK(u->cp, 5 * n),   MS__WK(u->cq, 5 * n), MS__WK(u->D, 25 * nn),
+      MS__WK(u->W, 30 * nn)};
+  if (ms__wksp_reserve(&u->wk, items, sizeof items / sizeof items[0]) != MS_OK) {
+    free(u);
     return ms__fail(msg, MS_ERR_NOMEM, "unbounded fluid: out of memory for %zu particles", n);
   }
   for (size_t i = 0; i < n; i++) {

@@ -5,6 +5,7 @@
 
 #include "fcm_kernels.h"
 #include "fcm_wall.h"
+#include "workspace.h"
 #ifdef MS_HAVE_SPECTRAL
 #include "fcm_spectral.h"
 #endif
@@ -33,6 +34,7 @@ struct ms_fluid {
   /* scratch: trial results, so that failures leave everything as it was */
   double *t_s5, *t_S9, *t_vel, *t_rot;
   double *u_force, *u_torque; /* unit columns of the mobility fallback */
+  ms__wksp wk;                /* every array above */
   char msg[MS_MSG_LEN];
 };
 
@@ -110,18 +112,7 @@ void ms_fluid_destroy(ms_fluid *f) {
 #ifdef MS_HAVE_SPECTRAL
   ms__spectral_destroy(f->sp);
 #endif
-  free(f->radii);
-  free(f->S9);
-  free(f->s5);
-  free(f->pos0);
-  free(f->force0);
-  free(f->torque0);
-  free(f->t_s5);
-  free(f->t_S9);
-  free(f->t_vel);
-  free(f->t_rot);
-  free(f->u_force);
-  free(f->u_torque);
+  ms__wksp_release(&f->wk);
   free(f);
 }
 
@@ -166,20 +157,12 @@ static ms_status create(const ms_fluid_params *p, size_t n, const double *radii,
   if (!f) return ms__fail(msg, MS_ERR_NOMEM, "out of memory");
   f->p = *p;
   f->n = n;
-  f->radii = malloc(n * sizeof(double));
-  f->S9 = calloc(9 * n, sizeof(double));
-  f->s5 = calloc(5 * n, sizeof(double));
-  f->pos0 = calloc(3 * n, sizeof(double));
-  f->force0 = calloc(3 * n, sizeof(double));
-  f->torque0 = calloc(3 * n, sizeof(double));
-  f->t_s5 = calloc(5 * n, sizeof(double));
-  f->t_S9 = calloc(9 * n, sizeof(double));
-  f->t_vel = calloc(3 * n, sizeof(double));
-  f->t_rot = calloc(3 * n, sizeof(double));
-  f->u_force = calloc(3 * n, sizeof(double));
-  f->u_torque = calloc(3 * n, sizeof(double));
-  if (!f->radii || !f->S9 || !f->s5 || !f->pos0 || !f->force0 || !f->torque0 || !f->t_s5 ||
-      !f->t_S9 || !f->t_vel || !f->t_rot || !f->u_force || !f->u_torque) {
+  const ms__wksp_item items[] = {
+      MS__WK(f->radii, n),      MS__WK(f->S9, 9 * n),     MS__WK(f->s5, 5 * n),
+      MS__WK(f->pos0, 3 * n),   MS__WK(f->force0, 3 * n), MS__WK(f->torque0, 3 * n),
+      MS__WK(f->t_s5, 5 * n),   MS__WK(f->t_S9, 9 * n),   MS__WK(f->t_vel, 3 * n),
+      MS__WK(f->t_rot, 3 * n),  MS__WK(f->u_force, 3 * n), MS__WK(f->u_torque, 3 * n)};
+  if (ms__wksp_reserve(&f->wk, items, sizeof items / sizeof items[0]) != MS_OK) {
     ms_fluid_destroy(f);
     return MS_ERR_NOMEM;
   }
