@@ -85,6 +85,7 @@ void ms_stepper_destroy(ms_stepper *s) {
   ms__mag_destroy(s->rhs.mag);
   if (s->rhs.mag_solo)
     for (size_t k = 0; k < s->scene.nswim; k++) ms__mag_destroy(s->rhs.mag_solo[k]);
+  free(s->snapshot);
   ms__wksp_release(&s->wk);
   ms__scene_release(&s->scene);
   free(s);
