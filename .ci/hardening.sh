@@ -46,7 +46,9 @@ tidy_baseline=(
   "include/magswim/status.h bugprone-macro-parentheses"
   # `malloc(n * sizeof *p)` for p = s->swimmers (ms_swimmer **): sizeof of a
   # pointer is intended; clang-tidy 14 has no option to spare this idiom
-  "lib/stepper.c bugprone-sizeof-expression"
+  "lib/stepper_scene.c bugprone-sizeof-expression"
+  # the same idiom for rhs->mag_solo (ms__mag **) in the workspace table
+  "lib/stepper_handle.c bugprone-sizeof-expression"
 )
 
 # cppcheck false positives, by id and file; each argued.
