@@ -12,7 +12,7 @@ unit_tests = ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernel
               'fcm_unbounded', 'fcm_levels', 'farfield', 'stepper', 'farfield_swimmer',
               'fluid_messages', 'pair', 'parallel', 'units', 'reliability', 'fcm_wall',
               'fcm_far', 'mag_far', 'near_pairs', 'mobility', 'jacobian', 'newton']
-unit_tests += ['trajectory']
+unit_tests += ['trajectory', 'number_text']
 slow_tests = []
 if ms_have_spectral
   unit_tests += ['fcm_spectral']
