@@ -9,9 +9,12 @@
  * prints each variant's fastest round in CPU seconds and its ratio to the
  * fastest plain round. Inside the recorded runs it also times the writer's
  * own share directly: the wall time of ms_trajectory_advance minus the
- * stepper's own (ms_profile.total), over the wall time of the run.
+ * stepper's own (ms_profile.total), over the wall time of the run. Then it
+ * times single frames (CPU seconds of ms_trajectory_write, C frames each
+ * after a step) and prints the share that the frames of a period would
+ * take of the fastest plain period.
  *
- *   bench_trajectory [--periods=P] [--rounds=R] [--frames=F] [--dir=DIR]
+ *   bench_trajectory [--periods=P] [--rounds=R] [--frames=F] [--cost-frames=C] [--dir=DIR]
  *
  * The files go to DIR (default: a fresh directory under TMPDIR or /tmp,
  * removed at the end). */
@@ -32,9 +35,19 @@ typedef struct result {
 enum { PLAIN, FILES, FIELDS, NVAR };
 static const char *const var_name[NVAR] = {"plain", "files", "fields"};
 
+/* the stepper's tolerance: the library's default unless --tol is given */
+static double step_tol = -1;
+
+static void config(ex_config *c) {
+  ex_config_default(c);
+  ms_stepper_params sp;
+  ms_stepper_params_default(&sp);
+  c->tol = step_tol >= 0 ? step_tol : sp.tol;
+}
+
 static int run(int var, int periods, int frames, const char *dir, result *r) {
   ex_config c;
-  ex_config_default(&c);
+  config(&c);
   ex_sim s;
   if (ex_sim_create(&c, &s) != MS_OK) return 1;
   ms_trajectory *w = NULL;
@@ -76,8 +89,47 @@ static int run(int var, int periods, int frames, const char *dir, result *r) {
   return 0;
 }
 
+/* CPU seconds of one ms_trajectory_write, the mean over n frames, each
+ * after one step of the stepper (the steps are not timed): the writer's
+ * cost per frame, files and system calls included, without the scatter of
+ * whole runs. */
+static int frame_cost(int var, int n, const char *dir, double *per_frame) {
+  ex_config c;
+  config(&c);
+  ex_sim s;
+  if (ex_sim_create(&c, &s) != MS_OK) return 1;
+  char path[600];
+  snprintf(path, sizeof path, "%s/cost_%s", dir, var_name[var]);
+  ms_trajectory_params p;
+  ms_trajectory_params_default(&p);
+  p.interval = s.T; /* the schedule is not used: frames are written by hand */
+  if (var == FIELDS) p.fields = MS_TRAJ_MOMENTS | MS_TRAJ_FORCES | MS_TRAJ_VELOCITIES;
+  char msg[256];
+  ms_trajectory *w = NULL;
+  if (ms_trajectory_create(&p, s.st, path, &w, msg, sizeof msg) != MS_OK) {
+    fprintf(stderr, "bench_trajectory: %s\n", msg);
+    ex_sim_destroy(&s);
+    return 1;
+  }
+  double cpu = 0.0;
+  ms_status st = MS_OK;
+  for (int k = 0; k < n && st == MS_OK; k++) {
+    st = ms_stepper_step(s.st);
+    if (st != MS_OK) break;
+    double c0 = ex_cpu();
+    st = ms_trajectory_write(w);
+    cpu += ex_cpu() - c0;
+  }
+  if (st != MS_OK)
+    fprintf(stderr, "bench_trajectory: frame cost: %s\n", ms_trajectory_last_error(w));
+  ms_trajectory_destroy(w);
+  ex_sim_destroy(&s);
+  *per_frame = cpu / n;
+  return st != MS_OK;
+}
+
 int main(int argc, char **argv) {
-  int periods = 1, rounds = 3, frames = 20;
+  int periods = 1, rounds = 3, frames = 20, cost_frames = 200;
   const char *dir = NULL;
   const ex_opt opts[] = {
       {"periods", EX_INT, &periods, .help = "field periods per run", .min = 1,
@@ -86,6 +138,10 @@ int main(int argc, char **argv) {
        .bounds = EX_GE_MIN},
       {"frames", EX_INT, &frames, .help = "frames per field period", .min = 1,
        .bounds = EX_GE_MIN},
+      {"tol", EX_DOUBLE, &step_tol, .help = "adaptive step tolerance; 0: fixed steps of T/1000",
+       .min = 0, .bounds = EX_GE_MIN, .deflt = "the library's default"},
+      {"cost-frames", EX_INT, &cost_frames, .help = "frames written per round to time a frame",
+       .min = 1, .bounds = EX_GE_MIN},
       {"dir", EX_STRING, &dir, .arg = "DIR", .help = "directory for the files",
        .deflt = "a fresh one under TMPDIR, removed"},
       EX_OPT_END};
@@ -104,7 +160,10 @@ int main(int argc, char **argv) {
       return 1;
     }
   }
-  printf("scene = paper's swimmer, planar, full FCM, unbounded, default stepper\n");
+  ex_config shown;
+  config(&shown);
+  printf("scene = paper's swimmer, planar, full FCM, unbounded, implicit stepper\n");
+  printf("tol = %g%s\n", shown.tol, shown.tol > 0 ? "" : " (fixed steps)");
   printf("periods = %d\nrounds = %d\nframes_per_period = %d\n", periods, rounds, frames);
   result best[NVAR];
   double share[NVAR] = {0, 0, 0};
@@ -126,10 +185,25 @@ int main(int argc, char **argv) {
       if (r.cpu < best[v].cpu) best[v] = r;
     }
   }
+  /* the writer's cost per frame, alternated like the runs; the share is
+   * that of the frames of one period (frames + 1 with frame 0) in the
+   * fastest plain period */
+  double cost[NVAR] = {0, INFINITY, INFINITY};
+  for (int k = 0; k < rounds; k++) {
+    for (int j = 0; j < 2; j++) {
+      int v = (k + j) % 2 ? FIELDS : FILES;
+      double pf;
+      if (frame_cost(v, cost_frames, dir, &pf)) return 1;
+      if (pf < cost[v]) cost[v] = pf;
+    }
+  }
   for (int v = 0; v < NVAR; v++) {
     printf("%s: best_cpu = %.3f s ratio = %.4f", var_name[v], best[v].cpu,
            best[v].cpu / best[PLAIN].cpu);
-    if (v != PLAIN) printf(" max_writer_share = %.3f %%", 100 * share[v]);
+    if (v != PLAIN)
+      printf(" max_writer_share = %.3f %% frame_cpu = %.1f us frames_share = %.3f %%",
+             100 * share[v], 1e6 * cost[v],
+             100 * cost[v] * (frames * periods + 1) / best[PLAIN].cpu);
     printf("\n");
   }
   if (own_dir) {

@@ -105,7 +105,14 @@ static int scaled(uint64_t m, int q, int k, ms__u128 *N) {
 
 size_t ms__g17(double x, char *out) {
   double ax = fabs(x);
-  if (!(ax >= 1e-6 && ax < 1e17)) return g17_printf(x, out); /* and 0, inf, nan */
+  if (ax == 0) { /* "0" or "-0": a good part of a frame (axes, planar runs) */
+    size_t n = 0;
+    if (signbit(x)) out[n++] = '-';
+    out[n++] = '0';
+    out[n] = '\0';
+    return n;
+  }
+  if (!(ax >= 1e-6 && ax < 1e17)) return g17_printf(x, out); /* and inf, nan */
   uint64_t bits;
   memcpy(&bits, &x, sizeof bits);
   const int bexp = (int)((bits >> 52) & 0x7ff); /* normal here: ax >= 1e-6 */

@@ -4,6 +4,7 @@
 #include "trajectory_internal.h"
 
 #include "elastica.h"
+#include "number_text.h"
 #include "fluid_internal.h"
 #include "stepper_internal.h"
 
@@ -141,6 +142,40 @@ void ms__traj_printf(ms_trajectory *w, const char *fmt, ...) {
     w->text_over = 1;
   else
     w->text_len += (size_t)n;
+}
+
+void ms__traj_put(ms_trajectory *w, const char *s, size_t n) {
+  if (w->text_cap - w->text_len <= n) {
+    w->text_over = 1;
+    return;
+  }
+  memcpy(w->text + w->text_len, s, n);
+  w->text_len += n;
+  w->text[w->text_len] = '\0';
+}
+
+void ms__traj_g17(ms_trajectory *w, char lead, double x) {
+  /* room for the lead, the longest number and ms__g17's NUL */
+  if (w->text_cap - w->text_len < MS__G17_LEN + 1) {
+    w->text_over = 1;
+    return;
+  }
+  char *out = w->text + w->text_len;
+  if (lead) *out++ = lead;
+  w->text_len = (size_t)(out - w->text) + ms__g17(x, out);
+}
+
+void ms__traj_int(ms_trajectory *w, char lead, int64_t v) {
+  if (w->text_cap - w->text_len < 24) { /* lead, sign, 20 digits, NUL */
+    w->text_over = 1;
+    return;
+  }
+  char *out = w->text + w->text_len;
+  if (lead) *out++ = lead;
+  if (v < 0) *out++ = '-';
+  out += ms__u64_text(v < 0 ? 0 - (uint64_t)v : (uint64_t)v, out);
+  *out = '\0';
+  w->text_len = (size_t)(out - w->text);
 }
 
 ms_status ms__traj_put_text(ms_trajectory *w, FILE *f, long off, const char *name) {

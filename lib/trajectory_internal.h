@@ -62,6 +62,14 @@ void ms__traj_printf(ms_trajectory *w, const char *fmt, ...)
 #endif
     ;
 
+/* Append to w->text without printf (which dominated a frame's cost): the
+ * n bytes of s; a double as printf's "%.17g" writes it (so a reader gets
+ * the same double back); an integer in decimal. A nonzero lead character
+ * goes before the number. Each sets text_over instead of overflowing. */
+void ms__traj_put(ms_trajectory *w, const char *s, size_t n);
+void ms__traj_g17(ms_trajectory *w, char lead, double x);
+void ms__traj_int(ms_trajectory *w, char lead, int64_t v);
+
 /* Writes w->text to f at offset off with one call and empties it; on
  * failure cuts f back to off and fails with MS_ERR_IO naming the file. */
 ms_status ms__traj_put_text(ms_trajectory *w, FILE *f, long off, const char *name);

@@ -36,14 +36,20 @@ static void vec_array(ms_trajectory *w, const char *name, const double *v, size_
   open_array(w, "Float64", name, 3);
   for (size_t i = 0; i < w->np; i++) {
     const double *x = v + stride * i;
-    ms__traj_printf(w, "%.17g %.17g %.17g\n", x[0], x[1], x[2]);
+    ms__traj_g17(w, 0, x[0]);
+    ms__traj_g17(w, ' ', x[1]);
+    ms__traj_g17(w, ' ', x[2]);
+    ms__traj_put(w, "\n", 1);
   }
   ms__traj_printf(w, "</DataArray>\n");
 }
 
 static void int_array(ms_trajectory *w, const char *name, const int *v) {
   open_array(w, "Int32", name, 1);
-  for (size_t i = 0; i < w->np; i++) ms__traj_printf(w, "%d\n", v[i]);
+  for (size_t i = 0; i < w->np; i++) {
+    ms__traj_int(w, 0, v[i]);
+    ms__traj_put(w, "\n", 1);
+  }
   ms__traj_printf(w, "</DataArray>\n");
 }
 
@@ -63,7 +69,10 @@ static void compose_vtp(ms_trajectory *w) {
                      "<PointData Scalars=\"radius\" Vectors=\"axis_t\">\n",
                   np, np, nl);
   open_array(w, "Float64", "radius", 1);
-  for (size_t i = 0; i < np; i++) ms__traj_printf(w, "%.17g\n", w->radius[i]);
+  for (size_t i = 0; i < np; i++) {
+    ms__traj_g17(w, 0, w->radius[i]);
+    ms__traj_put(w, "\n", 1);
+  }
   ms__traj_printf(w, "</DataArray>\n");
   int_array(w, "swimmer", w->swimmer);
   int_array(w, "particle", w->index);
@@ -77,16 +86,29 @@ static void compose_vtp(ms_trajectory *w) {
   vec_array(w, "Points", w->pos, 3);
   ms__traj_printf(w, "</Points>\n<Verts>\n");
   open_array(w, "Int64", "connectivity", 1);
-  for (size_t i = 0; i < np; i++) ms__traj_printf(w, "%zu\n", i);
+  for (size_t i = 0; i < np; i++) {
+    ms__traj_int(w, 0, (int64_t)i);
+    ms__traj_put(w, "\n", 1);
+  }
   ms__traj_printf(w, "</DataArray>\n");
   open_array(w, "Int64", "offsets", 1);
-  for (size_t i = 0; i < np; i++) ms__traj_printf(w, "%zu\n", i + 1);
+  for (size_t i = 0; i < np; i++) {
+    ms__traj_int(w, 0, (int64_t)i + 1);
+    ms__traj_put(w, "\n", 1);
+  }
   ms__traj_printf(w, "</DataArray>\n</Verts>\n<Lines>\n");
   open_array(w, "Int64", "connectivity", 1);
-  for (size_t l = 0; l < nl; l++) ms__traj_printf(w, "%zu %zu\n", w->link_i[l], w->link_j[l]);
+  for (size_t l = 0; l < nl; l++) {
+    ms__traj_int(w, 0, (int64_t)w->link_i[l]);
+    ms__traj_int(w, ' ', (int64_t)w->link_j[l]);
+    ms__traj_put(w, "\n", 1);
+  }
   ms__traj_printf(w, "</DataArray>\n");
   open_array(w, "Int64", "offsets", 1);
-  for (size_t l = 0; l < nl; l++) ms__traj_printf(w, "%zu\n", 2 * (l + 1));
+  for (size_t l = 0; l < nl; l++) {
+    ms__traj_int(w, 0, 2 * ((int64_t)l + 1));
+    ms__traj_put(w, "\n", 1);
+  }
   ms__traj_printf(w, "</DataArray>\n</Lines>\n</Piece>\n</PolyData>\n</VTKFile>\n");
 }
 

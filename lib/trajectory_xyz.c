@@ -17,7 +17,7 @@ ms_status ms__traj_xyz_open(ms_trajectory *w) {
 }
 
 static void put_vec(ms_trajectory *w, const double *v) {
-  ms__traj_printf(w, " %.17g %.17g %.17g", v[0], v[1], v[2]);
+  for (int c = 0; c < 3; c++) ms__traj_g17(w, ' ', v[c]);
 }
 
 ms_status ms__traj_xyz_frame(ms_trajectory *w) {
@@ -32,14 +32,17 @@ ms_status ms__traj_xyz_frame(ms_trajectory *w) {
                   ":axis_t:R:3:axis_p:R:3:axis_q:R:3",
                   w->t);
   for (size_t k = 0; k < nextra; k++) ms__traj_printf(w, ":%s:R:3", extra[k].name);
-  ms__traj_printf(w, "\n");
+  ms__traj_put(w, "\n", 1);
+  /* the particle lines, most of the text, without printf */
   for (size_t i = 0; i < w->np; i++) {
-    ms__traj_printf(w, "%s", w->sphere[i] ? "S" : "B");
+    ms__traj_put(w, w->sphere[i] ? "S" : "B", 1);
     put_vec(w, w->pos + 3 * i);
-    ms__traj_printf(w, " %.17g %d %d", w->radius[i], w->swimmer[i], w->index[i]);
+    ms__traj_g17(w, ' ', w->radius[i]);
+    ms__traj_int(w, ' ', w->swimmer[i]);
+    ms__traj_int(w, ' ', w->index[i]);
     for (int r = 0; r < 3; r++) put_vec(w, w->axes + 9 * i + 3 * r);
     for (size_t k = 0; k < nextra; k++) put_vec(w, extra[k].data + 3 * i);
-    ms__traj_printf(w, "\n");
+    ms__traj_put(w, "\n", 1);
   }
   ms_status st = ms__traj_put_text(w, w->xyz, w->xyz_end, ms__traj_name(w, ".xyz"));
   if (st == MS_OK) w->xyz_end = ftell(w->xyz);
