@@ -54,6 +54,12 @@ BAD = [
     ("fig8_no_magnetic", ["--level=bogus"], "'bogus'"),
     ("fig9_planar_dipole", ["--samples=7"], "'7'"),
     ("fig10_rotating_dipole", ["stray"], "'stray'"),
+    ("suspension", ["--swimmers=0"], "--swimmers"),
+    ("suspension", ["--density=-1"], "--density"),
+    ("suspension", ["--spread=200"], "--spread"),
+    ("suspension", ["--samples=2"], "--samples"),
+    ("suspension", ["--region=cube"], "'cube'"),
+    ("suspension", ["--backend=periodic"], "--region=box"),
 ]
 
 # A refusal is immediate; a run that started would take minutes. The bound

@@ -38,7 +38,7 @@ test('threads', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout
 # The examples' support library: its sweeps and option parser, linked, and
 # the programs' command lines run for real.
 if get_option('examples')
-  foreach t : ['sweep', 'options']
+  foreach t : ['sweep', 'options', 'suspension']
     exe = executable('test_' + t, 'test_' + t + '.c',
                      dependencies : [ex_support_dep] + test_deps)
     test(t, exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)

@@ -1,0 +1,88 @@
+# A suspension of swimmers period by period (examples/suspension; the columns
+# are described in docs/suspension.md). One or more runs overlaid:
+#   gnuplot -e "csv='a.csv b.csv'; labels='dilute dense'; png='out.png'" \
+#     docs/figures/suspension_order.gp
+# csv: space-separated CSV files; labels: one word per file (underscores
+# print as spaces); title: the chart's heading.
+if (!exists("csv")) csv = 'suspension.csv'
+if (!exists("labels")) labels = ''
+if (!exists("png")) png = 'suspension_order.png'
+if (!exists("title")) title = 'Suspension of magnetic swimmers (Mn = 10, Sp = 3, h_0 = 1, N = 15, R = 6a)'
+n = words(csv)
+label(i) = (words(labels) >= i) ? system("echo '" . word(labels, i) . "' | tr _ ' '") : word(csv, i)
+set datafile separator ','
+set datafile columnheaders
+set datafile missing 'nan'
+colour(i) = word('#1f77b4 #d62728 #2ca02c #9467bd #ff7f0e #17becf', (i - 1) % 6 + 1)
+t = '(column("t_over_T"))'
+r2d = 180 / pi
+
+set terminal pngcairo size 1300,1500 font ',11'
+set output png
+set multiplot layout 4,2 title title
+set grid
+set key bottom right
+set xlabel 't / T (field periods)'
+
+set title '(a) orientational order of the mean body axes'
+set ylabel 'order parameter'
+set yrange [*:1.002]
+plot for [i=1:n] word(csv, i) using @t:"polar" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i) . ': polar |<b>|', \
+     for [i=1:n] word(csv, i) using @t:"nematic" w l dt 2 lw 1.5 lc rgb colour(i) t label(i) . ': nematic S'
+
+set title '(b) tilt of the suspension''s mean axis from the field axis -x'
+set ylabel 'tilt (degrees)'
+set yrange [0:*]
+set key top right
+plot for [i=1:n] word(csv, i) using @t:"tilt_deg" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i)
+
+set title '(c) speed along the own axis, over the isolated swimmer''s'
+set ylabel 'U / U_{isolated}'
+set yrange [*:*]
+set key bottom right
+plot for [i=1:n] word(csv, i) using @t:(column("U_mean") / column("U_iso")) w lp pt 7 ps 0.5 lc rgb colour(i) t label(i) . ': mean', \
+     for [i=1:n] word(csv, i) using @t:(column("U_min") / column("U_iso")) w l dt 3 lc rgb colour(i) t label(i) . ': slowest, fastest', \
+     for [i=1:n] word(csv, i) using @t:(column("U_max") / column("U_iso")) w l dt 3 lc rgb colour(i) notitle, \
+     1 lc rgb '#888888' dt 2 t 'isolated swimmer'
+
+set title '(d) spread of the speeds and sideways drift, over U_{isolated}'
+set ylabel 'speed / U_{isolated}'
+set logscale y
+set format y '10^{%T}'
+set key top right
+plot for [i=1:n] word(csv, i) using @t:(column("U_std") / column("U_iso")) w lp pt 7 ps 0.5 lc rgb colour(i) t label(i) . ': std of U', \
+     for [i=1:n] word(csv, i) using @t:(column("drift_mean") / column("U_iso")) w l dt 2 lw 1.5 lc rgb colour(i) t label(i) . ': mean sideways drift', \
+     for [i=1:n] word(csv, i) using @t:(sqrt(column("centroid_vy")**2 + column("centroid_vz")**2) / column("U_iso")) w l dt 3 lw 1.5 lc rgb colour(i) t label(i) . ': drift of the centroid', \
+     word(csv, 1) using @t:(column("drift_iso") / column("U_iso")) w l lc rgb '#888888' dt 2 t 'isolated swimmer''s drift'
+unset logscale y
+unset format y
+
+set title '(e) tail beat amplitude over the isolated swimmer''s'
+set ylabel 'A / A_{isolated}'
+set key bottom right
+plot for [i=1:n] word(csv, i) using @t:"beat_ratio_mean" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i) . ': mean', \
+     for [i=1:n] word(csv, i) using @t:"beat_ratio_min" w l dt 3 lc rgb colour(i) t label(i) . ': smallest, largest', \
+     for [i=1:n] word(csv, i) using @t:"beat_ratio_max" w l dt 3 lc rgb colour(i) notitle, \
+     1 lc rgb '#888888' dt 2 t 'isolated swimmer'
+
+set title '(f) spread of the beat phases (rms phase difference)'
+set ylabel 'degrees'
+set logscale y
+set key top right
+# for small differences 1 - <cos dphi> = <dphi^2> / 2
+plot for [i=1:n] word(csv, i) using @t:(column("dphi_rms") * r2d) w lp pt 7 ps 0.5 lc rgb colour(i) t label(i) . ': against the isolated swimmer', \
+     for [i=1:n] word(csv, i) using @t:(sqrt(2 * (1 - column("lock_nb"))) * r2d) w l dt 2 lw 1.5 lc rgb colour(i) t label(i) . ': neighbour pairs', \
+     for [i=1:n] word(csv, i) using @t:(sqrt(2 * (1 - column("lock_all"))) * r2d) w l dt 3 lw 1.5 lc rgb colour(i) t label(i) . ': all pairs'
+unset logscale y
+
+set title '(g) structure: mean nearest-neighbour distance and radius of gyration'
+set ylabel 'distance / L'
+set key top right
+plot for [i=1:n] word(csv, i) using @t:"nn_mean" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i) . ': nearest neighbour', \
+     for [i=1:n] word(csv, i) using @t:"rg" w l dt 2 lw 1.5 lc rgb colour(i) t label(i) . ': radius of gyration'
+
+set title '(h) closest approach: smallest surface gap between two swimmers'
+set ylabel 'gap / a'
+set yrange [0:*]
+plot for [i=1:n] word(csv, i) using @t:"min_gap" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i)
+unset multiplot
