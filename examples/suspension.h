@@ -154,7 +154,8 @@ typedef struct susp_options {
   int check_periods; /* periods of each swimmer's lone motion the placement checks [2] */
   int samples;       /* equally spaced states per period for the means and the beat [16] */
   int frames;        /* trajectory frames per period (0: none) [1] */
-  int vtp;           /* also VTK PolyData frames */
+  const char *trajectory; /* its file: the formats from the name (ex_output_formats);
+                           * NULL: PREFIX.xyz */
   int coupling;      /* magnetic forces between swimmers [1] */
   double neighbour;  /* neighbour distance for the phase locking, in L [1.5] */
   int snapshot_every; /* periods between snapshots (0: the start and the end) [10] */
@@ -176,6 +177,13 @@ int susp_lone_paths(const ms_swimmer_params *sp, const ms_field *field, const ms
                     size_t n, int same, const double *times, size_t nsamp, int quiet,
                     double *x);
 
+/* The times at which the placement compares the lone paths over `periods`
+ * periods of length T from t = 0: 512 samples in the first period (the
+ * straight start's fold) and 128 in each later one, both ends included;
+ * susp_check_samples(periods) of them. */
+size_t susp_check_samples(int periods);
+void susp_check_times(double T, int periods, double *times);
+
 /* Parses suspension's command line into o (defaults first): EX_CLI_RUN,
  * EX_CLI_DONE or EX_CLI_BAD (message printed). */
 int susp_parse(int argc, char **argv, susp_options *o);
@@ -191,8 +199,8 @@ typedef struct susp_summary {
 } susp_summary;
 
 /* Builds the scene and runs it: PREFIX.csv (one row per period, and the
- * start as period 0), PREFIX_snapshots.csv, the trajectory PREFIX.xyz (and
- * .pvd/.vtp) and, with checkpoint, PREFIX.ckpt and PREFIX_isolated.ckpt.
+ * start as period 0), PREFIX_snapshots.csv, the trajectory (o->trajectory)
+ * and, with checkpoint, PREFIX.ckpt and PREFIX_isolated.ckpt.
  * Returns 0, or 1 with the reason on stderr (the files keep every finished
  * period). */
 int susp_run(const susp_options *o, susp_summary *sum);

@@ -56,6 +56,22 @@ done:
   return rc;
 }
 
+/* The straight start's fold is fast: 512 samples in the first period and
+ * 128 in each later one keep every particle's move between two samples
+ * below the default gap's half (tests/test_suspension.c). */
+enum { FIRST_SAMPLES = 512, LATER_SAMPLES = 128 };
+
+size_t susp_check_samples(int periods) {
+  return FIRST_SAMPLES + (size_t)(periods - 1) * LATER_SAMPLES + 1;
+}
+
+void susp_check_times(double T, int periods, double *times) {
+  const size_t n = susp_check_samples(periods);
+  for (size_t q = 0; q < n; q++)
+    times[q] = q <= FIRST_SAMPLES ? (double)q * (T / FIRST_SAMPLES)
+                                  : T + (double)(q - FIRST_SAMPLES) * (T / LATER_SAMPLES);
+}
+
 int susp_lone_paths(const ms_swimmer_params *sp, const ms_field *field, const ms_fluid_params *qp,
                     const ms_stepper_params *tp, const double *along, const double *axes,
                     size_t n, int same, const double *times, size_t nsamp, int quiet,

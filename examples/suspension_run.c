@@ -122,12 +122,7 @@ static int scene_create(const susp_options *o, scene *s) {
   ms_stepper_params_default(&tp);
   tp.tol = c->tol;
   tp.magnetic_cross_coupling = o->coupling;
-  /* contacts are judged along each swimmer's lone motion over the first
-   * periods, the straight start's fold included: 512 samples in the first
-   * period and 128 in each later one keep every particle's move between two
-   * samples below 0.76a (measured, both fields, docs/suspension.md), so a
-   * gap of 2a at the samples leaves no contact between them */
-  const size_t first = 512, per = 128, nsamp = first + (size_t)(o->check_periods - 1) * per + 1;
+  const size_t nsamp = susp_check_samples(o->check_periods);
   double *x = malloc(3 * s->np * nsamp * s->ns * sizeof(double));
   double *times = malloc(nsamp * sizeof(double));
   if (!x || !times) {
@@ -135,9 +130,7 @@ static int scene_create(const susp_options *o, scene *s) {
     free(times);
     return fail("memory", MS_ERR_NOMEM, "");
   }
-  for (size_t q = 0; q < nsamp; q++)
-    times[q] = q <= first ? (double)q * (s->T / (double)first)
-                          : s->T + (double)(q - first) * (s->T / (double)per);
+  susp_check_times(s->T, o->check_periods, times);
   int bad = susp_lone_paths(&s->sp, s->field, &qp, &tp, s->along, s->axis0, s->ns,
                             o->layout.spread == 0, times, nsamp, o->quiet, x);
   free(times);
@@ -489,13 +482,41 @@ static int write_checkpoints(scene *s, const char *ck, const char *ck_iso) {
   return 0;
 }
 
+/* The trajectory writer on the suspension's stepper; a resumed run's file
+ * is named FILE_from<period>, its ending kept. */
+static int open_trajectory(const susp_options *o, scene *s, int p0) {
+  char path[4200], base[4200];
+  if (o->trajectory)
+    snprintf(base, sizeof base, "%s", o->trajectory);
+  else
+    snprintf(base, sizeof base, "%s.xyz", o->out);
+  ms_trajectory_params tp;
+  ms_trajectory_params_default(&tp);
+  tp.formats = ex_output_formats(base);
+  tp.interval = s->T / o->frames;
+  size_t n = strlen(base);
+  const char *end = "";
+  if (tp.formats != (MS_TRAJ_XYZ | MS_TRAJ_VTP) && n >= 4) {
+    end = o->trajectory ? o->trajectory + n - 4 : ".xyz";
+    base[n - 4] = '\0';
+  }
+  if (p0)
+    snprintf(path, sizeof path, "%s_from%d%s", base, p0, end);
+  else
+    snprintf(path, sizeof path, "%s%s", base, end);
+  char msg[512];
+  ms_status st = ms_trajectory_create(&tp, s->st, path, &s->traj, msg, sizeof msg);
+  if (st != MS_OK) return fail("trajectory", st, msg);
+  return 0;
+}
+
 int susp_run(const susp_options *o, susp_summary *sum) {
   double cpu0 = ex_cpu();
   *sum = (susp_summary){.min_gap = INFINITY};
   scene s;
   int rc = 1, p0 = 0;
   FILE *csv = NULL, *snap = NULL;
-  char path_csv[4200], path_snap[4200], ck[4200], ck_iso[4200], traj[4200];
+  char path_csv[4200], path_snap[4200], ck[4200], ck_iso[4200];
   snprintf(path_csv, sizeof path_csv, "%s.csv", o->out);
   snprintf(path_snap, sizeof path_snap, "%s_snapshots.csv", o->out);
   snprintf(ck, sizeof ck, "%s.ckpt", o->out);
@@ -514,22 +535,7 @@ int susp_run(const susp_options *o, susp_summary *sum) {
     fprintf(stderr, "suspension: cannot write %s\n", csv ? path_snap : path_csv);
     goto done;
   }
-  if (o->frames > 0) {
-    ms_trajectory_params tp;
-    ms_trajectory_params_default(&tp);
-    tp.formats = MS_TRAJ_XYZ | (o->vtp ? MS_TRAJ_VTP : 0u);
-    tp.interval = s.T / o->frames;
-    if (p0)
-      snprintf(traj, sizeof traj, "%s_from%d", o->out, p0);
-    else
-      snprintf(traj, sizeof traj, "%s", o->out);
-    char msg[512];
-    ms_status st = ms_trajectory_create(&tp, s.st, traj, &s.traj, msg, sizeof msg);
-    if (st != MS_OK) {
-      fail("trajectory", st, msg);
-      goto done;
-    }
-  }
+  if (o->frames > 0 && open_trajectory(o, &s, p0)) goto done;
   read_ends(&s, 1);
   if (p0 == 0) {
     fprintf(csv, "%s\n", csv_header);

@@ -139,6 +139,17 @@ static void test_beat_planar(void **state) {
   susp_beat(MS_FIELD_PLANAR, dp, dq, t, K, omega, &amp, &ph);
   assert_close(amp, A, 1e-13, 0);
   assert_close(susp_wrap_angle(ph - phi), 0, 0, 1e-13);
+  /* the same signal delayed by tau, x(t - tau): the same amplitude, the
+   * phase behind by omega tau (a swimmer beating late by tau) */
+  const double tau = 0.37 * T;
+  for (int k = 0; k < K; k++) {
+    double w = omega * (t[k] - tau);
+    dp[k] = A * cos(w + phi) + 31.0 + 0.3 * A * cos(2 * w + 1) + 0.1 * A * sin(3 * w);
+  }
+  double amp2, ph2;
+  susp_beat(MS_FIELD_PLANAR, dp, dq, t, K, omega, &amp2, &ph2);
+  assert_close(amp2, amp, 1e-13, 0);
+  assert_close(susp_wrap_angle(ph2 - ph + omega * tau), 0, 0, 1e-13);
 }
 
 /* A free end circling the axis in the sense of the field (26), with a
@@ -339,6 +350,71 @@ static void test_min_gap(void **state) {
   assert_close(susp_min_gap(pos, 2, NP, radii, along[0], 30), 10 - 12, 1e-14, 0);
 }
 
+/* The placement judges contacts at its samples of the lone motion
+ * (susp_check_times); in between, a particle stays near where it was if
+ * no particle moves more than half the default gap (1a) between two
+ * samples: two particles each closing less than 1a cannot close a gap of
+ * 2a. Both fields, the straight start's fold and a later period, at the
+ * forces level (the cheapest; the other levels beat alike to a few per
+ * cent, docs/choosing.md). */
+static void test_check_samples_resolve_the_motion(void **state) {
+  (void)state;
+  susp_options o;
+  char a0[] = "suspension";
+  char *argv[] = {a0, NULL};
+  assert_int_equal(susp_parse(1, argv, &o), EX_CLI_RUN);
+  const double gap = o.layout.gap;
+  for (int f = 0; f < 2; f++) {
+    ms_dimensionless d;
+    ms_dimensionless_default(&d);
+    ms_swimmer_params sp;
+    ms_field_params fp;
+    ms_field_params_default(&fp);
+    fp.kind = f ? MS_FIELD_ROTATING : MS_FIELD_PLANAR;
+    assert_int_equal(ms_dimensionless_to_params(&d, &sp, &fp), MS_OK);
+    ms_field *field = NULL;
+    assert_int_equal(ms_field_create(&fp, &field), MS_OK);
+    ms_fluid_params qp;
+    ms_fluid_params_default(&qp);
+    qp.level = MS_FCM_FORCES;
+    ms_stepper_params tp;
+    ms_stepper_params_default(&tp);
+    const size_t np = (size_t)sp.n_beads + 1, n = susp_check_samples(o.check_periods);
+    double *times = malloc(n * sizeof(double)), *x = malloc(3 * np * n * sizeof(double));
+    double *along = malloc(np * sizeof(double));
+    assert_non_null(times);
+    assert_non_null(x);
+    assert_non_null(along);
+    susp_check_times(ms_field_period(field), o.check_periods, times);
+    assert_close(times[n - 1], o.check_periods * ms_field_period(field), 1e-15, 0);
+    /* the template as the program takes it: a placed straight swimmer */
+    ms_swimmer *sw = NULL;
+    assert_int_equal(ms_swimmer_create(&sp, &sw), MS_OK);
+    const double origin[3] = {0, 0, 0}, id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    assert_int_equal(ms_swimmer_place(sw, origin, id), MS_OK);
+    ms_swimmer_get_positions(sw, x, 3 * np);
+    ms_swimmer_destroy(sw);
+    for (size_t k = 0; k < np; k++) along[k] = -(x[3 * k] - 0.5 * (x[0] + x[3 * (np - 1)]));
+    const double axis[3] = {-1, 0, 0};
+    assert_int_equal(susp_lone_paths(&sp, field, &qp, &tp, along, axis, 1, 1, times, n, 1, x),
+                     0);
+    double worst = 0;
+    for (size_t q = 1; q < n; q++)
+      for (size_t k = 0; k < np; k++) {
+        const double *a = x + 3 * (np * (q - 1) + k), *b = x + 3 * (np * q + k);
+        worst = fmax(worst, sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
+                                 (b[2] - a[2]) * (b[2] - a[2])));
+      }
+    test_note("%s field: largest move between placement samples %.3f a\n",
+              f ? "rotating" : "planar", worst / sp.bead_radius);
+    assert_true(worst < gap / 2 * sp.bead_radius);
+    free(times);
+    free(x);
+    free(along);
+    ms_field_destroy(field);
+  }
+}
+
 /* ---- runs of the whole loop ---- */
 
 typedef struct rundir {
@@ -411,6 +487,21 @@ static void test_one_swimmer_is_the_isolated_one(void **state) {
   assert_close(s.beat_ratio_mean, 1, 1e-3, 0);
   assert_true(s.dphi_rms < 1e-3);
   assert_true(s.U_iso > 0); /* towards the free end */
+  /* The isolated swimmer against the library's one-swimmer run of the
+   * other examples (ex_sim, swim's): the same swimmer, field and stepper,
+   * only the steps differ (the suspension lands on 16 sample times a
+   * period). Each U is then within its time error of the converged one,
+   * 3.5e-4 relative at the forces level and tol = 3e-5 (docs/choosing.md),
+   * so 1e-3 bounds their difference. The suspension measures along the
+   * mean axis, -x to second order in its wobble: no more than rounding. */
+  ex_sim one;
+  assert_int_equal(ex_sim_create(&o.c, &one), MS_OK);
+  one.quiet = 1;
+  double U1 = 0;
+  for (int p = 0; p < 2; p++) assert_int_equal(ex_sim_period(&one, &U1), MS_OK);
+  ex_sim_destroy(&one);
+  test_note("one-swimmer run: U %.9f\n", U1);
+  assert_close(s.U_iso, U1, 1e-3, 0);
   char csv[160], xyz[160];
   snprintf(csv, sizeof csv, "%s.csv", r->prefix);
   snprintf(xyz, sizeof xyz, "%s.xyz", r->prefix);
@@ -456,11 +547,19 @@ static void test_resume_is_the_straight_run(void **state) {
   o.out = b;
   o.periods = 1;
   o.checkpoint = 1;
+  char traj[160], traj_from[160];
+  snprintf(traj, sizeof traj, "%s/named.xyz", r->dir);
+  snprintf(traj_from, sizeof traj_from, "%s/named_from1.xyz", r->dir);
+  o.trajectory = traj;
   assert_int_equal(susp_run(&o, &s), 0);
   o.periods = 2;
   o.resume = 1;
   assert_int_equal(susp_run(&o, &s), 0);
   assert_int_equal(s.periods, 2);
+  /* --trajectory names the file; the resumed run's goes beside it. Frames
+   * of 3 swimmers of 16 particles start with the line "48". */
+  assert_int_equal(count_lines(traj, "48"), 3);      /* 0, T/2, T */
+  assert_int_equal(count_lines(traj_from, "48"), 3); /* T (its start), 3T/2, 2T */
   static char ta[16384], tb[16384];
   snprintf(ca, sizeof ca, "%s.csv", a);
   snprintf(cb, sizeof cb, "%s.csv", b);
@@ -488,6 +587,7 @@ int main(void) {
       cmocka_unit_test(test_place),
       cmocka_unit_test(test_place_along_paths),
       cmocka_unit_test(test_min_gap),
+      cmocka_unit_test(test_check_samples_resolve_the_motion),
       cmocka_unit_test_setup_teardown(test_one_swimmer_is_the_isolated_one, setup, teardown),
       cmocka_unit_test_setup_teardown(test_resume_is_the_straight_run, setup, teardown),
   };
