@@ -485,11 +485,13 @@ static int write_checkpoints(scene *s, const char *ck, const char *ck_iso) {
 /* The trajectory writer on the suspension's stepper; a resumed run's file
  * is named FILE_from<period>, its ending kept. */
 static int open_trajectory(const susp_options *o, scene *s, int p0) {
-  char path[4200], base[4200];
-  if (o->trajectory)
-    snprintf(base, sizeof base, "%s", o->trajectory);
-  else
-    snprintf(base, sizeof base, "%s.xyz", o->out);
+  char path[4200], base[4096];
+  int n_base = o->trajectory ? snprintf(base, sizeof base, "%s", o->trajectory)
+                             : snprintf(base, sizeof base, "%s.xyz", o->out);
+  if (n_base < 0 || (size_t)n_base >= sizeof base) {
+    fprintf(stderr, "suspension: the trajectory's file name is too long\n");
+    return 1;
+  }
   ms_trajectory_params tp;
   ms_trajectory_params_default(&tp);
   tp.formats = ex_output_formats(base);
