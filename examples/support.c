@@ -78,21 +78,26 @@ static ms_status make_dynamics(const ex_config *c, ex_sim *s, double t0) {
   return MS_OK;
 }
 
-ms_status ex_sim_create(const ex_config *c, ex_sim *s) {
-  *s = (ex_sim){0};
-  ex_default_threads_for((size_t)c->N + 1);
+ms_status ex_config_params(const ex_config *c, ms_swimmer_params *sp, ms_field_params *fp,
+                           double *L) {
   ms_dimensionless d;
   ms_dimensionless_default(&d);
   d.Mn = c->Mn;
   d.Sp = c->Sp;
   d.h0 = c->h0;
   d.n_beads = c->N;
-  s->L = c->N * (2 * d.bead_radius + d.link_length) - d.link_length;
-  d.R_over_L = c->R_over_L > 0 ? c->R_over_L : c->R * d.bead_radius / s->L;
-  ms_field_params_default(&s->fp);
-  s->fp.kind = c->field;
+  *L = c->N * (2 * d.bead_radius + d.link_length) - d.link_length;
+  d.R_over_L = c->R_over_L > 0 ? c->R_over_L : c->R * d.bead_radius / *L;
+  ms_field_params_default(fp);
+  fp->kind = c->field;
+  return ms_dimensionless_to_params(&d, sp, fp);
+}
+
+ms_status ex_sim_create(const ex_config *c, ex_sim *s) {
+  *s = (ex_sim){0};
+  ex_default_threads_for((size_t)c->N + 1);
   char msg[256] = "";
-  ms_status st = ms_dimensionless_to_params(&d, &s->sp, &s->fp);
+  ms_status st = ex_config_params(c, &s->sp, &s->fp, &s->L);
   if (st != MS_OK) return fail("parameters", st, "");
   st = ms_swimmer_create(&s->sp, &s->sw);
   if (st != MS_OK) {

@@ -35,6 +35,11 @@ typedef struct ex_config {
  * Mn = 10, Sp = 3, h0 = 1, N = 15, R = 6. */
 void ex_config_default(ex_config *c);
 
+/* The swimmer and the field of c (ms_dimensionless_to_params), and the
+ * filament length L (bead radii). */
+ms_status ex_config_params(const ex_config *c, ms_swimmer_params *sp, ms_field_params *fp,
+                           double *L);
+
 typedef struct ex_sim {
   ms_swimmer *sw;
   ms_field *field;

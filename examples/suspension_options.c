@@ -20,7 +20,9 @@ int susp_parse(int argc, char **argv, susp_options *o) {
                       .plot = 1};
   ex_config *c = &o->c;
   ex_config_default(c);
-  c->tol = 3e-5; /* the library's default (stepper.h) */
+  ms_stepper_params tp;
+  ms_stepper_params_default(&tp);
+  c->tol = tp.tol; /* the library's default */
   o->layout = (susp_layout){.n = 16, .density = 0.1, .region = SUSP_SPHERE, .gap = 2};
   int field = c->field, level = c->level, backend = c->backend, region = o->layout.region;
   int swimmers = (int)o->layout.n, seed = 1, no_plot = 0;

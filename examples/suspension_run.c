@@ -79,17 +79,7 @@ static int scene_create(const susp_options *o, scene *s) {
   const ex_config *c = &o->c;
   *s = (scene){.ns = o->layout.n, .K = o->samples};
   char msg[512] = "";
-  ms_dimensionless d;
-  ms_dimensionless_default(&d);
-  d.Mn = c->Mn;
-  d.Sp = c->Sp;
-  d.h0 = c->h0;
-  d.n_beads = c->N;
-  s->L = c->N * (2 * d.bead_radius + d.link_length) - d.link_length;
-  d.R_over_L = c->R * d.bead_radius / s->L;
-  ms_field_params_default(&s->fp);
-  s->fp.kind = c->field;
-  ms_status st = ms_dimensionless_to_params(&d, &s->sp, &s->fp);
+  ms_status st = ex_config_params(c, &s->sp, &s->fp, &s->L);
   if (st != MS_OK) return fail("parameters", st, "");
   s->np = (size_t)s->sp.n_beads + 1;
   s->omega = s->fp.omega;
