@@ -11,11 +11,15 @@
 #include <stdio.h>
 
 static int plot(const susp_options *o, const char *script, const char *what) {
-  char gp[4200], csv[4200], png[4200];
+  char gp[4200], csv[4200], png[4200], title[256];
   snprintf(gp, sizeof gp, "%s/%s", o->gp_dir, script);
   snprintf(csv, sizeof csv, "%s%s.csv", o->out, what[0] ? "_snapshots" : "");
   snprintf(png, sizeof png, "%s_%s.png", o->out, what[0] ? what : "order");
-  const ex_plot_var vars[] = {{"csv", csv, 0}, {"png", png, 0}, {NULL, NULL, 0}};
+  snprintf(title, sizeof title, "%zu swimmers, %s field, %g per L^3, %s level", o->layout.n,
+           o->c.field == MS_FIELD_ROTATING ? "rotating" : "planar", o->layout.density,
+           ex_level_name(o->c.level));
+  const ex_plot_var vars[] = {
+      {"csv", csv, 0}, {"png", png, 0}, {"title", title, 0}, {NULL, NULL, 0}};
   if (ex_plot("suspension", gp, vars) != 0) return 1;
   printf("png = %s\n", png);
   return 0;

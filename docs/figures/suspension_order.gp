@@ -23,6 +23,7 @@ set multiplot layout 4,2 title title
 set grid
 set key bottom right
 set xlabel 't / T (field periods)'
+set xrange [0:*]
 
 set title '(a) orientational order of the mean body axes'
 set ylabel 'order parameter'
@@ -77,7 +78,7 @@ unset logscale y
 
 set title '(g) structure: mean nearest-neighbour distance and radius of gyration'
 set ylabel 'distance / L'
-set key top right
+set key center right
 plot for [i=1:n] word(csv, i) using @t:"nn_mean" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i) . ': nearest neighbour', \
      for [i=1:n] word(csv, i) using @t:"rg" w l dt 2 lw 1.5 lc rgb colour(i) t label(i) . ': radius of gyration'
 

@@ -34,7 +34,7 @@ sphere(p, v) = (int(column(1)) == p && column(7) >= 1.5) ? v : NaN
 
 set terminal pngcairo size 1300,1200 font ',11'
 set output png
-set multiplot layout 2,2 title title . sprintf(' (lengths in L = %.1fa; swimming towards -x)', L)
+set multiplot layout 2,2 title title . sprintf("\nlengths in L = %.1fa; each swimmer one colour, its filament a line, its sphere a circle to scale; swimming towards -x", L)
 set size ratio -1
 set xrange [xlo:xhi]
 set yrange [lo:hi]
