@@ -1,18 +1,21 @@
 /* Benchmark of the trajectory writer (not a test): the paper's swimmer
  * (planar field, Mn = 10, Sp = 3, h0 = 1, N = 15, R = 6a, full FCM,
- * unbounded, the library's default stepper) run for P periods three ways,
- * each from the same straight start:
- *   plain   ms_stepper_advance, no output
+ * unbounded, the implicit stepper at the library's default tolerance or
+ * --tol) run for P periods four ways, each from the same straight start:
+ *   plain   ms_stepper_advance to the period's end, no output
+ *   stops   ms_stepper_advance to each frame time, nothing written (the
+ *           cost of landing on the frame times)
  *   files   ms_trajectory_advance, extended XYZ + VTP/PVD, 20 frames a period
  *   fields  the same with moments, forces and velocities in every frame
- * alternated round by round (plain, files, fields, then the reverse), and
+ * alternated round by round (in order, then the reverse), and
  * prints each variant's fastest round in CPU seconds and its ratio to the
  * fastest plain round. Inside the recorded runs it also times the writer's
  * own share directly: the wall time of ms_trajectory_advance minus the
  * stepper's own (ms_profile.total), over the wall time of the run. Then it
  * times single frames (CPU seconds of ms_trajectory_write, C frames each
- * after a step) and prints the share that the frames of a period would
- * take of the fastest plain period.
+ * after a step; both formats, XYZ alone, VTP alone, and with every field)
+ * and prints the share that the frames of a period would take of the
+ * fastest plain period.
  *
  *   bench_trajectory [--periods=P] [--rounds=R] [--frames=F] [--cost-frames=C] [--dir=DIR]
  *
@@ -32,8 +35,8 @@ typedef struct result {
   uint64_t steps, frames;
 } result;
 
-enum { PLAIN, FILES, FIELDS, NVAR };
-static const char *const var_name[NVAR] = {"plain", "files", "fields"};
+enum { PLAIN, STOPS, FILES, FIELDS, NVAR };
+static const char *const var_name[NVAR] = {"plain", "stops", "files", "fields"};
 
 /* the stepper's tolerance: the library's default unless --tol is given */
 static double step_tol = -1;
@@ -45,6 +48,9 @@ static void config(ex_config *c) {
   c->tol = step_tol >= 0 ? step_tol : sp.tol;
 }
 
+/* the variants that record */
+static int w_of(int var) { return var == FILES || var == FIELDS; }
+
 static int run(int var, int periods, int frames, const char *dir, result *r) {
   ex_config c;
   config(&c);
@@ -52,10 +58,13 @@ static int run(int var, int periods, int frames, const char *dir, result *r) {
   if (ex_sim_create(&c, &s) != MS_OK) return 1;
   ms_trajectory *w = NULL;
   char path[600];
-  snprintf(path, sizeof path, "%s/%s", dir, var_name[var]);
+  /* fresh names for every run, as a new run writes them: replacing the
+   * files of an earlier round costs the file system more */
+  static int serial = 0;
+  snprintf(path, sizeof path, "%s/%s_%d", dir, var_name[var], serial++);
   double c0 = ex_cpu(), w0 = ex_now();
   ms_status st = MS_OK;
-  if (var != PLAIN) {
+  if (var == FILES || var == FIELDS) {
     ms_trajectory_params p;
     ms_trajectory_params_default(&p);
     p.interval = s.T / frames;
@@ -68,8 +77,12 @@ static int run(int var, int periods, int frames, const char *dir, result *r) {
       return 1;
     }
   }
-  for (int k = 1; k <= periods && st == MS_OK; k++)
-    st = w ? ms_trajectory_advance(w, k * s.T) : ms_stepper_advance(s.st, k * s.T);
+  if (var == STOPS) /* the stepper lands on the frame times, nothing is written */
+    for (int j = 1; j <= periods * frames && st == MS_OK; j++)
+      st = ms_stepper_advance(s.st, j * (s.T / frames));
+  else
+    for (int k = 1; k <= periods && st == MS_OK; k++)
+      st = w ? ms_trajectory_advance(w, k * s.T) : ms_stepper_advance(s.st, k * s.T);
   r->cpu = ex_cpu() - c0;
   r->wall = ex_now() - w0;
   if (st != MS_OK) {
@@ -93,15 +106,17 @@ static int run(int var, int periods, int frames, const char *dir, result *r) {
  * after one step of the stepper (the steps are not timed): the writer's
  * cost per frame, files and system calls included, without the scatter of
  * whole runs. */
-static int frame_cost(int var, int n, const char *dir, double *per_frame) {
+static int frame_cost(int var, unsigned formats, int n, const char *dir, double *per_frame) {
   ex_config c;
   config(&c);
   ex_sim s;
   if (ex_sim_create(&c, &s) != MS_OK) return 1;
   char path[600];
-  snprintf(path, sizeof path, "%s/cost_%s", dir, var_name[var]);
+  static int serial = 0;
+  snprintf(path, sizeof path, "%s/cost_%s_%u_%d", dir, var_name[var], formats, serial++);
   ms_trajectory_params p;
   ms_trajectory_params_default(&p);
+  p.formats = formats;
   p.interval = s.T; /* the schedule is not used: frames are written by hand */
   if (var == FIELDS) p.fields = MS_TRAJ_MOMENTS | MS_TRAJ_FORCES | MS_TRAJ_VELOCITIES;
   char msg[256];
@@ -166,7 +181,7 @@ int main(int argc, char **argv) {
   printf("tol = %g%s\n", shown.tol, shown.tol > 0 ? "" : " (fixed steps)");
   printf("periods = %d\nrounds = %d\nframes_per_period = %d\n", periods, rounds, frames);
   result best[NVAR];
-  double share[NVAR] = {0, 0, 0};
+  double share[NVAR] = {0, 0, 0, 0};
   for (int v = 0; v < NVAR; v++) best[v].cpu = INFINITY;
   for (int k = 0; k < rounds; k++) {
     for (int j = 0; j < NVAR; j++) {
@@ -175,7 +190,7 @@ int main(int argc, char **argv) {
       if (run(v, periods, frames, dir, &r)) return 1;
       printf("round %d %s: cpu = %.3f s wall = %.3f s steps = %llu frames = %llu", k, var_name[v],
              r.cpu, r.wall, (unsigned long long)r.steps, (unsigned long long)r.frames);
-      if (v != PLAIN) {
+      if (w_of(v)) {
         printf(" writer_share = %.3f %%", 100 * r.writer_wall / r.wall);
         /* the largest share over the rounds: a bound, not a best case */
         if (r.writer_wall / r.wall > share[v]) share[v] = r.writer_wall / r.wall;
@@ -188,19 +203,24 @@ int main(int argc, char **argv) {
   /* the writer's cost per frame, alternated like the runs; the share is
    * that of the frames of one period (frames + 1 with frame 0) in the
    * fastest plain period */
-  double cost[NVAR] = {0, INFINITY, INFINITY};
+  double cost[NVAR] = {0, 0, INFINITY, INFINITY}, cost_xyz = INFINITY, cost_vtp = INFINITY;
   for (int k = 0; k < rounds; k++) {
-    for (int j = 0; j < 2; j++) {
-      int v = (k + j) % 2 ? FIELDS : FILES;
+    for (int j = 0; j < 4; j++) {
+      const int v = (j + k) % 4 == 1 ? FIELDS : FILES;
+      const unsigned f = (j + k) % 4 == 2 ? MS_TRAJ_XYZ
+                         : (j + k) % 4 == 3 ? MS_TRAJ_VTP
+                                            : MS_TRAJ_XYZ | MS_TRAJ_VTP;
       double pf;
-      if (frame_cost(v, cost_frames, dir, &pf)) return 1;
-      if (pf < cost[v]) cost[v] = pf;
+      if (frame_cost(v, f, cost_frames, dir, &pf)) return 1;
+      double *best_pf = f == MS_TRAJ_XYZ ? &cost_xyz : f == MS_TRAJ_VTP ? &cost_vtp : &cost[v];
+      if (pf < *best_pf) *best_pf = pf;
     }
   }
+  printf("frame_cpu: xyz alone = %.1f us vtp alone = %.1f us\n", 1e6 * cost_xyz, 1e6 * cost_vtp);
   for (int v = 0; v < NVAR; v++) {
     printf("%s: best_cpu = %.3f s ratio = %.4f", var_name[v], best[v].cpu,
            best[v].cpu / best[PLAIN].cpu);
-    if (v != PLAIN)
+    if (w_of(v))
       printf(" max_writer_share = %.3f %% frame_cpu = %.1f us frames_share = %.3f %%",
              100 * share[v], 1e6 * cost[v],
              100 * cost[v] * (frames * periods + 1) / best[PLAIN].cpu);

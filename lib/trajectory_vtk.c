@@ -130,6 +130,10 @@ ms_status ms__traj_vtk_frame(ms_trajectory *w) {
   ms_status st = ms__traj_put_text(w, f, 0, part);
   if (fclose(f) != 0 && st == MS_OK)
     st = ms__fail(w->msg, MS_ERR_IO, "cannot write %s: %s", part, strerror(errno));
+  /* a file of the final name from an earlier run is removed first: ext4
+   * writes a file renamed over another out at once (its protection of
+   * replace-by-rename), which made overwriting runs several times slower */
+  if (st == MS_OK) remove(final);
   if (st == MS_OK && rename(part, final) != 0)
     st = ms__fail(w->msg, MS_ERR_IO, "cannot rename %s to %s: %s", part, final, strerror(errno));
   if (st != MS_OK) {

@@ -424,6 +424,60 @@ static void test_io_failure_mid_run(void **state) {
   scene_free(&s);
 }
 
+/* The time a .vtp carries as its TimeValue field data, or NAN. */
+static double vtp_time(const char *path) {
+  long len;
+  char *t = read_file(path, &len);
+  if (!t) return NAN;
+  const char *key = "Name=\"TimeValue\"";
+  const char *p = strstr(t, key);
+  p = p ? strchr(p, '>') : NULL;
+  double v = p ? strtod(p + 1, NULL) : NAN;
+  free(t);
+  return v;
+}
+
+/* A second run into the same prefix, with frames at other times, replaces
+ * the first run's .vtp files (removed before each rename) and leaves no
+ * temporary file behind. */
+static void test_rerun_replaces_files(void **state) {
+  (void)state;
+  char *dir = temp_dir();
+  char path[600];
+  snprintf(path, sizeof path, "%s/run", dir);
+  const int per_period[2] = {20, 8};
+  double T = 0;
+  for (int run = 0; run < 2; run++) {
+    scene s;
+    scene_make(&s, NULL, NULL);
+    T = s.T;
+    ms_trajectory_params p;
+    ms_trajectory_params_default(&p);
+    p.formats = MS_TRAJ_VTP;
+    p.interval = s.T / per_period[run];
+    ms_trajectory *w;
+    assert_status(ms_trajectory_create(&p, s.st, path, &w, NULL, 0), MS_OK);
+    assert_status(ms_trajectory_advance(w, 0.625 + 2 * p.interval), MS_OK);
+    assert_int_equal(ms_trajectory_frames(w), 3);
+    ms_trajectory_destroy(w);
+    scene_free(&s);
+  }
+  /* the second run's times: 0.625 + k T / 8; the first run's frame 2 was at
+   * 0.625 + T / 10, far from 0.625 + T / 4. The stepper lands on each frame
+   * time up to the round-off of t0 + k interval (a few ulps of t). */
+  for (int k = 0; k < 3; k++) {
+    char name[640];
+    snprintf(name, sizeof name, "%s/run_%06d.vtp", dir, k);
+    assert_close(vtp_time(name), 0.625 + k * (T / 8), 0, 1e-12 * T);
+    snprintf(name, sizeof name, "%s/run_%06d.vtp.part", dir, k);
+    assert_int_equal(access(name, F_OK), -1);
+  }
+  snprintf(path, sizeof path, "%s/run.pvd", dir);
+  assert_pvd(path, 3);
+  remove_tree(dir);
+  free(dir);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_params),
@@ -432,6 +486,7 @@ int main(void) {
       cmocka_unit_test(test_does_not_perturb),
       cmocka_unit_test(test_failed_run_leaves_whole_files),
       cmocka_unit_test(test_io_failure_mid_run),
+      cmocka_unit_test(test_rerun_replaces_files),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
