@@ -93,4 +93,14 @@ if get_option('examples')
     args : [files('test_example_trajectories.py'), ex_programs['swim'],
             ex_programs['fig3_side_rotating_snapshots']],
     suite : ['unit'], env : test_env, timeout : 600)
+  # docs/figures/trajectory_render.py on a short swim run: VTK's offscreen
+  # rendering, which Debian's build draws through X (xvfb-run, .ci/deps.sh)
+  xvfb_run = find_program('xvfb-run', required : false)
+  if xvfb_run.found()
+    test('trajectory_render', traj_python,
+      args : [files('test_trajectory_render.py'), ex_programs['swim'],
+              meson.project_source_root() / 'docs' / 'figures' / 'trajectory_render.py',
+              xvfb_run.full_path()],
+      suite : ['unit'], env : test_env, timeout : 300)
+  endif
 endif
