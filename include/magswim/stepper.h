@@ -16,8 +16,9 @@
  *   hundred per period, set by accuracy.
  * - MS_METHOD_EXPLICIT: the paper's explicit stiffly stable second-order
  *   scheme (its ref. [22]), started with one Euler step. Stable only for
- *   steps below the stiffest link mode's time scale (about 3e-7 of a period
- *   at the paper's parameters): a reference for short runs and tests.
+ *   steps below the stiffest link mode's time scale (about 3.2e-7 / omega,
+ *   5e-8 of a period, at the paper's parameters): a reference for short
+ *   runs and tests.
  *
  * The stepper borrows the swimmers, the field and the fluid: they must
  * outlive it. After every accepted step it writes the new positions and axes
