@@ -31,6 +31,12 @@ endforeach
 
 add_test_setup('default', exclude_suites : ['slow'], is_default : true)
 
+# stepper.h's promise that stepping does not allocate: the library's own
+# malloc, calloc and realloc calls wrapped by the linker and counted.
+exe = executable('test_no_alloc', 'test_no_alloc.c', dependencies : test_deps,
+                 link_args : ['-Wl,--wrap=malloc', '-Wl,--wrap=calloc', '-Wl,--wrap=realloc'])
+test('no_alloc', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
+
 # Threads: concurrent scenes against sequential ones (needs pthreads).
 exe = executable('test_threads', 'test_threads.c', dependencies : test_deps + dependency('threads'))
 test('threads', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
