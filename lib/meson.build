@@ -13,7 +13,8 @@ ms_sources = files(
   'stepper_scene.c', 'stepper_state.c', 'stepper_rhs.c',
   'stepper_handle.c', 'stepper_explicit.c', 'stepper_implicit.c', 'checkpoint.c', 'stiffness.c',
   # the trajectory writer (include/magswim/trajectory.h)
-  'trajectory.c', 'trajectory_xyz.c', 'trajectory_vtk.c', 'number_text.c')
+  'trajectory.c', 'trajectory_xyz.c', 'trajectory_vtk.c', 'trajectory_text.c',
+  'number_text.c')
 
 ms_c_args = ['-DMS_BUILDING_LIBRARY']
 # The periodic backend is built when FFTW is found (meson option periodic).
