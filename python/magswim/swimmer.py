@@ -47,7 +47,7 @@ class Dimensionless(Params):
             field = field.copy()
         sw = SwimmerParams()
         check(_to_params(ctypes.byref(self), ctypes.byref(sw), ctypes.byref(field)),
-              lambda: _dimensionless_message(self))
+              self.check)
         return sw, field
 
     @classmethod
@@ -67,6 +67,9 @@ SwimmerParams._default = declare("ms_swimmer_params_default", c_int, _P(SwimmerP
 SwimmerParams._check = declare("ms_swimmer_params_check", c_int, _P(SwimmerParams), c_char_p,
                                c_size_t)
 Dimensionless._default = declare("ms_dimensionless_default", c_int, _P(Dimensionless))
+# the ranges, and the swimmer and field the numbers give, as the conversion checks them
+Dimensionless._check = declare("ms_dimensionless_check", c_int, _P(Dimensionless), c_char_p,
+                               c_size_t)
 _derived = declare("ms_swimmer_params_derived", c_int, _P(SwimmerParams), c_double_p,
                    c_double_p)
 _to_params = declare("ms_dimensionless_to_params", c_int, _P(Dimensionless),
@@ -84,18 +87,6 @@ _get_axes = declare("ms_swimmer_get_axes", c_int, c_void_p, c_double_p, c_size_t
 _set_axes = declare("ms_swimmer_set_axes", c_int, c_void_p, c_double_p, c_size_t)
 _sphere_centre = declare("ms_swimmer_sphere_centre", c_int, c_void_p, c_double_p)
 _last_error = declare("ms_swimmer_last_error", c_char_p, c_void_p)
-
-
-def _dimensionless_message(d):
-    # ms_dimensionless has no check function of its own: name the culprit
-    # from the documented ranges.
-    for name, ok in (("Mn", d.Mn > 0), ("Sp", d.Sp > 0), ("h0", d.h0 >= 0),
-                     ("C_over_kappa", d.C_over_kappa >= 0), ("R_over_L", d.R_over_L > 0),
-                     ("chi", 0 < d.chi < 6), ("viscosity", d.viscosity > 0),
-                     ("mu0", d.mu0 > 0), ("omega", d.omega > 0)):
-        if not ok:
-            return f"{name} = {getattr(d, name)!r} is outside its range"
-    return ""
 
 
 class Swimmer(Handle):

@@ -2,6 +2,7 @@
 field by field, so a layout that disagreed with the headers would show here
 as wrong values."""
 
+import ctypes
 import math
 
 import pytest
@@ -75,6 +76,35 @@ def test_dimensionless_round_trip():
         assert math.isclose(getattr(back, name), getattr(d, name), rel_tol=1e-13), name
     with pytest.raises(ms.MagswimError, match="chi"):
         ms.Dimensionless(chi=6.5).to_params()
+
+
+def test_dimensionless_refusals_are_the_librarys():
+    # the message is ms_dimensionless_check's own, called here directly:
+    # out of range, not finite, n_beads (which the package once did not
+    # check itself) and numbers in range whose field the library refuses
+    from magswim._library import lib
+    fn = lib.ms_dimensionless_check
+    fn.restype = ctypes.c_int
+    fn.argtypes = [ctypes.POINTER(ms.Dimensionless), ctypes.c_char_p, ctypes.c_size_t]
+    cases = [(dict(chi=6.5), ms.Status.ERR_INVALID, "chi"),
+             (dict(Sp=-3.0), ms.Status.ERR_INVALID, "Sp"),
+             (dict(Mn=math.nan), ms.Status.ERR_NONFINITE, "Mn"),
+             (dict(n_beads=0), ms.Status.ERR_INVALID, "n_beads"),
+             (dict(omega=1e-320), ms.Status.ERR_INVALID, "omega")]
+    for changes, status, culprit in cases:
+        d = ms.Dimensionless(**changes)
+        buf = ctypes.create_string_buffer(512)
+        assert fn(ctypes.byref(d), buf, len(buf)) == status, changes
+        want = buf.value.decode()
+        assert culprit in want, want
+        assert d.check() == want
+        with pytest.raises(ms.MagswimError) as e:
+            d.to_params()
+        assert e.value.status is status and e.value.message == want, changes
+        with pytest.raises(ms.MagswimError) as e:
+            d.validate()
+        assert e.value.message == want
+    assert ms.Dimensionless().check() == "" and ms.Dimensionless().validate()
 
 
 def test_copy_is_independent():
