@@ -65,6 +65,9 @@ subdir('fuzz')
 # Docs cite only the repository, and every relative link and #anchor in docs/ resolves.
 test('docs_links', find_program('python3'),
      args : [files('check_docs.py'), meson.project_source_root()], suite : ['docs'])
+# docs/suspension.md's numbers from long runs against the CSV files they wrote.
+test('suspension_page', find_program('python3'),
+     args : [files('suspension_page.py'), meson.project_source_root()], suite : ['docs'])
 subdir('python')
 
 # Not a test: prints the trajectories of a set of scenes in hexadecimal, so

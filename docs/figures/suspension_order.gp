@@ -50,13 +50,17 @@ set title '(d) spread of the speeds and sideways drift, over U_{isolated}'
 set ylabel 'speed / U_{isolated}'
 set logscale y
 set format y '10^{%T}'
-set key top right
+# the isolated swimmer's drift decays to rounding: the axis stops at 1e-4
+set yrange [1e-4:10]
+set key top right opaque
 plot for [i=1:n] word(csv, i) using @t:(column("U_std") / column("U_iso")) w lp pt 7 ps 0.5 lc rgb colour(i) t label(i) . ': std of U', \
      for [i=1:n] word(csv, i) using @t:(column("drift_mean") / column("U_iso")) w l dt 2 lw 1.5 lc rgb colour(i) t label(i) . ': mean sideways drift', \
      for [i=1:n] word(csv, i) using @t:(sqrt(column("centroid_vy")**2 + column("centroid_vz")**2) / column("U_iso")) w l dt 3 lw 1.5 lc rgb colour(i) t label(i) . ': drift of the centroid', \
      word(csv, 1) using @t:(column("drift_iso") / column("U_iso")) w l lc rgb '#888888' dt 2 t 'isolated swimmer''s drift'
 unset logscale y
 unset format y
+set yrange [*:*]
+set key noopaque
 
 set title '(e) tail beat amplitude over the isolated swimmer''s'
 set ylabel 'A / A_{isolated}'
