@@ -93,14 +93,22 @@ check_build() {
   ninja -C "$bdir" -j2
 }
 
+# The named tests that build dir $1 has (a build without FFTW lacks some),
+# one a line.
+tests_present() {
+  local dir=$1 have t
+  shift
+  have=$(meson test -C "$dir" --list 2>/dev/null | sed 's/.* \/ //')
+  for t in "$@"; do
+    if grep -qx "$t" <<<"$have"; then echo "$t"; fi
+  done
+}
+
 check_valgrind() {
   setup_main
   ninja -C "$bdir" -j2
-  local have names=()
-  have=$(meson test -C "$bdir" --list 2>/dev/null | sed 's/.* \/ //')
-  for t in "${valgrind_tests[@]}"; do
-    if grep -qx "$t" <<<"$have"; then names+=("$t"); fi
-  done
+  local names=()
+  mapfile -t names < <(tests_present "$bdir" "${valgrind_tests[@]}")
   [ ${#names[@]} -gt 0 ]
   echo "memcheck on: ${names[*]}"
   meson test -C "$bdir" --print-errorlogs --num-processes 2 --timeout-multiplier 20 \
@@ -201,11 +209,8 @@ clang_tests=(status field swimmer magnetics elastica fcm_kernels fcm_levels fcm_
 check_clang_sanitize() {
   setup_fuzz
   ninja -C "$fuzz_dir" -j2 >/dev/null
-  local have names=()
-  have=$(meson test -C "$fuzz_dir" --list 2>/dev/null | sed 's/.* \/ //')
-  for t in "${clang_tests[@]}"; do
-    if grep -qx "$t" <<<"$have"; then names+=("$t"); fi
-  done
+  local names=()
+  mapfile -t names < <(tests_present "$fuzz_dir" "${clang_tests[@]}")
   [ ${#names[@]} -gt 0 ]
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 meson test -C "$fuzz_dir" --print-errorlogs \
     --num-processes 2 --timeout-multiplier 4 "${names[@]}"
