@@ -40,6 +40,21 @@ if ms_have_openmp
   endif
 endif
 
+# The distributed periodic solver (include/magswim/mpi_fluid.h), a library of its
+# own (magswim_mpi) so that a program without MPI never links it: MPI and
+# FFTW's MPI transforms (libfftw3_mpi), over the periodic backend.
+mpi_opt = get_option('mpi').require(ms_have_spectral,
+  error_message : 'the MPI build distributes the periodic backend, which needs FFTW')
+mpi_dep = dependency('mpi', language : 'c', required : mpi_opt)
+ms_have_mpi = false
+if mpi_dep.found()
+  fftw_mpi_dep = cc.find_library('fftw3_mpi', required : mpi_opt)
+  if fftw_mpi_dep.found() and cc.has_header('fftw3-mpi.h', dependencies : [mpi_dep, fftw_dep],
+                                            required : mpi_opt)
+    ms_have_mpi = true
+  endif
+endif
+
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
 # Every rounding as written: a compiler may otherwise fuse a * b + c into one
 # FMA (clang folds constants that way even on targets without FMA), and the

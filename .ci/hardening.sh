@@ -155,7 +155,13 @@ check_clang_tidy() {
   setup_main
   ninja -C "$bdir" lib/libmagswim.a >/dev/null # generated headers
   local out found=()
-  out=$(clang-tidy -p "$bdir" --quiet lib/*.c 2>/dev/null || true)
+  # the sources this build compiles (lib/mpi_*.c only when MPI is found),
+  # each with its flags from the compile database (MPI's include path)
+  local srcs=()
+  for f in lib/*.c; do
+    if grep -q "/$f\"" "$bdir/compile_commands.json"; then srcs+=("$f"); fi
+  done
+  out=$(clang-tidy -p "$bdir" --quiet "${srcs[@]}" 2>/dev/null || true)
   while IFS= read -r line; do
     found+=("$line")
   done < <(sed -nE 's#^(.*/)?((lib|include)/[^:]*):[0-9]+:[0-9]+: (warning|error): .*\[([^],]*).*#\2 \5#p' \

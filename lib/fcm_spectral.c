@@ -116,16 +116,7 @@ ms_status ms__spectral_create_ex(const ms_fluid_params *p, size_t n, const doubl
                     g.ng[1], g.ng[2]);
   }
   memcpy(s->radius, radii, n * sizeof(double));
-  for (int d = 0; d < 3; d++) {
-    size_t len = d == 2 ? g.nzc : (size_t)g.ng[d];
-    for (size_t j = 0; j < len; j++) {
-      long q = (long)j <= g.ng[d] / 2 ? (long)j : (long)j - g.ng[d];
-      s->kv[d][j] = 2 * M_PI * (double)q / p->box[d];
-      /* The Nyquist index of an even size is its own alias: zeroing it keeps
-       * every multiplier Hermitian and the operator symmetric. */
-      s->nyq[d][j] = (g.ng[d] % 2 == 0 && (long)j == g.ng[d] / 2);
-    }
-  }
+  ms__spectral_wavenumbers(&s->g, s->kv, s->nyq);
   /* CG preconditioner: the inverse of the self strain mobility 3/(20 pi eta a^3)
    * (docs/model.md#closed-forms), so particles of different radii are balanced. */
   for (size_t i = 0; i < n; i++)
@@ -208,7 +199,7 @@ void ms__spectral_stats(const ms__spectral *s, int *iterations, double *residual
  * folded in. */
 static void stokes_multiply(ms__spectral *s) {
   fftw_complex *c0 = (fftw_complex *)s->grid, *c1 = c0 + s->g.md / 2, *c2 = c1 + s->g.md / 2;
-  double norm = 1.0 / ((double)s->g.ng[0] * (double)s->g.ng[1] * (double)s->g.ng[2] * s->eta);
+  double norm = ms__stokes_norm(&s->g, s->eta);
   size_t nzc = s->g.nzc;
   MS__OMP(parallel for schedule(static) if(s->g.m >= MS__GRID_OMP_MIN))
   for (int i = 0; i < s->g.ng[0]; i++) {
@@ -219,19 +210,7 @@ static void stokes_multiply(ms__spectral *s) {
       int zap = s->nyq[0][i] || s->nyq[1][j];
       for (size_t l = 0; l < nzc; l++) {
         size_t q = row + l;
-        double kz = s->kv[2][l];
-        double k2 = kx * kx + ky * ky + kz * kz;
-        if (zap || s->nyq[2][l] || k2 == 0) {
-          c0[q][0] = c0[q][1] = c1[q][0] = c1[q][1] = c2[q][0] = c2[q][1] = 0;
-          continue;
-        }
-        double ik2 = 1 / k2, sc = norm * ik2;
-        for (int h = 0; h < 2; h++) {
-          double kf = (kx * c0[q][h] + ky * c1[q][h] + kz * c2[q][h]) * ik2;
-          c0[q][h] = sc * (c0[q][h] - kx * kf);
-          c1[q][h] = sc * (c1[q][h] - ky * kf);
-          c2[q][h] = sc * (c2[q][h] - kz * kf);
-        }
+        ms__stokes_mode(kx, ky, s->kv[2][l], norm, zap || s->nyq[2][l], c0[q], c1[q], c2[q]);
       }
     }
   }
@@ -323,10 +302,7 @@ static void apply(ms__spectral *s, const double *F, const double *T, const doubl
   s->t_interp += ms__clock() - t0;
   for (size_t i = 0; i < n; i++) {
     const double *d = D + 9 * i;
-    /* Omega_k = (1/2) eps_kij D_ij: eq. (18) integrated by parts. */
-    O[3 * i] = 0.5 * (d[5] - d[7]);
-    O[3 * i + 1] = 0.5 * (d[6] - d[2]);
-    O[3 * i + 2] = 0.5 * (d[1] - d[3]);
+    ms__spread_rotation(d, O + 3 * i);
     if (E) {
       double *e = E + 9 * i;
       for (int a = 0; a < 3; a++)
@@ -462,10 +438,8 @@ ms_status ms__spectral_solve(ms__spectral *s, const double *pos, const double *f
   if (s->level == MS_FCM_FORCES) {
     apply(s, force, NULL, NULL, s->va, s->oa, NULL);
     if (torque) /* the particle's own rotlet, not spread: 1/(8 pi eta a^3) */
-      for (size_t i = 0; i < n; i++) {
-        double a = s->radius[i], c = 1 / (8 * M_PI * s->eta * a * a * a);
-        for (int k = 0; k < 3; k++) s->oa[3 * i + k] += c * torque[3 * i + k];
-      }
+      for (size_t i = 0; i < n; i++)
+        ms__self_rotlet(s->eta, s->radius[i], torque + 3 * i, s->oa + 3 * i);
   } else if (s->level == MS_FCM_TORQUES) {
     apply(s, force, torque, NULL, s->va, s->oa, NULL);
   } else {

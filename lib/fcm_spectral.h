@@ -24,6 +24,13 @@ ms_status ms__spectral_solve(ms__spectral *s, const double *pos, const double *f
                              const double *torque, double *vel, double *rot, double *S,
                              char *msg);
 
+/* Forces level: a particle's own rotlet, not spread, adds
+ * torque / (8 pi eta a^3) to its rotation rate o. */
+static inline void ms__self_rotlet(double eta, double a, const double torque[3], double o[3]) {
+  double c = 1 / (8 * M_PI * eta * a * a * a);
+  for (int k = 0; k < 3; k++) o[k] += c * torque[k];
+}
+
 /* The grid chosen: points per side, support points, and sigma_min / dx. */
 void ms__spectral_grid(const ms__spectral *s, int grid[3], int *support, double *sigma_dx);
 

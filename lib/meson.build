@@ -45,3 +45,33 @@ magswim_dep = declare_dependency(link_with : libmagswim.get_shared_lib(),
 magswim_static_dep = declare_dependency(link_with : libmagswim.get_static_lib(),
   include_directories : [ms_inc, include_directories('.')], sources : version_h,
   dependencies : ms_deps)
+
+# The distributed periodic solver (include/magswim/mpi_fluid.h): libmagswim_mpi,
+# linked by MPI programs beside libmagswim. The shared library carries hidden
+# copies of the internal units it calls (libmagswim.so does not export
+# them); the static archive leaves them to libmagswim.a, which an MPI
+# program links anyway.
+if ms_have_mpi
+  ms_mpi_sources = files('mpi_fluid.c', 'mpi_solve.c')
+  ms_mpi_deps = ms_deps + [mpi_dep, fftw_mpi_dep]
+  ms_mpi_internal = libmagswim.get_shared_lib().extract_objects(
+    'internal.c', 'workspace.c', 'spectral_grid.c', 'spectral_spread.c')
+  libmagswim_mpi = shared_library('magswim_mpi', ms_mpi_sources, version_h,
+    objects : ms_mpi_internal,
+    include_directories : ms_inc,
+    dependencies : ms_mpi_deps,
+    link_with : libmagswim.get_shared_lib(),
+    c_args : ms_c_args,
+    gnu_symbol_visibility : 'hidden',
+    version : meson.project_version(),
+    soversion : ms_soversion,
+    install : true)
+  libmagswim_mpi_static = static_library('magswim_mpi', ms_mpi_sources, version_h,
+    include_directories : ms_inc,
+    dependencies : ms_mpi_deps,
+    c_args : ms_c_args,
+    gnu_symbol_visibility : 'hidden',
+    install : get_option('default_library') != 'shared')
+  magswim_mpi_dep = declare_dependency(link_with : [libmagswim_mpi, libmagswim.get_shared_lib()],
+    include_directories : ms_inc, sources : version_h, dependencies : ms_mpi_deps)
+endif

@@ -157,3 +157,17 @@ ms_status ms__spectral_choose(const ms_fluid_params *p, size_t n, const double *
   g->hw = hw;
   return MS_OK;
 }
+
+void ms__spectral_wavenumbers(const ms__spectral_geom *g, double *const kv[3],
+                              unsigned char *const nyq[3]) {
+  for (int d = 0; d < 3; d++) {
+    size_t len = d == 2 ? g->nzc : (size_t)g->ng[d];
+    for (size_t j = 0; j < len; j++) {
+      long q = (long)j <= g->ng[d] / 2 ? (long)j : (long)j - g->ng[d];
+      kv[d][j] = 2 * M_PI * (double)q / g->box[d];
+      /* The Nyquist index of an even size is its own alias: zeroing it keeps
+       * every multiplier Hermitian and the operator symmetric. */
+      nyq[d][j] = (g->ng[d] % 2 == 0 && (long)j == g->ng[d] / 2);
+    }
+  }
+}

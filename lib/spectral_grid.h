@@ -58,4 +58,35 @@ typedef struct ms__spectral_geom {
 ms_status ms__spectral_choose(const ms_fluid_params *p, size_t n, const double *radii,
                               ms__spectral_geom *g, char *msg);
 
+/* The wavenumbers 2 pi q / L of every index along each axis (ng[0], ng[1]
+ * and nzc entries) and the Nyquist flags (1 on the index ng/2 of an even
+ * size, whose modes the Stokes solve zeroes). */
+void ms__spectral_wavenumbers(const ms__spectral_geom *g, double *const kv[3],
+                              unsigned char *const nyq[3]);
+
+/* 1 / (N eta): FFTW's unnormalised transform pair's 1/N and the viscosity. */
+static inline double ms__stokes_norm(const ms__spectral_geom *g, double eta) {
+  return 1.0 / ((double)g->ng[0] * (double)g->ng[1] * (double)g->ng[2] * eta);
+}
+
+/* One Fourier mode of the Stokes solve, u_k = (I - k k / k^2) f_k norm / k^2,
+ * in place on the three components' (re, im) pairs; the zero mode (mean
+ * flow) and a Nyquist mode (zap) are set to zero. Shared by the serial and
+ * the distributed solves so that both round alike. */
+static inline void ms__stokes_mode(double kx, double ky, double kz, double norm, int zap,
+                                   double *c0, double *c1, double *c2) {
+  double k2 = kx * kx + ky * ky + kz * kz;
+  if (zap || k2 == 0) {
+    c0[0] = c0[1] = c1[0] = c1[1] = c2[0] = c2[1] = 0;
+    return;
+  }
+  double ik2 = 1 / k2, sc = norm * ik2;
+  for (int h = 0; h < 2; h++) {
+    double kf = (kx * c0[h] + ky * c1[h] + kz * c2[h]) * ik2;
+    c0[h] = sc * (c0[h] - kx * kf);
+    c1[h] = sc * (c1[h] - ky * kf);
+    c2[h] = sc * (c2[h] - kz * kf);
+  }
+}
+
 #endif

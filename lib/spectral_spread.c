@@ -28,7 +28,12 @@ struct ms__spreader {
 };
 
 ms_status ms__spreader_create(size_t n, const double *radii, const ms__spectral_geom *g,
-                            ms__spreader **out) {
+                              ms__spreader **out) {
+  return ms__spreader_create_ex(n, radii, g, n > 0 ? radii[0] : 1, out);
+}
+
+ms_status ms__spreader_create_ex(size_t n, const double *radii, const ms__spectral_geom *g,
+                                 double a_block, ms__spreader **out) {
   *out = NULL;
   ms__spreader *s = calloc(1, sizeof *s);
   if (!s) return MS_ERR_NOMEM;
@@ -50,12 +55,12 @@ ms_status ms__spreader_create(size_t n, const double *radii, const ms__spectral_
       int P = (int)ceil(2 * g->hw * ms__sigma_delta(radii[i]) / g->dx[d] - 1e-9);
       nw += (size_t)(P < 2 ? 2 : P);
     }
-  /* Blocks of about one support width (the first particle's): the
-   * particles of a block touch a few hundred kB of grid, which stays in
-   * cache while they are done. */
+  /* Blocks of about one support width (of radius a_block): the particles
+   * of a block touch a few hundred kB of grid, which stays in cache while
+   * they are done. */
   s->nblock = 1;
   for (int d = 0; d < 3; d++) {
-    int P = (int)ceil(2 * g->hw * ms__sigma_delta(radii[0]) / g->dx[d] - 1e-9);
+    int P = (int)ceil(2 * g->hw * ms__sigma_delta(a_block) / g->dx[d] - 1e-9);
     int b = P < 4 ? 4 : P;
     if (b > g->ng[d]) b = g->ng[d];
     s->bsz[d] = b;
@@ -149,9 +154,10 @@ static void dipole(const double *T, const double *S, double G[9]) {
   }
 }
 
-/* The part of spread() that lands on the x planes [x0, x1). */
+/* The part of spread() that lands on the x planes [x0, x1), into a grid
+ * whose first plane is xorg (<= x0), components md apart. */
 static void spread_slab(const ms__spreader *s, const double *F, const double *T, const double *S,
-                        double *g0, int x0, int x1) {
+                        double *g0, size_t md, int xorg, int x0, int x1) {
   size_t n1 = (size_t)s->ng[1], nzp = 2 * s->nzc;
   for (size_t ii = 0; ii < s->n; ii++) {
     size_t i = s->order[ii];
@@ -170,12 +176,12 @@ static void spread_slab(const ms__spreader *s, const double *F, const double *T,
     for (int a = 0; a < Px; a++) {
       if (s->wi[ox + a] < x0 || s->wi[ox + a] >= x1) continue;
       double dxa = s->wd[ox + a], xxa = s->wx[ox + a], pxa = s->wp[ox + a];
-      size_t ra = (size_t)s->wi[ox + a] * n1;
+      size_t ra = (size_t)(s->wi[ox + a] - xorg) * n1;
       for (int b = 0; b < Py; b++) {
         double dxy = dxa * s->wd[oy + b];
         double xy = xxa * s->wx[oy + b], pxy = pxa * s->wx[oy + b], xpy = xxa * s->wp[oy + b];
         double *r0 = g0 + (ra + (size_t)s->wi[oy + b]) * nzp;
-        double *r1 = r0 + s->md, *r2 = r1 + s->md;
+        double *r1 = r0 + md, *r2 = r1 + md;
         double A[3], B[3], C[3];
         for (int c = 0; c < 3; c++) {
           A[c] = f[c] * dxy;                             /* times Delta_z */
@@ -219,6 +225,11 @@ static void spread_slab(const ms__spreader *s, const double *F, const double *T,
 
 void ms__spreader_spread(const ms__spreader *s, const double *F, const double *T,
                          const double *S, double *grid) {
+  ms__spreader_spread_planes(s, F, T, S, grid, s->md, 0, s->ng[0]);
+}
+
+void ms__spreader_spread_planes(const ms__spreader *s, const double *F, const double *T,
+                                const double *S, double *grid, size_t md, int xorg, int nx) {
   const size_t plane = (size_t)s->ng[1] * 2 * s->nzc;
   /* Threads own slabs of x planes: each walks all particles in the serial
    * order and adds only the part of each stencil that falls in its slab, so
@@ -231,18 +242,24 @@ void ms__spreader_spread(const ms__spreader *s, const double *F, const double *T
     nt = omp_get_num_threads();
     t = omp_get_thread_num();
 #endif
-    int x0 = (int)((long)s->ng[0] * t / nt), x1 = (int)((long)s->ng[0] * (t + 1) / nt);
+    int x0 = xorg + (int)((long)nx * t / nt), x1 = xorg + (int)((long)nx * (t + 1) / nt);
     for (int c = 0; c < 3; c++)
-      memset(grid + (size_t)c * s->md + (size_t)x0 * plane, 0,
+      memset(grid + (size_t)c * md + (size_t)(x0 - xorg) * plane, 0,
              (size_t)(x1 - x0) * plane * sizeof(double));
-    spread_slab(s, F, T, S, grid, x0, x1);
+    spread_slab(s, F, T, S, grid, md, xorg, x0, x1);
   }
 }
 
 /* V_c = sum_g u_c Delta dV (17) and D_cj = sum_g u_c d_j Xi dV, the
  * transpose of ms__spreader_spread(). */
 void ms__spreader_interp(const ms__spreader *s, const double *g0, double *V, double *D) {
-  size_t n1 = (size_t)s->ng[1], nzp = 2 * s->nzc, m = s->md;
+  ms__spreader_interp_planes(s, g0, s->md, 0, V, D);
+}
+
+void ms__spreader_interp_planes(const ms__spreader *s, const double *g0, size_t m, int xorg,
+                                double *V, double *D) {
+  size_t n1 = (size_t)s->ng[1], nzp = 2 * s->nzc;
+  const int ng0 = s->ng[0];
   /* each particle reads the grid and writes its own outputs: any split over
    * threads gives the serial bits */
   MS__OMP(parallel for schedule(static) if(s->n >= MS__SPEC_OMP_MIN))
@@ -256,7 +273,7 @@ void ms__spreader_interp(const ms__spreader *s, const double *g0, double *V, dou
     double v[3] = {0, 0, 0}, dd[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     for (int a = 0; a < Px; a++) {
       double dxa = s->wd[ox + a], xxa = s->wx[ox + a], pxa = s->wp[ox + a];
-      size_t ra = (size_t)s->wi[ox + a] * n1;
+      size_t ra = (size_t)((s->wi[ox + a] - xorg + ng0) % ng0) * n1;
       for (int b = 0; b < Py; b++) {
         const double *r0 = g0 + (ra + (size_t)s->wi[oy + b]) * nzp;
         double sd0 = 0, sd1 = 0, sd2 = 0, sx0 = 0, sx1 = 0, sx2 = 0, sp0 = 0, sp1 = 0, sp2 = 0;
@@ -317,4 +334,9 @@ void ms__spreader_interp_scalar(const ms__spreader *s, const double *scr, double
     }
     out[stride * i] = acc * s->dvol;
   }
+}
+
+void ms__spreader_xstencil(const ms__spreader *s, size_t i, int *first, int *np) {
+  *first = s->wi[s->off[3 * i]];
+  *np = s->np[3 * i];
 }

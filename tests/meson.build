@@ -62,6 +62,26 @@ if get_option('examples')
 endif
 subdir('fuzz')
 
+# The distributed periodic solver against the serial one, under mpiexec on
+# 1, 2 and 3 ranks (more ranks than cores: --oversubscribe; CI runs as root,
+# which Open MPI refuses unless told). Waiting ranks yield the core. The
+# program's own alarm ends a hung rank before meson's timeout would.
+if ms_have_mpi
+  mpiexec = find_program('mpiexec', 'mpirun', required : false)
+  if mpiexec.found()
+    mpi_env = test_env
+    mpi_env.set('OMPI_ALLOW_RUN_AS_ROOT', '1')
+    mpi_env.set('OMPI_ALLOW_RUN_AS_ROOT_CONFIRM', '1')
+    mpi_env.set('OMPI_MCA_mpi_yield_when_idle', '1')
+    exe = executable('test_mpi_fluid', 'test_mpi_fluid.c', dependencies : magswim_mpi_dep)
+    foreach np : [1, 2, 3]
+      test('mpi_fluid_np@0@'.format(np), mpiexec,
+           args : ['--oversubscribe', '-n', np.to_string(), exe],
+           suite : ['unit', 'mpi'], env : mpi_env, timeout : 120, is_parallel : false)
+    endforeach
+  endif
+endif
+
 # Docs cite only the repository, and every relative link and #anchor in docs/ resolves.
 test('docs_links', find_program('python3'),
      args : [files('check_docs.py'), meson.project_source_root()], suite : ['docs'])
