@@ -37,6 +37,12 @@ if get_option('examples')
       link_with : ex_common, dependencies : [magswim_static_dep, ms_test_support_dep],
       install : false)}
   endif
+  # The distributed solve's timing (docs/mpi.md), launched by mpiexec: not
+  # among the programs the command-line checks run bare.
+  if ms_have_mpi
+    executable('bench_mpi_fluid', 'bench_mpi_fluid.c', link_with : ex_common,
+               dependencies : magswim_mpi_dep, install : false)
+  endif
   # The main job installed as the command magswim-swim (docs/swim.md); its
   # rpath finds the library in the same prefix.
   executable('magswim-swim', 'swim.c', dependencies : [ex_support_dep, magswim_dep],

@@ -73,11 +73,17 @@ if ms_have_mpi
     mpi_env.set('OMPI_ALLOW_RUN_AS_ROOT', '1')
     mpi_env.set('OMPI_ALLOW_RUN_AS_ROOT_CONFIRM', '1')
     mpi_env.set('OMPI_MCA_mpi_yield_when_idle', '1')
+    # Under the sanitizers: Open MPI's allocations that live until the
+    # process ends are not the library's leaks. Its plugins stay loaded and
+    # the stacks are unwound in full, so that the suppressions can name them.
+    mpi_env.set('OMPI_MCA_mca_base_component_disable_dlclose', '1')
+    mpi_env.set('LSAN_OPTIONS', 'suppressions=' + (meson.current_source_dir() / 'lsan_mpi.supp') +
+                ':print_suppressions=0:fast_unwind_on_malloc=0')
     exe = executable('test_mpi_fluid', 'test_mpi_fluid.c', dependencies : magswim_mpi_dep)
     foreach np : [1, 2, 3]
       test('mpi_fluid_np@0@'.format(np), mpiexec,
            args : ['--oversubscribe', '-n', np.to_string(), exe],
-           suite : ['unit', 'mpi'], env : mpi_env, timeout : 120, is_parallel : false)
+           suite : ['unit', 'mpi'], env : mpi_env, timeout : 180, is_parallel : false)
     endforeach
   endif
 endif

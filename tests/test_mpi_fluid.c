@@ -273,7 +273,7 @@ static void run_errors(void) {
 
 static void on_alarm(int sig) {
   (void)sig;
-  static const char m[] = "test_mpi_fluid: a rank waited 60 s (a collective call hung)\n";
+  static const char m[] = "test_mpi_fluid: a rank waited 90 s (a collective call hung)\n";
   ssize_t r = write(2, m, sizeof m - 1);
   (void)r;
   _exit(3);
@@ -281,7 +281,7 @@ static void on_alarm(int sig) {
 
 int main(int argc, char **argv) {
   signal(SIGALRM, on_alarm);
-  alarm(60);
+  alarm(90);
   MPI_Init(&argc, &argv);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &nranks);
