@@ -36,19 +36,34 @@ int main(int argc, char **argv) {
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   double box = 60, tol = 1e-4;
   int n = 2000, solves = 5, level = MS_FCM_TORQUES;
-  static const ex_choice levels[] = {{"forces", MS_FCM_FORCES}, {"torques", MS_FCM_TORQUES},
-                                     {NULL, 0}};
+  static const ex_choice levels[] = {
+      {"forces", MS_FCM_FORCES}, {"torques", MS_FCM_TORQUES}, {NULL, 0}};
   const ex_opt opts[] = {
-      {.name = "box", .type = EX_DOUBLE, .dest = &box, .help = "cube side, in particle radii",
+      {.name = "box",
+       .type = EX_DOUBLE,
+       .dest = &box,
+       .help = "cube side, in particle radii",
        EX_POSITIVE},
-      {.name = "particles", .type = EX_INT, .dest = &n, .help = "particles in the box",
-       .min = 1, .bounds = EX_GE_MIN},
-      {.name = "tol", .type = EX_DOUBLE, .dest = &tol, .help = "grid_tol",
-       .min = 1e-12, .max = 0.1, .bounds = EX_GE_MIN | EX_LE_MAX},
-      {.name = "solves", .type = EX_INT, .dest = &solves, .help = "timed solves (median)",
-       .min = 1, .bounds = EX_GE_MIN},
-      {.name = "level", .type = EX_CHOICE, .dest = &level, .help = "FCM level",
-       .choices = levels},
+      {.name = "particles",
+       .type = EX_INT,
+       .dest = &n,
+       .help = "particles in the box",
+       .min = 1,
+       .bounds = EX_GE_MIN},
+      {.name = "tol",
+       .type = EX_DOUBLE,
+       .dest = &tol,
+       .help = "grid_tol",
+       .min = 1e-12,
+       .max = 0.1,
+       .bounds = EX_GE_MIN | EX_LE_MAX},
+      {.name = "solves",
+       .type = EX_INT,
+       .dest = &solves,
+       .help = "timed solves (median)",
+       .min = 1,
+       .bounds = EX_GE_MIN},
+      {.name = "level", .type = EX_CHOICE, .dest = &level, .help = "FCM level", .choices = levels},
       EX_OPT_END};
   const ex_cli cli = {"bench_mpi_fluid", "Times the distributed periodic solve.", opts, NULL};
   int parsed = ex_cli_parse(&cli, argc, argv);
@@ -117,8 +132,9 @@ int main(int argc, char **argv) {
   }
   if (st != MS_OK && rank == 0) fprintf(stderr, "bench_mpi_fluid: %s\n", ms_strerror(st));
   if (rank == 0 && st == MS_OK) {
-    printf("ranks %d  particles %d  grid %d^3  support %d  create %.3f s  solve %.4f s (median of %d)",
-           size, n, q.grid[0], q.support, t_create, tm, solves);
+    printf(
+        "ranks %d  particles %d  grid %d^3  support %d  create %.3f s  solve %.4f s (median of %d)",
+        size, n, q.grid[0], q.support, t_create, tm, solves);
     if (size == 1) printf("  serial ms_fluid_solve %.4f s", ts);
     printf("\n");
   }

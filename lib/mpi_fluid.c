@@ -32,14 +32,24 @@ ms_status ms__mpi_agree(MPI_Comm comm, ms_status st, char *msg) {
  * padding is not compared as bytes). */
 static ms_status same_params(MPI_Comm comm, const ms_fluid_params *p, char *msg) {
   enum { NP = 14 };
-  static const char *const name[NP] = {"viscosity", "backend", "level", "stresslet_tol",
-                                       "stresslet_iter_max", "dense_max", "box[0]", "box[1]",
-                                       "box[2]", "grid_tol", "grid[0]", "grid[1]", "grid[2]",
-                                       "support"};
-  const double mine[NP] = {p->viscosity, (double)p->backend, (double)p->level, p->stresslet_tol,
-                           (double)p->stresslet_iter_max, (double)p->dense_max, p->box[0],
-                           p->box[1], p->box[2], p->grid_tol, (double)p->grid[0],
-                           (double)p->grid[1], (double)p->grid[2], (double)p->support};
+  static const char *const name[NP] = {
+      "viscosity", "backend", "level",   "stresslet_tol", "stresslet_iter_max",
+      "dense_max", "box[0]",  "box[1]",  "box[2]",        "grid_tol",
+      "grid[0]",   "grid[1]", "grid[2]", "support"};
+  const double mine[NP] = {p->viscosity,
+                           (double)p->backend,
+                           (double)p->level,
+                           p->stresslet_tol,
+                           (double)p->stresslet_iter_max,
+                           (double)p->dense_max,
+                           p->box[0],
+                           p->box[1],
+                           p->box[2],
+                           p->grid_tol,
+                           (double)p->grid[0],
+                           (double)p->grid[1],
+                           (double)p->grid[2],
+                           (double)p->support};
   double root[NP];
   memcpy(root, mine, sizeof root);
   MPI_Bcast(root, NP, MPI_DOUBLE, 0, comm);
@@ -77,11 +87,11 @@ static ms_status check_local(const ms_fluid_params *p, size_t n_local, const dou
  * (freed by the caller). NULL when out of memory (agreed by the caller). */
 static double *gather_radii(ms_mpi_fluid *f, const double *radii) {
   int *cnt = malloc(2 * (size_t)f->size * sizeof(int));
-  double *all = malloc((f->n_total > 0 ? f->n_total : 1) * sizeof(double));
+  double *all = calloc(f->n_total > 0 ? f->n_total : 1, sizeof(double));
   int ok = cnt && all;
   int okall = 0;
   MPI_Allreduce(&ok, &okall, 1, MPI_INT, MPI_MIN, f->comm);
-  if (okall) {
+  if (okall && cnt && all) { /* okall implies both: the analyzer cannot see through MPI */
     for (int r = 0; r < f->size; r++) {
       cnt[r] = (int)(f->firsts[r + 1] - f->firsts[r]);
       cnt[f->size + r] = (int)f->firsts[r];
@@ -90,7 +100,7 @@ static double *gather_radii(ms_mpi_fluid *f, const double *radii) {
                    MPI_DOUBLE, f->comm);
   }
   free(cnt);
-  if (!okall) {
+  if (!okall || !all) {
     free(all);
     return NULL;
   }
@@ -147,7 +157,7 @@ static ms_status create(MPI_Comm comm, const ms_fluid_params *p, size_t n_local,
   ms_mpi_fluid *f = calloc(1, sizeof *f);
   int ok = f != NULL, okall = 0;
   MPI_Allreduce(&ok, &okall, 1, MPI_INT, MPI_MIN, comm);
-  if (!okall) {
+  if (!okall || !f) {
     free(f);
     return ms__fail(msg, MS_ERR_NOMEM, "out of memory on some rank");
   }
@@ -157,7 +167,7 @@ static ms_status create(MPI_Comm comm, const ms_fluid_params *p, size_t n_local,
   f->plane_t = MPI_DATATYPE_NULL;
 
   ms_status st = check_local(p, n_local, radii, out, msg);
-  if ((st = ms__mpi_agree(f->comm, st, msg)) != MS_OK) goto fail;
+  if ((st = ms__mpi_agree(f->comm, st, msg)) != MS_OK || !out || !p) goto fail;
   st = same_params(f->comm, p, msg);
   if ((st = ms__mpi_agree(f->comm, st, msg)) != MS_OK) goto fail;
   f->p = *p;
@@ -181,7 +191,7 @@ static ms_status create(MPI_Comm comm, const ms_fluid_params *p, size_t n_local,
   unsigned long long *fl = malloc(sz * sizeof *fl);
   ok = f->firsts && fl;
   MPI_Allreduce(&ok, &okall, 1, MPI_INT, MPI_MIN, f->comm);
-  if (!okall) {
+  if (!okall || !f->firsts || !fl) {
     free(fl);
     st = ms__fail(msg, MS_ERR_NOMEM, "out of memory for the rank tables");
     goto fail;
@@ -223,18 +233,19 @@ static ms_status create(MPI_Comm comm, const ms_fluid_params *p, size_t n_local,
   if (need < 2 * (size_t)alloc) need = 2 * (size_t)alloc;
   f->md = (need + 7) / 8 * 8; /* components on equal alignment: one plan serves all three */
   const ms__wksp_item items[] = {
-      MS__WK(f->slab_x0, sz), MS__WK(f->slab_nx, sz), MS__WK(f->owner, (size_t)n0),
-      MS__WK(f->gs_cnt, 2 * sz), MS__WK(f->gs_at, sz), MS__WK(f->gr_cnt, sz),
-      MS__WK(f->gr_at, sz), MS__WK(f->radius, n_local), MS__WK(f->kv[0], (size_t)n0),
-      MS__WK(f->kv[1], (size_t)n1), MS__WK(f->kv[2], (size_t)nzc), MS__WK(f->nyq[0], (size_t)n0),
+      MS__WK(f->slab_x0, sz),        MS__WK(f->slab_nx, sz),        MS__WK(f->owner, (size_t)n0),
+      MS__WK(f->gs_cnt, 2 * sz),     MS__WK(f->gs_at, sz),          MS__WK(f->gr_cnt, sz),
+      MS__WK(f->gr_at, sz),          MS__WK(f->radius, n_local),    MS__WK(f->kv[0], (size_t)n0),
+      MS__WK(f->kv[1], (size_t)n1),  MS__WK(f->kv[2], (size_t)nzc), MS__WK(f->nyq[0], (size_t)n0),
       MS__WK(f->nyq[1], (size_t)n1), MS__WK(f->nyq[2], (size_t)nzc)};
   ok = ms__wksp_reserve(&f->wk, items, sizeof items / sizeof items[0]) == MS_OK &&
        ms__spreader_create_ex(n_local, radii ? radii : &f->a_block, &f->g, f->a_block, &f->own) ==
            MS_OK &&
        (f->field = fftw_malloc(3 * f->md * sizeof(double))) != NULL;
   st = ok ? MS_OK
-          : ms__fail(msg, MS_ERR_NOMEM, "out of memory for a slab of %d planes of the %d x %d x %d grid",
-                     f->nx + gh, f->g.ng[0], f->g.ng[1], f->g.ng[2]);
+          : ms__fail(msg, MS_ERR_NOMEM,
+                     "out of memory for a slab of %d planes of the %d x %d x %d grid", f->nx + gh,
+                     f->g.ng[0], f->g.ng[1], f->g.ng[2]);
   if ((st = ms__mpi_agree(f->comm, st, msg)) != MS_OK) goto fail;
   if (n_local > 0) memcpy(f->radius, radii, n_local * sizeof(double));
   ms__spectral_wavenumbers(&f->g, f->kv, f->nyq);
@@ -248,9 +259,10 @@ static ms_status create(MPI_Comm comm, const ms_fluid_params *p, size_t n_local,
                                     FFTW_ESTIMATE | FFTW_MPI_TRANSPOSED_OUT);
   f->inv = fftw_mpi_plan_dft_c2r_3d(n0, n1, f->g.ng[2], c, f->field, f->comm,
                                     FFTW_ESTIMATE | FFTW_MPI_TRANSPOSED_IN);
-  st = f->fwd && f->inv ? MS_OK
-                        : ms__fail(msg, MS_ERR_NOMEM, "FFTW could not plan the %d x %d x %d transform",
-                                   f->g.ng[0], f->g.ng[1], f->g.ng[2]);
+  st = f->fwd && f->inv
+           ? MS_OK
+           : ms__fail(msg, MS_ERR_NOMEM, "FFTW could not plan the %d x %d x %d transform",
+                      f->g.ng[0], f->g.ng[1], f->g.ng[2]);
   if ((st = ms__mpi_agree(f->comm, st, msg)) != MS_OK) goto fail;
   memset(f->field, 0, 3 * f->md * sizeof(double)); /* pages touched at create */
   f->msg[0] = '\0';
@@ -275,11 +287,17 @@ void ms_mpi_fluid_destroy(ms_mpi_fluid *f) {
   free(f);
 }
 
-size_t ms_mpi_fluid_n_local(const ms_mpi_fluid *f) { return f ? f->n_local : 0; }
+size_t ms_mpi_fluid_n_local(const ms_mpi_fluid *f) {
+  return f ? f->n_local : 0;
+}
 
-size_t ms_mpi_fluid_n_particles(const ms_mpi_fluid *f) { return f ? f->n_total : 0; }
+size_t ms_mpi_fluid_n_particles(const ms_mpi_fluid *f) {
+  return f ? f->n_total : 0;
+}
 
-size_t ms_mpi_fluid_first(const ms_mpi_fluid *f) { return f ? f->first : 0; }
+size_t ms_mpi_fluid_first(const ms_mpi_fluid *f) {
+  return f ? f->first : 0;
+}
 
 ms_status ms_mpi_fluid_slab(const ms_mpi_fluid *f, int *x0, int *nx) {
   if (!f || !x0 || !nx) return MS_ERR_NULL;
@@ -294,4 +312,6 @@ ms_status ms_mpi_fluid_get_params(const ms_mpi_fluid *f, ms_fluid_params *out) {
   return MS_OK;
 }
 
-const char *ms_mpi_fluid_last_error(const ms_mpi_fluid *f) { return f ? f->msg : ""; }
+const char *ms_mpi_fluid_last_error(const ms_mpi_fluid *f) {
+  return f ? f->msg : "";
+}

@@ -16,25 +16,25 @@ struct ms_mpi_fluid {
   ms_fluid_params p; /* with the grid and support chosen */
   ms__spectral_geom g;
   size_t n_local, n_total, first;
-  double a_block;       /* radius of the scene's particle 0: the spreading order */
-  int x0, nx;           /* this rank's x planes (FFTW's slab) */
-  int y0, ny;           /* its y rows of the transposed spectrum */
-  int halo;             /* planes a stencil reaches past its first: widest - 1 */
-  size_t plane;         /* doubles per x plane, ng1 x 2 nzc */
-  size_t md;            /* doubles between the field's components */
-  double *field;        /* 3 md: own planes, then the ghost planes after them */
-  fftw_plan fwd, inv;   /* in place, transposed spectrum */
-  MPI_Datatype plane_t; /* one x plane of one component */
+  double a_block;         /* radius of the scene's particle 0: the spreading order */
+  int x0, nx;             /* this rank's x planes (FFTW's slab) */
+  int y0, ny;             /* its y rows of the transposed spectrum */
+  int halo;               /* planes a stencil reaches past its first: widest - 1 */
+  size_t plane;           /* doubles per x plane, ng1 x 2 nzc */
+  size_t md;              /* doubles between the field's components */
+  double *field;          /* 3 md: own planes, then the ghost planes after them */
+  fftw_plan fwd, inv;     /* in place, transposed spectrum */
+  MPI_Datatype plane_t;   /* one x plane of one component */
   int *slab_x0, *slab_nx; /* every rank's slab */
   int *owner;             /* ng0: the rank holding each plane */
   size_t *firsts;         /* size + 1: global index of each rank's first particle */
   /* ghost planes: from rank r, gr_cnt[r] planes into own-plane slot gr_at[r];
    * to rank r, gs_cnt[r] planes from own-plane slot gs_at[r] */
   int *gs_cnt, *gs_at, *gr_cnt, *gr_at;
-  double *radius;         /* n_local */
-  double *kv[3];          /* wavenumbers: ng0, ng1, nzc */
+  double *radius; /* n_local */
+  double *kv[3];  /* wavenumbers: ng0, ng1, nzc */
   unsigned char *nyq[3];
-  ms__spreader *own;      /* the owned particles' stencils */
+  ms__spreader *own; /* the owned particles' stencils */
   ms__wksp wk;
   char msg[MS_MSG_LEN];
 };

@@ -32,8 +32,8 @@ typedef struct halo {
   double *rad, *pos, *frc, *trq;  /* the spread set, unpacked */
   double *irad, *ipos, *itrq;     /* the integrated set */
   size_t *igid;
-  double *vi, *oi, *di;           /* its velocities, rotations, D (9) */
-  double *obuf, *qbuf;            /* NOUT per result */
+  double *vi, *oi, *di; /* its velocities, rotations, D (9) */
+  double *obuf, *qbuf;  /* NOUT per result */
   ms__spreader *spread, *interp;
   ms__wksp wk;
 } halo;
@@ -92,7 +92,10 @@ static ms_status check_inputs(const ms_mpi_fluid *f, const double *pos, const do
   if (n == 0) return MS_OK;
   if (!pos || !force || !vel || !rot)
     return ms__fail(msg, MS_ERR_NULL, "%s is NULL",
-                    !pos ? "pos" : !force ? "force" : !vel ? "vel" : "rot");
+                    !pos     ? "pos"
+                    : !force ? "force"
+                    : !vel   ? "vel"
+                             : "rot");
   const double *arr[3] = {pos, force, torque};
   static const char *const what[3] = {"position", "force", "torque"};
   for (int a = 0; a < 3; a++) {
@@ -118,7 +121,7 @@ static ms_status route(ms_mpi_fluid *f, halo *h, const double *pos, const double
   if (!h->scnt) ok = 0;
   int okall = 0;
   MPI_Allreduce(&ok, &okall, 1, MPI_INT, MPI_MIN, f->comm);
-  if (!okall) {
+  if (!okall || !h->scnt) { /* okall implies the local success: said for the analyzer */
     free(h->scnt);
     h->scnt = NULL;
     return MS_ERR_NOMEM;
@@ -141,14 +144,14 @@ static ms_status route(ms_mpi_fluid *f, halo *h, const double *pos, const double
   size_t ns = 0;
   ok = displs(size, h->scnt, h->sdsp, &ns) && displs(size, h->rcnt, h->rdsp, nr);
   const ms__wksp_item items[] = {
-      MS__WK(h->sbuf, NIN * ns),  MS__WK(h->rbuf, NIN * *nr), MS__WK(h->rad, *nr),
-      MS__WK(h->pos, 3 * *nr),    MS__WK(h->frc, 3 * *nr),    MS__WK(h->trq, 3 * *nr),
-      MS__WK(h->irad, *nr),       MS__WK(h->ipos, 3 * *nr),   MS__WK(h->itrq, 3 * *nr),
-      MS__WK(h->igid, *nr),       MS__WK(h->vi, 3 * *nr),     MS__WK(h->oi, 3 * *nr),
-      MS__WK(h->di, 9 * *nr),     MS__WK(h->obuf, NOUT * *nr), MS__WK(h->qbuf, NOUT * n)};
+      MS__WK(h->sbuf, NIN * ns), MS__WK(h->rbuf, NIN * *nr),  MS__WK(h->rad, *nr),
+      MS__WK(h->pos, 3 * *nr),   MS__WK(h->frc, 3 * *nr),     MS__WK(h->trq, 3 * *nr),
+      MS__WK(h->irad, *nr),      MS__WK(h->ipos, 3 * *nr),    MS__WK(h->itrq, 3 * *nr),
+      MS__WK(h->igid, *nr),      MS__WK(h->vi, 3 * *nr),      MS__WK(h->oi, 3 * *nr),
+      MS__WK(h->di, 9 * *nr),    MS__WK(h->obuf, NOUT * *nr), MS__WK(h->qbuf, NOUT * n)};
   ok = ok && ms__wksp_reserve(&h->wk, items, sizeof items / sizeof items[0]) == MS_OK;
   MPI_Allreduce(&ok, &okall, 1, MPI_INT, MPI_MIN, f->comm);
-  if (!okall) return MS_ERR_NOMEM;
+  if (!okall || !ok || !h->sbuf || !h->rbuf) return MS_ERR_NOMEM; /* the last two: the analyzer */
 
   /* pack: each rank's records in global order */
   for (int r = 0; r < size; r++) h->mark[r] = 0;
@@ -198,12 +201,12 @@ static ms_status route(ms_mpi_fluid *f, halo *h, const double *pos, const double
     }
     size_t nb = 0;
     displs(size, h->bcnt, h->bdsp, &nb); /* nb = *ni <= *nr: fits */
-    ok = ms__spreader_create_ex(*ni, *ni ? h->irad : &f->a_block, &f->g, f->a_block,
-                                &h->interp) == MS_OK;
+    ok = ms__spreader_create_ex(*ni, *ni ? h->irad : &f->a_block, &f->g, f->a_block, &h->interp) ==
+         MS_OK;
     if (ok) ms__spreader_points(h->interp, h->ipos);
   }
   MPI_Allreduce(&ok, &okall, 1, MPI_INT, MPI_MIN, f->comm);
-  return okall ? MS_OK : MS_ERR_NOMEM;
+  return okall && ok ? MS_OK : MS_ERR_NOMEM;
 }
 
 /* Forward transforms, the Stokes multiply on this rank's rows of the
@@ -275,10 +278,10 @@ ms_status ms_mpi_fluid_solve(ms_mpi_fluid *f, const double *pos, const double *f
   MPI_Request *req = NULL;
   st = route(f, &h, pos, force, any ? torque : NULL, rin, &nr, &ni);
   if (st == MS_OK) {
-    req = malloc(6 * (size_t)f->size * sizeof *req);
+    req = malloc(6 * (size_t)f->size * sizeof(MPI_Request)); /* a handle, maybe a pointer */
     int ok = req != NULL, okall = 0;
     MPI_Allreduce(&ok, &okall, 1, MPI_INT, MPI_MIN, f->comm);
-    st = okall ? MS_OK : MS_ERR_NOMEM;
+    st = okall && req ? MS_OK : MS_ERR_NOMEM;
   }
   if (st != MS_OK) {
     ms__fail(msg, st, "out of memory for the halo of a solve (some rank)");

@@ -24,14 +24,14 @@
 
 static int rank, nranks, failures;
 
-#define CHECK(cond, ...)                                     \
-  do {                                                       \
-    if (!(cond)) {                                           \
-      failures++;                                            \
+#define CHECK(cond, ...)                                             \
+  do {                                                               \
+    if (!(cond)) {                                                   \
+      failures++;                                                    \
       fprintf(stderr, "rank %d: %s:%d: ", rank, __FILE__, __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                          \
-      fputc('\n', stderr);                                   \
-    }                                                        \
+      fprintf(stderr, __VA_ARGS__);                                  \
+      fputc('\n', stderr);                                           \
+    }                                                                \
   } while (0)
 
 static double uniform(unsigned long long *s) {
@@ -45,8 +45,8 @@ typedef struct scene {
   size_t n;
   double box[3];
   double grid_tol;
-  int torque;  /* 0: none; 1: every rank's; 2: only even ranks pass theirs */
-  int empty;   /* the last rank owns no particle */
+  int torque; /* 0: none; 1: every rank's; 2: only even ranks pass theirs */
+  int empty;  /* the last rank owns no particle */
   unsigned long long seed;
 } scene;
 
@@ -165,7 +165,8 @@ out:
 
 /* Every rank got st and the same message. */
 static void check_agreed(ms_status st, ms_status want, const char *msg, const char *what) {
-  CHECK(st == want, "%s: got %s, want %s (%s)", what, ms_status_name(st), ms_status_name(want), msg);
+  CHECK(st == want, "%s: got %s, want %s (%s)", what, ms_status_name(st), ms_status_name(want),
+        msg);
   int codes[2] = {(int)st, -(int)st}, red[2];
   MPI_Allreduce(codes, red, 2, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
   CHECK(red[0] == -red[1], "%s: ranks returned different statuses", what);
