@@ -88,12 +88,13 @@ static void scene_record(const ms_stepper *s, double v[SCENE_ITEMS]) {
 }
 
 size_t ms_stepper_state_size(const ms_stepper *s) {
-  if (!s) return 0;
+  if (!s || s->swarm) return 0;
   return CK_HEADER + SCENE_ITEMS * sizeof(double) + ms__state_bytes((ms_stepper *)s, 1) + 8;
 }
 
 ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len) {
   if (!s || !buf) return MS_ERR_NULL;
+  if (s->swarm) return MS_ERR_STATE; /* not on the clustered path (const: no message) */
   size_t need = ms_stepper_state_size(s);
   if (len < need) return MS_ERR_SIZE;
   unsigned char *b = buf;
@@ -164,6 +165,8 @@ static ms_status validate(ms_stepper *s, const unsigned char *b, size_t len) {
 
 ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len) {
   if (!s || !buf) return MS_ERR_NULL;
+  if (s->swarm)
+    return ms__fail(s->msg, MS_ERR_STATE, "%s: not available on the clustered path", "ms_stepper_restore");
   const unsigned char *b = buf;
   ms_status st = validate(s, b, len);
   if (st != MS_OK) return st;
@@ -238,6 +241,8 @@ static int sync_directory(const char *path, char *dir, size_t len) {
 
 ms_status ms_stepper_checkpoint_write(ms_stepper *s, const char *path) {
   if (!s || !path) return MS_ERR_NULL;
+  if (s->swarm)
+    return ms__fail(s->msg, MS_ERR_STATE, "%s: not available on the clustered path", "ms_stepper_checkpoint_write");
   size_t len = ms_stepper_state_size(s), plen = strlen(path), tlen = plen + 48;
   unsigned char *buf = malloc(len);
   char *tmp = malloc(tlen), *dir = malloc(plen + 2);
@@ -280,6 +285,8 @@ ms_status ms_stepper_checkpoint_write(ms_stepper *s, const char *path) {
 
 ms_status ms_stepper_checkpoint_read(ms_stepper *s, const char *path) {
   if (!s || !path) return MS_ERR_NULL;
+  if (s->swarm)
+    return ms__fail(s->msg, MS_ERR_STATE, "%s: not available on the clustered path", "ms_stepper_checkpoint_read");
   FILE *f = fopen(path, "rb");
   if (!f) return ms__fail(s->msg, MS_ERR_IO, "cannot open %s: %s", path, strerror(errno));
   size_t need = ms_stepper_state_size(s);

@@ -470,6 +470,11 @@ static void pair_forces(const ms__mag *m, const double *mu, double mu0, double *
 
 ms_status ms__mag_forces(ms__mag *m, const double *pos, const double H[3], double mu0,
                          double *force) {
+  return ms__mag_forces_ext(m, pos, H, NULL, NULL, mu0, force);
+}
+
+ms_status ms__mag_forces_ext(ms__mag *m, const double *pos, const double H[3], const double *Hext,
+                             const double *Gext, double mu0, double *force) {
   if (!m) return MS_ERR_NULL;
   if (!pos || !H || !force) return ms__fail(m->msg, MS_ERR_NULL, "magnetics: NULL argument");
   if (!ms__finite3(H)) return ms__fail(m->msg, MS_ERR_NONFINITE, "applied field H is not finite");
@@ -504,7 +509,7 @@ ms_status ms__mag_forces(ms__mag *m, const double *pos, const double H[3], doubl
   int iters = 0, indef = 0;
   for (size_t i = 0; i < nm; i++)
     for (int k = 0; k < 3; k++) {
-      m->b[3 * i + k] = m->sq[i] * H[k];
+      m->b[3 * i + k] = m->sq[i] * (H[k] + (Hext ? Hext[3 * m->idx[i] + k] : 0.0));
       /* warm start: the last solution plus the non-interacting response to
        * the change of field; on the first call the non-interacting moments */
       m->w[3 * i + k] = m->have_y ? m->y[3 * i + k] + m->sq[i] * (H[k] - m->Hy[k]) : m->b[3 * i + k];
@@ -520,6 +525,12 @@ ms_status ms__mag_forces(ms__mag *m, const double *pos, const double H[3], doubl
     for (int k = 0; k < 3; k++) mu[3 * i + k] = m->sq[i] * m->w[3 * i + k];
   memset(m->f, 0, 3 * nm * sizeof(double));
   pair_forces(m, mu, mu0, m->f);
+  if (Gext) /* eq. (5) in the external field: mu0 (m . grad) H_ext */
+    for (size_t i = 0; i < nm; i++) {
+      const double *g = Gext + 9 * m->idx[i];
+      for (int b = 0; b < 3; b++)
+        m->f[3 * i + b] += mu0 * (mu[3 * i] * g[b] + mu[3 * i + 1] * g[3 + b] + mu[3 * i + 2] * g[6 + b]);
+    }
   if (!ms__all_finite(mu, 3 * nm) || !ms__all_finite(m->f, 3 * nm))
     return ms__fail(m->msg, MS_ERR_NONFINITE,
                     "magnetic moments or forces overflow (field %g too strong?)", ms__norm3(H));

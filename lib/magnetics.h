@@ -45,6 +45,14 @@ void ms__mag_destroy(ms__mag *m);
 ms_status ms__mag_forces(ms__mag *m, const double *pos, const double H[3], double mu0,
                          double *force);
 
+/* ms__mag_forces in the field H plus a non-uniform external field: Hext
+ * (3 np) adds to the field each bead sees in eq. (4), and Gext (9 np,
+ * Gext[9i + 3a + b] = d_a Hext_b) adds mu0 (m . grad) Hext to its force.
+ * Either may be NULL (zero). The field of other clusters' dipoles
+ * (lib/mag_far.c) enters this way on the clustered path (lib/swarm.c). */
+ms_status ms__mag_forces_ext(ms__mag *m, const double *pos, const double H[3], const double *Hext,
+                             const double *Gext, double mu0, double *force);
+
 /* Results of the last successful ms__mag_forces: moments m_n (3 np) and the
  * total field H_tot(Y_n) (3 np); zero for non-magnetic particles. */
 const double *ms__mag_moments(const ms__mag *m);

@@ -12,6 +12,8 @@ ms_sources = files(
   'jacobian.c', 'newton.c', 'newton_matrix.c',
   'stepper_scene.c', 'stepper_state.c', 'stepper_rhs.c',
   'stepper_handle.c', 'stepper_explicit.c', 'stepper_implicit.c', 'checkpoint.c', 'stiffness.c',
+  # the path of a scene: dense, or clusters coupled by far fields
+  'swarm.c', 'stepper_path.c',
   # the trajectory writer (include/magswim/trajectory.h)
   'trajectory.c', 'trajectory_xyz.c', 'trajectory_vtk.c', 'trajectory_text.c',
   'number_text.c')

@@ -6,6 +6,7 @@
 
 #include "elastica.h"
 #include "fluid_internal.h"
+#include "swimmer_internal.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -76,7 +77,7 @@ ms_status ms_stepper_params_check(const ms_stepper_params *p, char *msg, size_t 
   return st;
 }
 
-void ms_stepper_destroy(ms_stepper *s) {
+void ms__stepper_free(ms_stepper *s) {
   if (!s) return;
   ms__mobility_destroy(s->imp.mob);
   ms__jacobian_destroy(s->imp.jac);
@@ -94,15 +95,16 @@ void ms_stepper_destroy(ms_stepper *s) {
 /* Creation failures: the message goes to the caller's buffer, the stepper is freed. */
 static ms_status create_fail(ms_stepper *s, ms_status st, char *msg) {
   if (s && s->msg[0] && !msg[0]) ms__copy_msg(msg, MS_MSG_LEN, s->msg);
-  ms_stepper_destroy(s);
+  ms__stepper_free(s);
   if (!msg[0]) ms__fail(msg, st, "stepper create: %s", ms_strerror(st));
   return st;
 }
 
 /* The buffers of the state, the right-hand side and the methods (the
  * scene's are its own), and the snapshot, reserved together. */
-static ms_status reserve(ms_stepper *s, int implicit) {
+static ms_status reserve(ms_stepper *s, int implicit, int external) {
   const size_t np = s->scene.np, nd = s->scene.ndof, ni = implicit ? nd : 0;
+  const size_t nx = external ? np : 0;
   const size_t ne = implicit ? 0 : np, nswim = s->scene.nswim;
   ms__state *st = &s->st;
   ms__rhs *rhs = &s->rhs;
@@ -117,15 +119,17 @@ static ms_status reserve(ms_stepper *s, int implicit) {
       MS__WK(im->u, ni),            MS__WK(im->u_hist, ni),        MS__WK(im->pred, ni),
       MS__WK(im->gen, ni),          MS__WK(im->w, ni),             MS__WK(im->xpos, ni / 2),
       MS__WK(im->xaxes, 3 * ni / 2), MS__WK(im->tpos, ni / 2),     MS__WK(im->taxes, 3 * ni / 2),
-      MS__WK(s->exp.pos, 3 * ne),   MS__WK(s->exp.axes, 9 * ne)};
+      MS__WK(s->exp.pos, 3 * ne),   MS__WK(s->exp.axes, 9 * ne),   MS__WK(s->ext.w, 6 * nx),
+      MS__WK(s->ext.H, 3 * nx),     MS__WK(s->ext.G, 9 * nx)};
   ms_status e = ms__wksp_reserve(&s->wk, items, sizeof items / sizeof items[0]);
   if (!(implicit && nswim > 1)) rhs->mag_solo = NULL;
   if (!implicit) im->u = im->u_hist = im->pred = im->gen = im->w = NULL;
   return e;
 }
 
-static ms_status create(const ms_stepper_params *p, ms_swimmer *const *swimmers, size_t nswim,
-                        const ms_field *field, ms_fluid *fluid, ms_stepper **out, char *msg) {
+static ms_status create(const ms_stepper_params *p, const ms__create_opts *o,
+                        ms_swimmer *const *swimmers, size_t nswim, const ms_field *field,
+                        ms_fluid *fluid, ms_stepper **out, char *msg) {
   if (out) *out = NULL;
   if (!p || !swimmers || !field || !fluid || !out)
     return ms__fail(msg, MS_ERR_NULL, "stepper create: %s is NULL",
@@ -164,8 +168,11 @@ static ms_status create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
              ms_fluid_n_particles(fluid), sc->np);
     return create_fail(s, MS_ERR_SIZE, msg);
   }
-  const int implicit = p->method == MS_METHOD_IMPLICIT;
-  if (reserve(s, implicit) != MS_OK) return create_fail(s, MS_ERR_NOMEM, msg);
+  /* a shell (the clustered path's whole scene) has no implicit units */
+  const int implicit = p->method == MS_METHOD_IMPLICIT && !o->shell;
+  if (reserve(s, implicit, o->fn != NULL) != MS_OK) return create_fail(s, MS_ERR_NOMEM, msg);
+  s->ext.fn = o->fn;
+  s->ext.ctx = o->ctx;
   ms__mag_params mp;
   ms__mag_params_default(&mp);
   mp.cross_coupling = p->magnetic_cross_coupling;
@@ -214,19 +221,11 @@ static ms_status create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
   return MS_OK;
 }
 
-ms_status ms_stepper_create_ex(const ms_stepper_params *p, ms_swimmer *const *swimmers,
-                               size_t nswim, const ms_field *field, ms_fluid *fluid,
-                               ms_stepper **out, char *msg, size_t msglen) {
-  char buf[MS_MSG_LEN] = "";
-  ms_status st = create(p, swimmers, nswim, field, fluid, out, buf);
-  ms__copy_msg(msg, msglen, st == MS_OK ? "" : buf);
-  return st;
-}
-
-ms_status ms_stepper_create(const ms_stepper_params *p, ms_swimmer *const *swimmers,
-                            size_t nswim, const ms_field *field, ms_fluid *fluid,
-                            ms_stepper **out) {
-  return ms_stepper_create_ex(p, swimmers, nswim, field, fluid, out, NULL, 0);
+ms_status ms__stepper_create_dense(const ms_stepper_params *p, const ms__create_opts *o,
+                                   ms_swimmer *const *swimmers, size_t nswim,
+                                   const ms_field *field, ms_fluid *fluid, ms_stepper **out,
+                                   char *msg) {
+  return create(p, o, swimmers, nswim, field, fluid, out, msg);
 }
 
 /* Fixed steps of dt from time t: refused where the time cannot follow them. */
@@ -252,7 +251,7 @@ static ms_status take(ms_stepper *s, double h) {
   return st;
 }
 
-ms_status ms_stepper_step(ms_stepper *s) {
+ms_status ms__stepper_step_dense(ms_stepper *s) {
   if (!s) return MS_ERR_NULL;
   s->msg[0] = '\0';
   if (s->p.tol == 0) {
@@ -262,7 +261,7 @@ ms_status ms_stepper_step(ms_stepper *s) {
   return take(s, s->p.tol > 0 ? INFINITY : s->st.dt);
 }
 
-ms_status ms_stepper_advance(ms_stepper *s, double t_end) {
+ms_status ms__stepper_advance_dense(ms_stepper *s, double t_end) {
   if (!s) return MS_ERR_NULL;
   if (!isfinite(t_end)) return ms__fail(s->msg, MS_ERR_NONFINITE, "t_end is not finite");
   if (t_end < s->st.t)
@@ -386,4 +385,40 @@ ms_status ms_stepper_evaluate(ms_stepper *s, const ms_evaluation *out, size_t le
     if (out->stresslet) ms_fluid_stresslets(sc->fluid, out->stresslet, 9 * sc->np);
   }
   return MS_OK;
+}
+
+/* Beads with a susceptibility: the magnetic ones (the sphere of each
+ * swimmer is not, chi > 0 for every bead, swimmer.h). */
+static size_t magnetic_beads(const ms_swimmer *sw) { return sw->p.chi > 0 ? sw->np - 1 : 0; }
+
+double ms__stepper_dense_bytes(const ms_stepper_params *p, const ms_fluid_params *fp,
+                               ms_swimmer *const *swimmers, size_t nswim) {
+  double np = 0, blocks = 0, big = 0, beads = 0, bmax = 0, solo = 0;
+  for (size_t k = 0; k < nswim; k++) {
+    const double m = 6.0 * (double)swimmers[k]->np, b = (double)magnetic_beads(swimmers[k]);
+    np += (double)swimmers[k]->np;
+    blocks += m * m;
+    if (m > big) big = m;
+    beads += b;
+    if (b > bmax) bmax = b;
+    if (nswim > 1 && b <= 64) solo += 9.0 * b * b; /* each swimmer's own dipole solve */
+  }
+  const double nd = 6.0 * np, d = sizeof(double), f = sizeof(float);
+  /* per particle: the state, right-hand side, Newton and trial vectors and
+   * the snapshot, about 250 doubles (an upper bound of the O(n) part) */
+  double bytes = 250.0 * d * np;
+  if (p->method == MS_METHOD_EXPLICIT) return bytes;
+  const double lu = nd, ls = 5.0 * np; /* unknowns, stresslets */
+  const int full_dense = fp->level == MS_FCM_FULL && np <= (double)fp->dense_max;
+  /* the mobility: double and single copies of M (and at the full level the
+   * stresslet blocks D, W kept apart); the periodic fluid's Newton form is
+   * the unbounded one of an auxiliary fluid, whose dense workspaces count */
+  bytes += (d + f) * (full_dense ? lu * lu + ls * ls + ls * lu : lu * lu);
+  if (fp->backend == MS_FLUID_PERIODIC && full_dense) bytes += 55.0 * d * np * np;
+  bytes += (d + f) * nd * nd + f * big * big; /* the Newton matrix J, its single copy */
+  bytes += 3.0 * d * blocks;                  /* K, Kmag and its spare, per swimmer */
+  const double bm = p->magnetic_cross_coupling ? beads : bmax;
+  if (bm <= 64) bytes += d * 9.0 * bm * bm;   /* the dense dipole solve */
+  bytes += d * solo;
+  return bytes;
 }

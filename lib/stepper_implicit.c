@@ -51,6 +51,11 @@ static ms_status residual(void *ctx, const double *u, double *res) {
   st = ms__mobility_apply(im->mob, im->gen, im->w);
   ms__prof_add(&s->prof, MS__P_MOBILITY, c0);
   if (st != MS_OK) return ms__fail(s->msg, st, "%s", ms__mobility_error(im->mob));
+  if (s->ext.fn) { /* the flow of the rest of the scene at the new time */
+    st = s->ext.fn(s->ext.ctx, im->tn, s->ext.w, NULL, NULL);
+    if (st != MS_OK) return ms__fail(s->msg, st, "external flow at t = %.17g failed", im->tn);
+    for (size_t i = 0; i < nd; i++) im->w[i] += s->ext.w[i];
+  }
   c0 = ms__clock();
   for (size_t i = 0; i < nd; i++) res[i] = u[i] - im->u_hist[i] - im->ch * im->w[i];
   ms__prof_add(&s->prof, MS__P_LINALG, c0);

@@ -127,6 +127,20 @@ typedef struct ms__implicit {
   double tn, ch;             /* the attempt under way: new time, c h */
 } ms__implicit;
 
+/* Forcing of a stepper by the rest of a larger scene (the clustered path,
+ * lib/swarm.c): at time t, the generalised velocity w (6np, per particle
+ * (V, Omega)) added to the mobility's in the implicit residual, and the
+ * external magnetic field H (3np) and its gradient G (9np) at the
+ * particles added in every force evaluation; an output passed NULL is not
+ * wanted. Known functions of time, not of the state. */
+typedef ms_status (*ms__ext_fn)(void *ctx, double t, double *w, double *H, double *G);
+
+typedef struct ms__external {
+  ms__ext_fn fn; /* NULL: none */
+  void *ctx;
+  double *w, *H, *G; /* 6np, 3np, 9np, reserved with the stepper's buffers */
+} ms__external;
+
 typedef struct ms__explicit {
   double *pos, *axes; /* the new state */
 } ms__explicit;
@@ -142,9 +156,38 @@ struct ms_stepper {
   ms__implicit imp;
   ms__explicit exp;
   ms__profile prof;
+  ms__external ext;  /* forcing by the rest of a scene (a cluster's stepper) */
+  struct ms__swarm *swarm; /* the clustered path (stepper_path.c): this handle then
+                              holds the whole scene's state, the clusters step it */
+  double mem_estimate;     /* bytes, ms_stepper_memory_estimate() */
   void *snapshot;    /* the whole state at the start of a step */
   ms__wksp wk;       /* the buffers of st, rhs, imp, exp and the snapshot */
 };
+
+/* ---- stepper_handle.c (below the path choice of stepper_path.c) ---- */
+
+/* What ms__stepper_create_dense builds: the dense coupled method, with an
+ * optional forcing (fn, ctx); or, with shell set, only the scene, the
+ * state and the right-hand side of the whole scene, for the clustered path
+ * to step (no implicit units, nothing of size n^2). */
+typedef struct ms__create_opts {
+  ms__ext_fn fn;
+  void *ctx;
+  int shell;
+} ms__create_opts;
+
+ms_status ms__stepper_create_dense(const ms_stepper_params *p, const ms__create_opts *o,
+                                   ms_swimmer *const *swimmers, size_t nswim,
+                                   const ms_field *field, ms_fluid *fluid, ms_stepper **out,
+                                   char *msg);
+void ms__stepper_free(ms_stepper *s);
+ms_status ms__stepper_step_dense(ms_stepper *s);
+ms_status ms__stepper_advance_dense(ms_stepper *s, double t_end);
+
+/* The bytes the dense coupled method reserves for these swimmers (its
+ * matrices of 6n x 6n dominate), before anything is allocated. */
+double ms__stepper_dense_bytes(const ms_stepper_params *p, const ms_fluid_params *fp,
+                               ms_swimmer *const *swimmers, size_t nswim);
 
 /* ---- stepper_scene.c ---- */
 

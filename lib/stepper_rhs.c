@@ -15,8 +15,14 @@ ms_status ms__stepper_forces(ms_stepper *s, const double *pos, const double *axe
   ms_status st = ms_field_eval(sc->field, t, H);
   if (st != MS_OK)
     return ms__fail(s->msg, st, "field evaluation at t = %.17g failed: %s", t, ms_strerror(st));
+  const ms__external *ext = &s->ext;
+  if (ext->fn) {
+    st = ext->fn(ext->ctx, t, NULL, ext->H, ext->G);
+    if (st != MS_OK) return ms__fail(s->msg, st, "external field at t = %.17g failed", t);
+  }
   double c0 = ms__clock();
-  st = ms__mag_forces(s->rhs.mag, pos, H, sc->mu0, force);
+  st = ext->fn ? ms__mag_forces_ext(s->rhs.mag, pos, H, ext->H, ext->G, sc->mu0, force)
+               : ms__mag_forces(s->rhs.mag, pos, H, sc->mu0, force);
   ms__prof_add(&s->prof, MS__P_MAG, c0);
   if (st != MS_OK)
     return ms__fail(s->msg, st, "magnetic solve at t = %.17g: %s", t, ms__mag_error(s->rhs.mag));

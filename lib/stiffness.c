@@ -13,6 +13,9 @@
 
 ms_status ms_stepper_stiffness(ms_stepper *s, double *rate, double *imag_ratio) {
   if (!s || !rate) return MS_ERR_NULL;
+  if (s->swarm)
+    return ms__fail(s->msg, MS_ERR_STATE,
+                    "ms_stepper_stiffness: not available on the clustered path");
   const ms__stepper_scene *sc = &s->scene;
   const size_t nd = sc->ndof, np = sc->np;
   int n = (int)nd, lwork = -1, info = 0;

@@ -11,7 +11,7 @@ test_deps = [magswim_static_dep, ms_test_support_dep, cmocka_dep]
 unit_tests = ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernels', 'misuse',
               'fcm_unbounded', 'fcm_levels', 'farfield', 'stepper', 'farfield_swimmer',
               'fluid_messages', 'pair', 'parallel', 'units', 'reliability', 'fcm_wall',
-              'fcm_far', 'mag_far', 'near_pairs', 'mobility', 'jacobian', 'newton']
+              'fcm_far', 'mag_far', 'near_pairs', 'mobility', 'jacobian', 'newton', 'swarm']
 unit_tests += ['trajectory', 'number_text']
 slow_tests = []
 if ms_have_spectral

@@ -380,7 +380,13 @@ static void flock_make(flock *f, sabotage *sb) {
   tp.dt = 2 * M_PI / 200;
   tp.tol = 0;
   char msg[256];
-  ms_status st = ms_stepper_create_ex(&tp, f->sw, 8, f->field, f->fluid, &f->st, msg, sizeof msg);
+  /* the dense coupled method's checkpoint (its 8 clusters would otherwise
+   * take the clustered path, which has none) */
+  ms_path_params pp;
+  ms_path_params_default(&pp);
+  pp.path = MS_PATH_DENSE;
+  ms_status st =
+      ms_stepper_create_path(&tp, &pp, f->sw, 8, f->field, f->fluid, &f->st, msg, sizeof msg);
   if (st != MS_OK) print_error("flock: %s\n", msg);
   assert_status(st, MS_OK);
 }

@@ -356,6 +356,109 @@ MS_API ms_status ms_stepper_checkpoint_write(ms_stepper *s, const char *path);
  */
 MS_API ms_status ms_stepper_checkpoint_read(ms_stepper *s, const char *path);
 
+/* ---- The stepping path of a scene (additive to the parameters above) ---- */
+
+/** The stepping path of a scene (ms_path_params::path). */
+typedef enum ms_stepper_path {
+  MS_PATH_AUTO = 0,    /**< chosen for the scene at creation (default): see ms_stepper_create_path(). */
+  MS_PATH_DENSE = 1,   /**< the dense coupled method over the whole scene (6n x 6n matrices). */
+  MS_PATH_CLUSTERS = 2 /**< clusters of close swimmers, each stepped by the dense method, the
+                            clusters coupled by the far flow and field of the others, sampled
+                            every coupling interval and extrapolated in time (docs/swarm.md). */
+} ms_stepper_path;
+
+/** Parameters of the path choice and of the clustered path. Fill with ms_path_params_default(). */
+typedef struct ms_path_params {
+  ms_stepper_path path;     /**< Default MS_PATH_AUTO. */
+  double memory_limit;      /**< bytes the stepper may reserve, > 0: a scene whose estimate
+                                 (ms_stepper_memory_estimate()) exceeds it is refused with
+                                 MS_ERR_NOMEM and a message giving the estimate, before
+                                 anything large is allocated. Default 4 GiB (4294967296). */
+  double coupling_interval; /**< clusters: the longest interval between two samples of
+                                 the far fields, in field periods, in (0, 1]; or 0: no
+                                 limit. The intervals are adaptive below it (coupling_tol).
+                                 Default 1/64. */
+  double coupling_tol;      /**< clusters: the largest error an interval's extrapolated
+                                 far flow may put into the positions (in bead radii, the
+                                 smallest radius) and rotations (radians), estimated at its
+                                 end against the sampled flow; an interval above it is
+                                 taken again, smaller. >= 0; 0 (default): the stepper's
+                                 tol, or 3e-5 with fixed steps. */
+  int extrapolation;        /**< clusters: the order in time of the extrapolation of the
+                                 samples over an interval, in [0, 3]. Default 2. */
+  int order;                /**< clusters: the multipole order of the far fields, in
+                                 [0, 12]. Default 8 (docs/swarm.md: at order 4 the
+                                 multipoles of swimmers side by side 1.5 L apart err by
+                                 1 % of their flow, at 8 by 0.05 %). */
+  double theta;             /**< clusters: the opening angle of the multipoles, in [0, 1):
+                                 a group of radius rho at distance D is summed by its
+                                 multipoles when rho < theta D, else pair by pair (0: every
+                                 pair exact). The error falls as theta^(order+1). Default 0.5. */
+  double cluster_reach;     /**< clusters: swimmers with particles closer than
+                                 cluster_reach (r_i + r_j) are one cluster, >= 1. Default 1.5. */
+} ms_path_params;
+
+/** @brief Fills p with the defaults listed in ms_path_params. */
+MS_API ms_status ms_path_params_default(ms_path_params *p);
+
+/** @brief Checks path parameters; msg (may be NULL) says which is wrong. */
+MS_API ms_status ms_path_params_check(const ms_path_params *p, char *msg, size_t msglen);
+
+/**
+ * @brief ms_stepper_create_ex() with a chosen path and memory limit.
+ *
+ * With MS_PATH_AUTO the scene takes the clustered path when it can and it
+ * pays: the implicit method, the unbounded fluid, and at least
+ * two clusters of which the largest holds at most half the particles;
+ * the dense path otherwise (one swimmer, packed swimmers, the wall or
+ * periodic fluid, the explicit method). ms_stepper_create() and
+ * ms_stepper_create_ex() are this function with the default path parameters.
+ * MS_PATH_CLUSTERS refuses (MS_ERR_INVALID, message) a scene it cannot take.
+ *
+ * On the clustered path: ms_stepper_step() takes one coupling interval;
+ * ms_stepper_dt() is the next interval; the counters, the link
+ * diagnostics and ms_stepper_last_velocities() gather the clusters';
+ * ms_stepper_evaluate() evaluates the whole scene exactly (all pairs, the
+ * full dipole solve: O(n^2) work, a diagnostic); a failure in any cluster
+ * returns its status and puts every cluster back at the start of the
+ * failed interval, bit for bit. ms_stepper_save(), ms_stepper_restore(), the
+ * checkpoint files and ms_stepper_stiffness() are not available there
+ * (MS_ERR_STATE; ms_stepper_state_size() is 0).
+ * @param p, swimmers, nswim, field, fluid, out, msg, msglen as ms_stepper_create_ex().
+ * @param pp the path parameters (copied); NULL: the defaults.
+ * @return as ms_stepper_create_ex(); MS_ERR_NOMEM with the estimate in msg
+ *         above pp->memory_limit.
+ */
+MS_API ms_status ms_stepper_create_path(const ms_stepper_params *p, const ms_path_params *pp,
+                                        ms_swimmer *const *swimmers, size_t nswim,
+                                        const ms_field *field, ms_fluid *fluid, ms_stepper **out,
+                                        char *msg, size_t msglen);
+
+/** @brief The path the stepper takes (MS_PATH_DENSE or MS_PATH_CLUSTERS); MS_PATH_AUTO for NULL. */
+MS_API ms_stepper_path ms_stepper_get_path(const ms_stepper *s);
+
+/** @brief The clusters of the clustered path (fixed at creation); 1 on the dense path, 0 for NULL. */
+MS_API size_t ms_stepper_n_clusters(const ms_stepper *s);
+
+/** @brief The estimate of the bytes the stepper reserved, made before creating it (0 for NULL). */
+MS_API double ms_stepper_memory_estimate(const ms_stepper *s);
+
+/** Where the clustered path's time went, in seconds of wall time since creation. */
+typedef struct ms_path_profile {
+  double clusters;    /**< the clusters' own steps (their ms_profile summed is the detail). */
+  double sample;      /**< the clusters' forces, moments and stresslets at the samples. */
+  double far;         /**< the group tree and the far flow and field. */
+  double other;       /**< contact checks between clusters, saving the clusters' states. */
+  uint64_t couplings; /**< samples taken. */
+} ms_path_profile;
+
+/**
+ * @brief The clustered path's profile; out->clusters and the fields of
+ *        ms_stepper_get_profile() (the clusters' profiles summed) say where a
+ *        cluster's step went. MS_ERR_STATE on the dense path.
+ */
+MS_API ms_status ms_stepper_get_path_profile(const ms_stepper *s, ms_path_profile *out);
+
 MS_END_DECLS
 
 #endif

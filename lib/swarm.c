@@ -1,0 +1,634 @@
+/* The clustered path: clusters stepped apart, coupled by sampled far
+ * fields extrapolated in time (swarm.h, docs/swarm.md#stepping). */
+#include "swarm.h"
+
+#include "fcm_far.h"
+#include "fcm_kernels.h"
+#include "fcm_unbounded.h"
+#include "fluid_internal.h"
+#include "lapack.h"
+#include "group_tree.h"
+#include "mag_far.h"
+#include "near_pairs.h"
+#include "stepper_internal.h"
+#include "swimmer_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define HMAX 4 /* samples kept: extrapolation of order <= 3 */
+/* The coupling error of an interval with fixed steps (tol = 0) and no
+ * coupling_tol: the default adaptive tol's. */
+#define MS_SWARM_TOL_FIXED 3e-5
+
+typedef struct cluster {
+  struct ms__swarm *owner;
+  size_t nsw, np;
+  ms_swimmer **sw; /* its swimmers, borrowed */
+  size_t *gidx;    /* np: the scene index of each of its particles */
+  ms_fluid *fluid;
+  ms_stepper *st;
+  void *save; /* its state at the start of an interval */
+  size_t save_len;
+  double *f, *tq, *m, *S9, *vel, *rot; /* np x 3, 3, 3, 9, 3, 3 */
+  double *cpos;                        /* np x 3: its positions (full level) */
+} cluster;
+
+struct ms__swarm {
+  ms_stepper_params sp;
+  ms_path_params wp;
+  ms_fluid_params fp;
+  const ms_field *field;
+  size_t nswim, np;
+  ms_swimmer **sw;
+  size_t *first;   /* nswim + 1 */
+  double *radius;  /* np */
+  int *swimmer_of; /* np */
+  int *group;      /* np: the cluster of each particle */
+  int *label;      /* nswim: the cluster of each swimmer */
+  size_t ncl;
+  cluster *cl;
+  double t, period;
+  double h_next;     /* the next coupling interval (the controller's) */
+  double h_max;      /* coupling_interval periods (INFINITY for 0) */
+  double tol;        /* the coupling error an interval may make */
+  double min_radius;
+  uint64_t rejected; /* intervals taken again smaller */
+  /* the samples: scene arrays */
+  double *pos, *force, *torque, *mom, *s5;
+  double *vel, *rot, *e5, *H, *G;
+  int nh; /* samples in the history */
+  double th[HMAX];
+  double *hw[HMAX], *hH[HMAX], *hG[HMAX]; /* 6np, 3np, 9np each */
+  ms__gtree *tree;
+  ms__fcm_far *far;
+  ms__mag_far *mfar;
+  ms__near *near;
+  double *Muu, *D, *W, *b; /* full level: the largest cluster's mobility blocks */
+  ms_path_profile prof;
+  char msg[MS_MSG_LEN];
+};
+
+static void cluster_free(cluster *c) {
+  ms__stepper_free(c->st);
+  ms_fluid_destroy(c->fluid);
+  free(c->sw);
+  free(c->gidx);
+  free(c->save);
+  double *b[] = {c->f, c->tq, c->m, c->S9, c->vel, c->rot, c->cpos};
+  for (size_t k = 0; k < sizeof b / sizeof b[0]; k++) free(b[k]);
+  memset(c, 0, sizeof *c);
+}
+
+void ms__swarm_destroy(ms__swarm *w) {
+  if (!w) return;
+  for (size_t c = 0; c < w->ncl; c++) cluster_free(&w->cl[c]);
+  free(w->cl);
+  ms__gtree_destroy(w->tree);
+  ms__fcm_far_destroy(w->far);
+  ms__mag_far_destroy(w->mfar);
+  ms__near_destroy(w->near);
+  double *b[] = {w->radius, w->pos, w->force, w->torque, w->mom, w->s5, w->vel, w->rot, w->e5,
+                 w->H, w->G, w->Muu, w->D, w->W, w->b};
+  for (size_t k = 0; k < sizeof b / sizeof b[0]; k++) free(b[k]);
+  for (int k = 0; k < HMAX; k++) {
+    free(w->hw[k]);
+    free(w->hH[k]);
+    free(w->hG[k]);
+  }
+  free(w->sw);
+  free(w->first);
+  free(w->swimmer_of);
+  free(w->group);
+  free(w->label);
+  free(w);
+}
+
+/* Lagrange weights of the history samples for the value at t. */
+static int weights(const ms__swarm *w, double t, double c[HMAX]) {
+  const int q = w->nh < w->wp.extrapolation + 1 ? w->nh : w->wp.extrapolation + 1;
+  for (int k = 0; k < q; k++) {
+    double v = 1.0;
+    for (int j = 0; j < q; j++)
+      if (j != k) v *= (t - w->th[j]) / (w->th[k] - w->th[j]);
+    c[k] = v;
+  }
+  return q;
+}
+
+/* The forcing of a cluster (ms__ext_fn): the extrapolated samples at its
+ * particles. */
+static ms_status cluster_forcing(void *ctx, double t, double *wv, double *H, double *G) {
+  const cluster *c = ctx;
+  const ms__swarm *w = c->owner;
+  double cw[HMAX];
+  const int q = weights(w, t, cw);
+  for (size_t k = 0; k < c->np; k++) {
+    const size_t i = c->gidx[k];
+    for (int e = 0; wv && e < 6; e++) {
+      double v = 0.0;
+      for (int h = 0; h < q; h++) v += cw[h] * w->hw[h][6 * i + e];
+      wv[6 * k + e] = v;
+    }
+    for (int e = 0; H && e < 3; e++) {
+      double v = 0.0;
+      for (int h = 0; h < q; h++) v += cw[h] * w->hH[h][3 * i + e];
+      H[3 * k + e] = v;
+    }
+    for (int e = 0; G && e < 9; e++) {
+      double v = 0.0;
+      for (int h = 0; h < q; h++) v += cw[h] * w->hG[h][9 * i + e];
+      G[9 * k + e] = v;
+    }
+  }
+  return MS_OK;
+}
+
+static ms_status make_cluster(ms__swarm *w, size_t id, cluster *c) {
+  c->owner = w;
+  c->nsw = 0;
+  for (size_t s = 0; s < w->nswim; s++) c->nsw += (size_t)w->label[s] == id;
+  c->sw = malloc(c->nsw * sizeof *c->sw);
+  if (!c->sw) return ms__fail(w->msg, MS_ERR_NOMEM, "cluster %zu: out of memory", id);
+  size_t k = 0;
+  c->np = 0;
+  for (size_t s = 0; s < w->nswim; s++)
+    if ((size_t)w->label[s] == id) {
+      c->sw[k++] = w->sw[s];
+      c->np += w->first[s + 1] - w->first[s];
+    }
+  c->gidx = malloc(c->np * sizeof *c->gidx);
+  c->f = malloc(3 * c->np * sizeof(double));
+  c->tq = malloc(3 * c->np * sizeof(double));
+  c->m = malloc(3 * c->np * sizeof(double));
+  c->S9 = malloc(9 * c->np * sizeof(double));
+  c->vel = malloc(3 * c->np * sizeof(double));
+  c->rot = malloc(3 * c->np * sizeof(double));
+  c->cpos = malloc(3 * c->np * sizeof(double));
+  if (!c->gidx || !c->f || !c->tq || !c->m || !c->S9 || !c->vel || !c->rot || !c->cpos)
+    return ms__fail(w->msg, MS_ERR_NOMEM, "cluster %zu: out of memory", id);
+  k = 0;
+  for (size_t s = 0; s < w->nswim; s++)
+    if ((size_t)w->label[s] == id)
+      for (size_t i = w->first[s]; i < w->first[s + 1]; i++) c->gidx[k++] = i;
+  char m[MS_MSG_LEN] = "";
+  ms_status st = ms_fluid_create_for_swimmers(&w->fp, c->sw, c->nsw, &c->fluid);
+  if (st != MS_OK) return ms__fail(w->msg, st, "cluster %zu: its fluid: %s", id, ms_strerror(st));
+  const ms__create_opts o = {cluster_forcing, c, 0};
+  st = ms__stepper_create_dense(&w->sp, &o, c->sw, c->nsw, w->field, c->fluid, &c->st, m);
+  if (st != MS_OK) return ms__fail(w->msg, st, "cluster %zu: %s", id, m);
+  c->save_len = ms_stepper_state_size(c->st);
+  c->save = malloc(c->save_len);
+  return c->save ? MS_OK : ms__fail(w->msg, MS_ERR_NOMEM, "cluster %zu: out of memory", id);
+}
+
+static double *alloc0(size_t n, int *fail) {
+  double *p = calloc(n ? n : 1, sizeof(double));
+  if (!p) *fail = 1;
+  return p;
+}
+
+/* Positions of the scene from the swimmers. */
+static void gather_positions(ms__swarm *w) {
+  for (size_t s = 0; s < w->nswim; s++)
+    ms_swimmer_get_positions(w->sw[s], w->pos + 3 * w->first[s],
+                             3 * (w->first[s + 1] - w->first[s]));
+}
+
+/* Full level: the clusters' stresslets also answer the strain rate of the
+ * others' flow (eq. 16 with the far -E rows e5 on the right): the change
+ * -M_SS^-1 e5 of its stresslets moves the cluster's own particles by
+ * -M_US M_SS^-1 e5, added to the far flow (docs/swarm.md#stepping). */
+static ms_status strain_response(ms__swarm *w) {
+  for (size_t c = 0; c < w->ncl; c++) {
+    cluster *cl = &w->cl[c];
+    const ms__unbounded *u = ms__fluid_unbounded(cl->fluid);
+    for (size_t k = 0; k < cl->np; k++)
+      memcpy(cl->cpos + 3 * k, w->pos + 3 * cl->gidx[k], 3 * sizeof(double));
+    ms__unbounded_assemble_full(u, cl->cpos, w->Muu, w->D, w->W);
+    ms_status st = ms__unbounded_factor(u, w->D, w->msg);
+    if (st != MS_OK) return st;
+    const int ls = (int)(5 * cl->np), lu = (int)(6 * cl->np), one = 1;
+    for (size_t k = 0; k < cl->np; k++)
+      for (int e = 0; e < 5; e++) w->b[5 * k + e] = -w->e5[5 * cl->gidx[k] + e];
+    int info = 0;
+    dpotrs_("L", &ls, &one, w->D, &ls, w->b, &ls, &info);
+    if (info != 0) return ms__fail(w->msg, MS_ERR_LINALG, "cluster %zu: stresslet solve", c);
+    const double pone = 1.0, zero = 0.0;
+    double *dy = w->Muu; /* scratch: 6 np_c */
+    dgemv_("T", &ls, &lu, &pone, w->W, &ls, w->b, &one, &zero, dy, &one);
+    for (size_t k = 0; k < cl->np; k++)
+      for (int e = 0; e < 3; e++) {
+        w->vel[3 * cl->gidx[k] + e] += dy[6 * k + e];
+        w->rot[3 * cl->gidx[k] + e] += dy[6 * k + 3 + e];
+      }
+  }
+  return MS_OK;
+}
+
+/* The sample at the clusters' current time: each cluster's forces, torques,
+ * moments (and stresslets at the full level) at its state, then the far
+ * fields they give the other clusters, into the scene arrays (vel, rot, H,
+ * G); the history is not touched (commit appends them). */
+static ms_status sample(ms__swarm *w) {
+  double c0 = ms__clock();
+  gather_positions(w);
+  const int full = w->fp.level == MS_FCM_FULL;
+  ms_status first_st = MS_OK;
+  size_t first_bad = w->ncl;
+  MS__OMP(parallel for schedule(dynamic, 1) if(w->ncl > 1))
+  for (size_t c = 0; c < w->ncl; c++) {
+    cluster *cl = &w->cl[c];
+    ms_evaluation ev = {cl->f, cl->tq, cl->m, NULL, NULL, full ? cl->S9 : NULL};
+    ms_status st = ms_stepper_evaluate(cl->st, &ev, cl->np);
+    if (st != MS_OK) {
+      MS__OMP(critical(ms_swarm_fail))
+      if (c < first_bad) {
+        first_bad = c;
+        first_st = st;
+      }
+    }
+  }
+  if (first_st != MS_OK)
+    return ms__fail(w->msg, first_st, "cluster %zu at t = %.17g: %s", first_bad, w->t,
+                    ms_stepper_last_error(w->cl[first_bad].st));
+  for (size_t c = 0; c < w->ncl; c++) {
+    const cluster *cl = &w->cl[c];
+    for (size_t k = 0; k < cl->np; k++) {
+      const size_t i = cl->gidx[k];
+      for (int e = 0; e < 3; e++) {
+        w->force[3 * i + e] = cl->f[3 * k + e];
+        w->torque[3 * i + e] = cl->tq[3 * k + e];
+        w->mom[3 * i + e] = cl->m[3 * k + e];
+      }
+      if (full) ms__fcm_sym_to5(cl->S9 + 9 * k, w->s5 + 5 * i);
+    }
+  }
+  double c1 = ms__clock();
+  w->prof.sample += c1 - c0;
+  ms_status st = ms__gtree_build(w->tree, w->pos, w->radius, w->group, w->ncl);
+  if (st == MS_OK)
+    st = ms__fcm_far_eval(w->far, w->tree, w->pos, w->group, w->force, w->torque, w->s5, w->vel,
+                          w->rot, full ? w->e5 : NULL, w->msg);
+  if (st == MS_OK && w->sp.magnetic_cross_coupling)
+    st = ms__mag_far_eval(w->mfar, w->tree, w->pos, w->group, w->mom, w->H, w->G, w->msg);
+  if (st == MS_OK && full) st = strain_response(w);
+  if (st != MS_OK) {
+    char why[MS_MSG_LEN];
+    snprintf(why, sizeof why, "%s", w->msg);
+    w->prof.far += ms__clock() - c1;
+    return ms__fail(w->msg, st, "far field at t = %.17g: %s", w->t, why);
+  }
+  w->prof.far += ms__clock() - c1;
+  return MS_OK;
+}
+
+/* The sample appended to the history at time t. */
+static void commit(ms__swarm *w, double t) {
+  /* shift the history and append */
+  if (w->nh == HMAX) w->nh--;
+  double *ow = w->hw[HMAX - 1], *oH = w->hH[HMAX - 1], *oG = w->hG[HMAX - 1];
+  for (int k = HMAX - 1; k > 0; k--) {
+    w->hw[k] = w->hw[k - 1];
+    w->hH[k] = w->hH[k - 1];
+    w->hG[k] = w->hG[k - 1];
+    w->th[k] = w->th[k - 1];
+  }
+  w->hw[0] = ow;
+  w->hH[0] = oH;
+  w->hG[0] = oG;
+  w->th[0] = t;
+  ms__pack6(w->np, w->vel, w->rot, ow);
+  if (w->sp.magnetic_cross_coupling) {
+    memcpy(oH, w->H, 3 * w->np * sizeof(double));
+    memcpy(oG, w->G, 9 * w->np * sizeof(double));
+  }
+  w->nh++;
+  w->prof.couplings++;
+}
+
+/* The coupling error of an interval [t0, t0 + h] just taken: the flow the
+ * clusters were given at its end (the extrapolation of the history) against
+ * the flow sampled there. The extrapolation of order q errs as
+ * (t - t0)^(q+1), so the positions it moved err by about 1/(q+2) of the
+ * end difference times h: in bead radii for a velocity (the smallest
+ * radius), in radians for a rotation rate, as the steppers' tol. */
+static double coupling_error(const ms__swarm *w, double t_end, double h, int *q) {
+  double cw[HMAX];
+  *q = weights(w, t_end, cw) - 1;
+  double worst = 0.0;
+  for (size_t i = 0; i < w->np; i++)
+    for (int e = 0; e < 6; e++) {
+      double v = 0.0;
+      for (int k = 0; k <= *q; k++) v += cw[k] * w->hw[k][6 * i + e];
+      const double got = e < 3 ? w->vel[3 * i + e] : w->rot[3 * i + e - 3];
+      const double d = fabs(v - got) / (e < 3 ? w->min_radius : 1.0);
+      if (d > worst) worst = d;
+    }
+  return worst * h / (*q + 2);
+}
+
+/* The scene's flat arrays that the clustering needs: particle offsets,
+ * radii, owners and positions (the caller frees them). */
+static ms_status flatten(ms_swimmer *const *sw, size_t nswim, size_t **first, double **radius,
+                         int **owner, double **pos) {
+  *first = malloc((nswim + 1) * sizeof **first);
+  if (!*first) return MS_ERR_NOMEM;
+  (*first)[0] = 0;
+  for (size_t s = 0; s < nswim; s++) (*first)[s + 1] = (*first)[s] + sw[s]->np;
+  const size_t n = (*first)[nswim];
+  *radius = malloc(n * sizeof **radius);
+  *owner = malloc(n * sizeof **owner);
+  *pos = malloc(3 * n * sizeof **pos);
+  if (!*radius || !*owner || !*pos) return MS_ERR_NOMEM;
+  for (size_t s = 0; s < nswim; s++) {
+    ms_swimmer_get_positions(sw[s], *pos + 3 * (*first)[s], 3 * sw[s]->np);
+    for (size_t i = (*first)[s]; i < (*first)[s + 1]; i++) {
+      (*radius)[i] = ms__swimmer_radius(sw[s], i - (*first)[s]);
+      (*owner)[i] = (int)s;
+    }
+  }
+  return MS_OK;
+}
+
+/* The bytes of a cluster's fluid: the unbounded backend's vectors, and its
+ * dense stresslet workspaces at the full level up to dense_max. */
+static double fluid_bytes(const ms_fluid_params *fp, double n) {
+  double b = 100.0 * sizeof(double) * n;
+  if (fp->level == MS_FCM_FULL && n <= (double)fp->dense_max) b += 55.0 * sizeof(double) * n * n;
+  return b;
+}
+
+/* The path's own arrays per particle: the samples and their history
+ * (4 x 18), the scene arrays (about 40), the clusters' copies (24), the
+ * tree, far fields and near pairs (bounded by 100): 250 doubles. */
+#define MS_SWARM_DOUBLES_PER_PARTICLE 250.0
+
+ms_status ms__swarm_plan(const ms_stepper_params *sp, const ms_path_params *wp,
+                         const ms_fluid_params *fp, ms_swimmer *const *swimmers, size_t nswim,
+                         size_t *ncl, size_t *largest, double *bytes, char *msg) {
+  size_t *first = NULL;
+  double *radius = NULL, *pos = NULL;
+  int *owner = NULL, *label = malloc(nswim * sizeof *label);
+  size_t *cnp = NULL;
+  ms_swimmer **members = NULL;
+  ms__near *near = NULL;
+  ms_status st = label ? flatten(swimmers, nswim, &first, &radius, &owner, &pos) : MS_ERR_NOMEM;
+  if (st == MS_OK) st = ms__near_create(first[nswim], nswim, &near);
+  if (st == MS_OK) {
+    st = ms__near_clusters(near, pos, radius, owner, wp->cluster_reach, label, ncl);
+    if (st != MS_OK) ms__fail(msg, st, "clustered path: a position is not finite");
+  }
+  if (st == MS_OK) {
+    cnp = calloc(*ncl, sizeof *cnp);
+    members = malloc(nswim * sizeof *members);
+    if (!cnp || !members) st = MS_ERR_NOMEM;
+  }
+  if (st == MS_OK) {
+    const double n = (double)first[nswim];
+    *bytes = MS_SWARM_DOUBLES_PER_PARTICLE * sizeof(double) * n;
+    /* the shell: the whole scene's state and right-hand side */
+    ms_stepper_params shell = *sp;
+    shell.method = MS_METHOD_EXPLICIT;
+    *bytes += ms__stepper_dense_bytes(&shell, fp, swimmers, nswim);
+    *largest = 0;
+    for (size_t c = 0; c < *ncl; c++) {
+      size_t k = 0;
+      for (size_t s = 0; s < nswim; s++)
+        if ((size_t)label[s] == c) {
+          members[k++] = swimmers[s];
+          cnp[c] += swimmers[s]->np;
+        }
+      if (cnp[c] > *largest) *largest = cnp[c];
+      *bytes += ms__stepper_dense_bytes(sp, fp, members, k) + fluid_bytes(fp, (double)cnp[c]);
+    }
+  }
+  if (st == MS_ERR_NOMEM) ms__fail(msg, st, "clustered path: out of memory");
+  ms__near_destroy(near);
+  free(first);
+  free(radius);
+  free(pos);
+  free(owner);
+  free(label);
+  free(cnp);
+  free(members);
+  return st;
+}
+
+ms_status ms__swarm_create(const ms_stepper_params *sp, const ms_path_params *wp,
+                           ms_swimmer *const *swimmers, size_t nswim, const ms_field *field,
+                           const ms_fluid_params *fp, ms__swarm **out, char *msg) {
+  *out = NULL;
+  ms__swarm *w = calloc(1, sizeof *w);
+  if (!w) return ms__fail(msg, MS_ERR_NOMEM, "clustered path: out of memory");
+  w->sp = *sp;
+  w->wp = *wp;
+  w->fp = *fp;
+  w->field = field;
+  w->nswim = nswim;
+  w->period = ms_field_period(field);
+  w->t = sp->t0;
+  w->sw = malloc(nswim * sizeof *w->sw);
+  w->label = malloc(nswim * sizeof *w->label);
+  ms_status st = MS_OK;
+  if (!w->sw || !w->label ||
+      flatten(swimmers, nswim, &w->first, &w->radius, &w->swimmer_of, &w->pos) != MS_OK)
+    goto nomem;
+  memcpy(w->sw, swimmers, nswim * sizeof *w->sw);
+  w->np = w->first[nswim];
+  const size_t n = w->np;
+  int fail = 0;
+  w->force = alloc0(3 * n, &fail);
+  w->torque = alloc0(3 * n, &fail);
+  w->mom = alloc0(3 * n, &fail);
+  w->s5 = alloc0(5 * n, &fail);
+  w->vel = alloc0(3 * n, &fail);
+  w->rot = alloc0(3 * n, &fail);
+  w->e5 = alloc0(5 * n, &fail);
+  w->H = alloc0(3 * n, &fail);
+  w->G = alloc0(9 * n, &fail);
+  for (int k = 0; k < HMAX; k++) {
+    w->hw[k] = alloc0(6 * n, &fail);
+    w->hH[k] = alloc0(3 * n, &fail);
+    w->hG[k] = alloc0(9 * n, &fail);
+  }
+  w->group = malloc(n * sizeof *w->group);
+  if (fail || !w->group) goto nomem;
+  if (ms__near_create(n, nswim, &w->near) != MS_OK) goto nomem;
+  st = ms__near_clusters(w->near, w->pos, w->radius, w->swimmer_of, wp->cluster_reach, w->label,
+                         &w->ncl);
+  if (st != MS_OK) {
+    ms__fail(msg, st, "clustered path: a position is not finite");
+    ms__swarm_destroy(w);
+    return st;
+  }
+  for (size_t i = 0; i < n; i++) w->group[i] = w->label[w->swimmer_of[i]];
+  w->min_radius = INFINITY;
+  for (size_t i = 0; i < n; i++)
+    if (w->radius[i] < w->min_radius) w->min_radius = w->radius[i];
+  /* the first interval: the clusters' first step (dt, or T/1000) */
+  w->h_max = wp->coupling_interval > 0 ? wp->coupling_interval * w->period : INFINITY;
+  w->h_next = sp->dt > 0 ? sp->dt : w->period / 1000.0;
+  if (w->h_next > w->h_max) w->h_next = w->h_max;
+  w->tol = wp->coupling_tol > 0 ? wp->coupling_tol : sp->tol > 0 ? sp->tol : MS_SWARM_TOL_FIXED;
+  w->cl = calloc(w->ncl, sizeof *w->cl);
+  if (!w->cl) goto nomem;
+  for (size_t c = 0; c < w->ncl && st == MS_OK; c++) st = make_cluster(w, c, &w->cl[c]);
+  if (st == MS_OK && fp->level == MS_FCM_FULL) {
+    size_t big = 0;
+    for (size_t c = 0; c < w->ncl; c++)
+      if (w->cl[c].np > big) big = w->cl[c].np;
+    w->Muu = alloc0(36 * big * big, &fail);
+    w->D = alloc0(25 * big * big, &fail);
+    w->W = alloc0(30 * big * big, &fail);
+    w->b = alloc0(5 * big, &fail);
+    if (fail) goto nomem;
+  }
+  if (st == MS_OK) st = ms__gtree_create(n, w->ncl, &w->tree);
+  if (st == MS_OK)
+    st = ms__fcm_far_create(n, w->radius, w->ncl, fp->level, fp->viscosity, wp->order, wp->theta,
+                            &w->far, w->msg);
+  if (st == MS_OK) st = ms__mag_far_create(n, w->ncl, wp->order, wp->theta, &w->mfar, w->msg);
+  if (st == MS_OK) st = sample(w);
+  if (st == MS_OK) commit(w, w->t);
+  if (st != MS_OK) {
+    ms__fail(msg, st, "clustered path: %s", w->msg[0] ? w->msg : ms_strerror(st));
+    ms__swarm_destroy(w);
+    return st;
+  }
+  *out = w;
+  return MS_OK;
+nomem:
+  ms__swarm_destroy(w);
+  return ms__fail(msg, MS_ERR_NOMEM, "clustered path: out of memory");
+}
+
+static void restore_all(ms__swarm *w) {
+  for (size_t c = 0; c < w->ncl; c++)
+    ms_stepper_restore(w->cl[c].st, w->cl[c].save, w->cl[c].save_len);
+}
+
+/* Advances every cluster to t_end from the last sample; on failure puts
+ * them all back. */
+static ms_status advance_clusters(ms__swarm *w, double t_end) {
+  double c0 = ms__clock();
+  for (size_t c = 0; c < w->ncl; c++) {
+    ms_status st = ms_stepper_save(w->cl[c].st, w->cl[c].save, w->cl[c].save_len);
+    if (st != MS_OK) return ms__fail(w->msg, st, "cluster %zu: save failed", c);
+  }
+  double c1 = ms__clock();
+  w->prof.other += c1 - c0;
+  ms_status first_st = MS_OK;
+  size_t first_bad = w->ncl;
+  MS__OMP(parallel for schedule(dynamic, 1) if(w->ncl > 1))
+  for (size_t c = 0; c < w->ncl; c++) {
+    ms_status st = ms__stepper_advance_dense(w->cl[c].st, t_end);
+    if (st != MS_OK) {
+      MS__OMP(critical(ms_swarm_fail))
+      if (c < first_bad) {
+        first_bad = c;
+        first_st = st;
+      }
+    }
+  }
+  if (first_st != MS_OK) {
+    ms__fail(w->msg, first_st, "cluster %zu: %s", first_bad,
+             ms_stepper_last_error(w->cl[first_bad].st));
+    restore_all(w);
+  }
+  w->prof.clusters += ms__clock() - c1;
+  return first_st;
+}
+
+/* Contacts between clusters (within one, its stepper checks). */
+static ms_status check_contacts(ms__swarm *w) {
+  size_t i, j;
+  gather_positions(w);
+  if (ms__near_first_contact(w->near, w->pos, w->radius, &i, &j) && w->group[i] != w->group[j])
+    return ms__fail(w->msg, MS_ERR_OVERLAP,
+                    "particles %zu (swimmer %d) and %zu (swimmer %d) of different clusters touch "
+                    "at t = %.17g",
+                    i, w->swimmer_of[i], j, w->swimmer_of[j], w->t);
+  return MS_OK;
+}
+
+double ms__swarm_next(const ms__swarm *w) { return w->h_next; }
+
+/* The controller's factor for the next interval from this one's error,
+ * 0.9 (tol / err)^(1/(q+2)), in [0.2, 2]. */
+static double interval_factor(double err, double tol, int q) {
+  if (!(err > 0)) return 2.0;
+  double f = 0.9 * pow(tol / err, 1.0 / (q + 2));
+  return f < 0.2 ? 0.2 : f > 2.0 ? 2.0 : f;
+}
+
+ms_status ms__swarm_step(ms__swarm *w, double t_limit) {
+  w->msg[0] = '\0';
+  const double t0 = w->t, h_min = 1e-12 * w->period;
+  double h = w->h_next;
+  while (1) {
+    const int limited = t0 + h >= t_limit;
+    const double t_end = limited ? t_limit : t0 + h, hh = t_end - t0;
+    ms_status st = advance_clusters(w, t_end);
+    if (st != MS_OK) return st;
+    w->t = t_end;
+    double c0 = ms__clock();
+    st = check_contacts(w);
+    w->prof.other += ms__clock() - c0;
+    if (st == MS_OK) st = sample(w);
+    if (st != MS_OK) {
+      restore_all(w);
+      w->t = t0;
+      gather_positions(w);
+      return st;
+    }
+    int q;
+    const double err = coupling_error(w, t_end, hh, &q), f = interval_factor(err, w->tol, q);
+    if (err <= w->tol || hh <= h_min) {
+      commit(w, t_end);
+      if (!limited || f < 1) w->h_next = hh * f > w->h_max ? w->h_max : hh * f;
+      return MS_OK;
+    }
+    /* too large a coupling error: the interval again, smaller */
+    restore_all(w);
+    w->t = t0;
+    w->rejected++;
+    h = hh * (f < 0.9 ? f : 0.9);
+  }
+}
+
+double ms__swarm_time(const ms__swarm *w) { return w->t; }
+const char *ms__swarm_error(const ms__swarm *w) { return w->msg; }
+size_t ms__swarm_n_clusters(const ms__swarm *w) { return w->ncl; }
+ms_path_profile ms__swarm_get_profile(const ms__swarm *w) { return w->prof; }
+
+void ms__swarm_sync(const ms__swarm *w, ms_stepper *top) {
+  ms__state *st = &top->st;
+  st->t = w->t;
+  st->steps = st->rhs_evals = st->jac_builds = st->rejected = 0;
+  double total = top->prof.t[MS__P_TOTAL];
+  memset(&top->prof, 0, sizeof top->prof);
+  top->prof.t[MS__P_TOTAL] = total;
+  for (size_t c = 0; c < w->ncl; c++) {
+    const cluster *cl = &w->cl[c];
+    const ms__state *cs = &cl->st->st;
+    st->steps += cs->steps;
+    st->rhs_evals += cs->rhs_evals;
+    st->jac_builds += cs->jac_builds;
+    st->rejected += cs->rejected;
+    if (cs->max_len_err > st->max_len_err) st->max_len_err = cs->max_len_err;
+    if (cs->max_rotation > st->max_rotation) st->max_rotation = cs->max_rotation;
+    if (cs->max_tension > st->max_tension) st->max_tension = cs->max_tension;
+    for (size_t k = 0; k < cl->np; k++)
+      for (int e = 0; e < 3; e++) {
+        st->vel[3 * cl->gidx[k] + e] = cs->vel[3 * k + e];
+        st->rot[3 * cl->gidx[k] + e] = cs->rot[3 * k + e];
+      }
+    for (int p = 0; p < MS__P_TOTAL; p++) top->prof.t[p] += cl->st->prof.t[p];
+  }
+  st->rejected += w->rejected;
+  st->h_next = w->h_next;
+  ms__scene_gather(&top->scene, st->pos, st->axes);
+}
