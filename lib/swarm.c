@@ -123,7 +123,7 @@ static int weights(const ms__swarm *w, double t, double c[HMAX]) {
 static ms_status cluster_forcing(void *ctx, double t, double *wv, double *H, double *G) {
   const cluster *c = ctx;
   const ms__swarm *w = c->owner;
-  double cw[HMAX];
+  double cw[HMAX] = {0};
   const int q = weights(w, t, cw);
   for (size_t k = 0; k < c->np; k++) {
     const size_t i = c->gidx[k];
@@ -150,7 +150,7 @@ static ms_status make_cluster(ms__swarm *w, size_t id, cluster *c) {
   c->owner = w;
   c->nsw = 0;
   for (size_t s = 0; s < w->nswim; s++) c->nsw += (size_t)w->label[s] == id;
-  c->sw = malloc(c->nsw * sizeof *c->sw);
+  c->sw = malloc((c->nsw ? c->nsw : 1) * sizeof(ms_swimmer *)); /* never 0: labels are dense */
   if (!c->sw) return ms__fail(w->msg, MS_ERR_NOMEM, "cluster %zu: out of memory", id);
   size_t k = 0;
   c->np = 0;
@@ -159,14 +159,15 @@ static ms_status make_cluster(ms__swarm *w, size_t id, cluster *c) {
       c->sw[k++] = w->sw[s];
       c->np += w->first[s + 1] - w->first[s];
     }
-  c->gidx = malloc(c->np * sizeof *c->gidx);
-  c->f = malloc(3 * c->np * sizeof(double));
-  c->tq = malloc(3 * c->np * sizeof(double));
-  c->m = malloc(3 * c->np * sizeof(double));
-  c->S9 = malloc(9 * c->np * sizeof(double));
-  c->vel = malloc(3 * c->np * sizeof(double));
-  c->rot = malloc(3 * c->np * sizeof(double));
-  c->cpos = malloc(3 * c->np * sizeof(double));
+  const size_t n = c->np ? c->np : 1; /* never 0: a swimmer has particles */
+  c->gidx = malloc(n * sizeof *c->gidx);
+  c->f = malloc(3 * n * sizeof(double));
+  c->tq = malloc(3 * n * sizeof(double));
+  c->m = malloc(3 * n * sizeof(double));
+  c->S9 = malloc(9 * n * sizeof(double));
+  c->vel = malloc(3 * n * sizeof(double));
+  c->rot = malloc(3 * n * sizeof(double));
+  c->cpos = malloc(3 * n * sizeof(double));
   if (!c->gidx || !c->f || !c->tq || !c->m || !c->S9 || !c->vel || !c->rot || !c->cpos)
     return ms__fail(w->msg, MS_ERR_NOMEM, "cluster %zu: out of memory", id);
   k = 0;
@@ -316,7 +317,7 @@ static void commit(ms__swarm *w, double t) {
  * end difference times h: in bead radii for a velocity (the smallest
  * radius), in radians for a rotation rate, as the steppers' tol. */
 static double coupling_error(const ms__swarm *w, double t_end, double h, int *q) {
-  double cw[HMAX];
+  double cw[HMAX] = {0};
   *q = weights(w, t_end, cw) - 1;
   double worst = 0.0;
   for (size_t i = 0; i < w->np; i++)
@@ -383,7 +384,7 @@ ms_status ms__swarm_plan(const ms_stepper_params *sp, const ms_path_params *wp,
   }
   if (st == MS_OK) {
     cnp = calloc(*ncl, sizeof *cnp);
-    members = malloc(nswim * sizeof *members);
+    members = malloc(nswim * sizeof(ms_swimmer *));
     if (!cnp || !members) st = MS_ERR_NOMEM;
   }
   if (st == MS_OK) {
@@ -430,13 +431,13 @@ ms_status ms__swarm_create(const ms_stepper_params *sp, const ms_path_params *wp
   w->nswim = nswim;
   w->period = ms_field_period(field);
   w->t = sp->t0;
-  w->sw = malloc(nswim * sizeof *w->sw);
+  w->sw = malloc(nswim * sizeof(ms_swimmer *));
   w->label = malloc(nswim * sizeof *w->label);
   ms_status st = MS_OK;
   if (!w->sw || !w->label ||
       flatten(swimmers, nswim, &w->first, &w->radius, &w->swimmer_of, &w->pos) != MS_OK)
     goto nomem;
-  memcpy(w->sw, swimmers, nswim * sizeof *w->sw);
+  memcpy(w->sw, swimmers, nswim * sizeof(ms_swimmer *));
   w->np = w->first[nswim];
   const size_t n = w->np;
   int fail = 0;
