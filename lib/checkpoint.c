@@ -87,14 +87,19 @@ static void scene_record(const ms_stepper *s, double v[SCENE_ITEMS]) {
   memcpy(v, r, sizeof r);
 }
 
+/* The scene's state, then a path's own (the clustered path's clusters). */
+static size_t path_bytes(const ms_stepper *s) {
+  return s->path_state ? s->path_state->bytes(s) : 0;
+}
+
 size_t ms_stepper_state_size(const ms_stepper *s) {
-  if (!s || s->swarm) return 0;
-  return CK_HEADER + SCENE_ITEMS * sizeof(double) + ms__state_bytes((ms_stepper *)s, 1) + 8;
+  if (!s) return 0;
+  return CK_HEADER + SCENE_ITEMS * sizeof(double) + ms__state_bytes((ms_stepper *)s, 1) +
+         path_bytes(s) + 8;
 }
 
 ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len) {
   if (!s || !buf) return MS_ERR_NULL;
-  if (s->swarm) return MS_ERR_STATE; /* not on the clustered path (const: no message) */
   size_t need = ms_stepper_state_size(s);
   if (len < need) return MS_ERR_SIZE;
   unsigned char *b = buf;
@@ -112,6 +117,8 @@ ms_status ms_stepper_save(const ms_stepper *s, void *buf, size_t len) {
   w->st.ck_step[0] = s->st.dt;
   w->st.ck_step[1] = s->p.tol;
   ms__state_copy(w, b + CK_HEADER + sizeof rec, 0, 1);
+  if (s->path_state)
+    s->path_state->save(s, b + CK_HEADER + sizeof rec + ms__state_bytes(w, 1));
   size_t off = need - 8;
   uint64_t sum = fnv1a(FNV_SEED, b, off);
   memcpy(b + off, &sum, 8);
@@ -165,8 +172,6 @@ static ms_status validate(ms_stepper *s, const unsigned char *b, size_t len) {
 
 ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len) {
   if (!s || !buf) return MS_ERR_NULL;
-  if (s->swarm)
-    return ms__fail(s->msg, MS_ERR_STATE, "%s: not available on the clustered path", "ms_stepper_restore");
   const unsigned char *b = buf;
   ms_status st = validate(s, b, len);
   if (st != MS_OK) return st;
@@ -180,6 +185,9 @@ ms_status ms_stepper_restore(ms_stepper *s, const void *buf, size_t len) {
   ms__state *state = &s->st;
   if (!(state->ck_step[0] == state->dt && state->ck_step[1] == s->p.tol)) state->h_next = state->dt;
   st = ms__state_plausible(s);
+  if (st == MS_OK && s->path_state) /* the path's own part, all or nothing */
+    st = s->path_state->load(
+        s, b + CK_HEADER + SCENE_ITEMS * sizeof(double) + ms__state_bytes(s, 1));
   if (st != MS_OK) {
     ms__state_copy(s, s->snapshot, 1, 1);
     return st;
@@ -241,8 +249,6 @@ static int sync_directory(const char *path, char *dir, size_t len) {
 
 ms_status ms_stepper_checkpoint_write(ms_stepper *s, const char *path) {
   if (!s || !path) return MS_ERR_NULL;
-  if (s->swarm)
-    return ms__fail(s->msg, MS_ERR_STATE, "%s: not available on the clustered path", "ms_stepper_checkpoint_write");
   size_t len = ms_stepper_state_size(s), plen = strlen(path), tlen = plen + 48;
   unsigned char *buf = malloc(len);
   char *tmp = malloc(tlen), *dir = malloc(plen + 2);
@@ -285,8 +291,6 @@ ms_status ms_stepper_checkpoint_write(ms_stepper *s, const char *path) {
 
 ms_status ms_stepper_checkpoint_read(ms_stepper *s, const char *path) {
   if (!s || !path) return MS_ERR_NULL;
-  if (s->swarm)
-    return ms__fail(s->msg, MS_ERR_STATE, "%s: not available on the clustered path", "ms_stepper_checkpoint_read");
   FILE *f = fopen(path, "rb");
   if (!f) return ms__fail(s->msg, MS_ERR_IO, "cannot open %s: %s", path, strerror(errno));
   size_t need = ms_stepper_state_size(s);

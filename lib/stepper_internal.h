@@ -141,6 +141,15 @@ typedef struct ms__external {
   double *w, *H, *G; /* 6np, 3np, 9np, reserved with the stepper's buffers */
 } ms__external;
 
+/* State a path above the handle keeps besides the whole scene's (the
+ * clustered path's clusters and history), carried by the checkpoints after
+ * the scene's state through these hooks (set by stepper_path.c). */
+typedef struct ms__path_state {
+  size_t (*bytes)(const ms_stepper *s);
+  void (*save)(const ms_stepper *s, unsigned char *b);
+  ms_status (*load)(ms_stepper *s, const unsigned char *b); /* message in s->msg */
+} ms__path_state;
+
 typedef struct ms__explicit {
   double *pos, *axes; /* the new state */
 } ms__explicit;
@@ -160,6 +169,7 @@ struct ms_stepper {
   struct ms__swarm *swarm; /* the clustered path (stepper_path.c): this handle then
                               holds the whole scene's state, the clusters step it */
   double mem_estimate;     /* bytes, ms_stepper_memory_estimate() */
+  const ms__path_state *path_state; /* NULL on the dense path */
   void *snapshot;    /* the whole state at the start of a step */
   ms__wksp wk;       /* the buffers of st, rhs, imp, exp and the snapshot */
 };

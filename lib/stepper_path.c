@@ -72,6 +72,16 @@ static ms_status too_big(const char *path, double bytes, const ms_path_params *p
                   path, bytes / 1048576.0, np, pp->memory_limit / 1048576.0);
 }
 
+/* The clustered path's part of a checkpoint (ms__path_state). */
+static size_t swarm_bytes(const ms_stepper *s) { return ms__swarm_state_bytes(s->swarm); }
+static void swarm_save(const ms_stepper *s, unsigned char *b) { ms__swarm_save(s->swarm, b); }
+static ms_status swarm_load(ms_stepper *s, const unsigned char *b) {
+  ms_status st = ms__swarm_load(s->swarm, b, s->msg);
+  if (st == MS_OK) ms__swarm_sync(s->swarm, s);
+  return st;
+}
+static const ms__path_state swarm_state = {swarm_bytes, swarm_save, swarm_load};
+
 static ms_status create_path(const ms_stepper_params *p, const ms_path_params *pp,
                              ms_swimmer *const *swimmers, size_t nswim, const ms_field *field,
                              ms_fluid *fluid, ms_stepper **out, char *msg) {
@@ -125,6 +135,7 @@ static ms_status create_path(const ms_stepper_params *p, const ms_path_params *p
     return st;
   }
   s->mem_estimate = bytes_c;
+  s->path_state = &swarm_state;
   ms__swarm_sync(s->swarm, s);
   *out = s;
   return MS_OK;

@@ -600,6 +600,129 @@ ms_status ms__swarm_step(ms__swarm *w, double t_limit) {
   }
 }
 
+/* ---- The path's state for the checkpoints: its own part (the clusters'
+ * labels, time, controller, history), then every cluster's saved state,
+ * each after its length. */
+
+static size_t own_doubles(const ms__swarm *w) {
+  return 2 + w->nswim + 5 + HMAX + (size_t)HMAX * 18 * w->np;
+}
+
+size_t ms__swarm_state_bytes(const ms__swarm *w) {
+  size_t n = own_doubles(w) * sizeof(double);
+  for (size_t c = 0; c < w->ncl; c++) n += sizeof(double) + w->cl[c].save_len;
+  return n;
+}
+
+/* The own part as doubles, written to (load = 0) or read from b. */
+static void own_copy(ms__swarm *w, double *b, int load) {
+  size_t k = 0;
+#define MS__SW(x)                   \
+  do {                              \
+    if (load)                       \
+      (x) = b[k];                   \
+    else                            \
+      b[k] = (x);                   \
+    k++;                            \
+  } while (0)
+  double nh = (double)w->nh, rejected = (double)w->rejected, couplings = (double)w->prof.couplings;
+  MS__SW(w->t);
+  MS__SW(w->h_next);
+  MS__SW(nh);
+  MS__SW(rejected);
+  MS__SW(couplings);
+  for (int h = 0; h < HMAX; h++) MS__SW(w->th[h]);
+  for (int h = 0; h < HMAX; h++) {
+    for (size_t i = 0; i < 6 * w->np; i++) MS__SW(w->hw[h][i]);
+    for (size_t i = 0; i < 3 * w->np; i++) MS__SW(w->hH[h][i]);
+    for (size_t i = 0; i < 9 * w->np; i++) MS__SW(w->hG[h][i]);
+  }
+#undef MS__SW
+  if (load) {
+    w->nh = (int)nh;
+    w->rejected = (uint64_t)rejected;
+    w->prof.couplings = (uint64_t)couplings;
+  }
+}
+
+void ms__swarm_save(const ms__swarm *w, unsigned char *b) {
+  ms__swarm *v = (ms__swarm *)w; /* own_copy reads only when saving */
+  double head[2] = {(double)w->ncl, (double)w->nswim};
+  memcpy(b, head, sizeof head);
+  for (size_t s = 0; s < w->nswim; s++) {
+    double l = w->label[s];
+    memcpy(b + (2 + s) * sizeof(double), &l, sizeof l);
+  }
+  double *own = malloc((own_doubles(w) - 2 - w->nswim) * sizeof(double));
+  size_t off = (2 + w->nswim) * sizeof(double);
+  if (own) { /* the checkpoint calls may allocate (stepper.h) */
+    own_copy(v, own, 0);
+    memcpy(b + off, own, (own_doubles(w) - 2 - w->nswim) * sizeof(double));
+    free(own);
+  }
+  off = own_doubles(w) * sizeof(double);
+  for (size_t c = 0; c < w->ncl; c++) {
+    double len = (double)w->cl[c].save_len;
+    memcpy(b + off, &len, sizeof len);
+    off += sizeof len;
+    ms_stepper_save(w->cl[c].st, b + off, w->cl[c].save_len);
+    off += w->cl[c].save_len;
+  }
+}
+
+ms_status ms__swarm_load(ms__swarm *w, const unsigned char *b, char *msg) {
+  double head[2];
+  memcpy(head, b, sizeof head);
+  int same = head[0] == (double)w->ncl && head[1] == (double)w->nswim;
+  for (size_t s = 0; same && s < w->nswim; s++) {
+    double l;
+    memcpy(&l, b + (2 + s) * sizeof(double), sizeof l);
+    same = l == (double)w->label[s];
+  }
+  if (!same)
+    return ms__fail(msg, MS_ERR_FORMAT,
+                    "checkpoint is of another scene: its clusters of swimmers differ from this "
+                    "stepper's");
+  const size_t nown = own_doubles(w) - 2 - w->nswim;
+  double *own = malloc(nown * sizeof(double));
+  if (!own)
+    return ms__fail(msg, MS_ERR_NOMEM, "checkpoint: out of memory");
+  memcpy(own, b + (2 + w->nswim) * sizeof(double), nown * sizeof(double));
+  const double nh = own[2], h_next = own[1];
+  ms_status st = nh >= 1 && nh <= HMAX && h_next > 0 && isfinite(h_next) && isfinite(own[0])
+                     ? MS_OK
+                     : ms__fail(msg, MS_ERR_FORMAT, "checkpoint: impossible coupling history");
+  /* the clusters one by one, all put back if one is refused */
+  size_t off = own_doubles(w) * sizeof(double), done = 0;
+  for (size_t c = 0; c < w->ncl && st == MS_OK; c++) {
+    cluster *cl = &w->cl[c];
+    double len;
+    memcpy(&len, b + off, sizeof len);
+    off += sizeof len;
+    if (len != (double)cl->save_len) {
+      st = ms__fail(msg, MS_ERR_FORMAT, "checkpoint: cluster %zu's state has another size", c);
+      break;
+    }
+    ms_stepper_save(cl->st, cl->save, cl->save_len);
+    st = ms_stepper_restore(cl->st, b + off, cl->save_len);
+    if (st != MS_OK) {
+      ms__fail(msg, st, "checkpoint: cluster %zu: %s", c, ms_stepper_last_error(cl->st));
+      break;
+    }
+    done = c + 1;
+    off += cl->save_len;
+  }
+  if (st == MS_OK) {
+    own_copy(w, own, 1);
+  } else {
+    for (size_t c = 0; c < done; c++)
+      ms_stepper_restore(w->cl[c].st, w->cl[c].save, w->cl[c].save_len);
+  }
+  gather_positions(w);
+  free(own);
+  return st;
+}
+
 double ms__swarm_time(const ms__swarm *w) { return w->t; }
 const char *ms__swarm_error(const ms__swarm *w) { return w->msg; }
 size_t ms__swarm_n_clusters(const ms__swarm *w) { return w->ncl; }

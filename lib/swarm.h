@@ -41,6 +41,13 @@ const char *ms__swarm_error(const ms__swarm *w);
 size_t ms__swarm_n_clusters(const ms__swarm *w);
 ms_path_profile ms__swarm_get_profile(const ms__swarm *w);
 
+/* The path's state after the whole scene's in a checkpoint (stepper.h):
+ * its size, written into b, read from b (MS_ERR_FORMAT for another
+ * clustering or an impossible state; nothing changes on failure). */
+size_t ms__swarm_state_bytes(const ms__swarm *w);
+void ms__swarm_save(const ms__swarm *w, unsigned char *b);
+ms_status ms__swarm_load(ms__swarm *w, const unsigned char *b, char *msg);
+
 /* The whole scene's handle (a shell, stepper_internal.h) brought up to
  * date: time, counters and diagnostics summed or maximised over the
  * clusters, the state and the last velocities gathered, the clusters'

@@ -333,21 +333,57 @@ static void test_memory_limit(void **state) {
   assert_status(ms_stepper_create_path(&p, &pp, d.sw, 4, d.field, d.fluid, &st, msg, sizeof msg),
                 MS_ERR_NOMEM);
   assert_non_null(strstr(msg, "clustered"));
-  /* the checkpoint calls and the stiffness diagnostic are the dense path's */
-  assert_int_equal(ms_stepper_state_size(c.st), 0);
-  unsigned char buf[8];
-  assert_status(ms_stepper_save(c.st, buf, sizeof buf), MS_ERR_STATE);
-  assert_status(ms_stepper_restore(c.st, buf, sizeof buf), MS_ERR_STATE);
+  /* the stiffness diagnostic is the dense path's */
   double rate;
   assert_status(ms_stepper_stiffness(c.st, &rate, NULL), MS_ERR_STATE);
   scene_free(&d);
   scene_free(&c);
 }
 
+/* A checkpoint of the clustered path carries the clusters and the coupling
+ * history: a fresh stepper of the same scene restored from it goes on bit
+ * for bit as the saved one does; a stepper that made other clusters (the
+ * swimmers moved closer before its creation) refuses it. */
+static void test_checkpoint_resumes(void **state) {
+  (void)state;
+  scene_spec sp = {3, 1.5, 0.1, MS_FCM_TORQUES, 0, NULL, NULL};
+  swarm_scene a, b;
+  scene_make(&a, &sp, MS_PATH_CLUSTERS);
+  scene_make(&b, &sp, MS_PATH_CLUSTERS);
+  assert_status(ms_stepper_advance(a.st, 0.04 * a.T), MS_OK);
+  const size_t len = ms_stepper_state_size(a.st);
+  assert_true(len > 0);
+  unsigned char *ck = malloc(len);
+  assert_non_null(ck);
+  assert_status(ms_stepper_save(a.st, ck, len), MS_OK);
+  assert_status(ms_stepper_advance(a.st, 0.08 * a.T), MS_OK);
+  assert_status(ms_stepper_restore(b.st, ck, len), MS_OK);
+  assert_true(ms_stepper_time(b.st) == 0.04 * a.T);
+  assert_status(ms_stepper_advance(b.st, 0.08 * a.T), MS_OK);
+  double xa[48 * 3], xb[48 * 3];
+  positions(&a, xa);
+  positions(&b, xb);
+  assert_memory_equal(xa, xb, sizeof xa);
+  assert_true(ms_stepper_steps(a.st) == ms_stepper_steps(b.st));
+  /* a truncated buffer and one of another clustering are refused, the
+   * stepper unchanged */
+  assert_status(ms_stepper_restore(b.st, ck, len - 8), MS_ERR_FORMAT);
+  scene_spec two = {3, 13.0 / 32.8, 0.0, MS_FCM_TORQUES, 0, NULL, NULL};
+  swarm_scene z;
+  scene_make(&z, &two, MS_PATH_CLUSTERS);
+  assert_int_equal(ms_stepper_n_clusters(z.st), 1);
+  assert_status(ms_stepper_restore(z.st, ck, len), MS_ERR_FORMAT);
+  free(ck);
+  scene_free(&z);
+  scene_free(&a);
+  scene_free(&b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_bad_params),   cmocka_unit_test(test_auto_choice),
       cmocka_unit_test(test_memory_limit), cmocka_unit_test(test_failure_restores),
+      cmocka_unit_test(test_checkpoint_resumes),
       cmocka_unit_test(test_two_agree),    cmocka_unit_test(test_four_agree),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

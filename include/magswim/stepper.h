@@ -421,9 +421,10 @@ MS_API ms_status ms_path_params_check(const ms_path_params *p, char *msg, size_t
  * ms_stepper_evaluate() evaluates the whole scene exactly (all pairs, the
  * full dipole solve: O(n^2) work, a diagnostic); a failure in any cluster
  * returns its status and puts every cluster back at the start of the
- * failed interval, bit for bit. ms_stepper_save(), ms_stepper_restore(), the
- * checkpoint files and ms_stepper_stiffness() are not available there
- * (MS_ERR_STATE; ms_stepper_state_size() is 0).
+ * failed interval, bit for bit. ms_stepper_save(), ms_stepper_restore() and
+ * the checkpoint files carry the clusters' states and the coupling history
+ * (a restoring stepper must have made the same clusters: MS_ERR_FORMAT
+ * otherwise); ms_stepper_stiffness() is the dense path's (MS_ERR_STATE).
  * @param p, swimmers, nswim, field, fluid, out, msg, msglen as ms_stepper_create_ex().
  * @param pp the path parameters (copied); NULL: the defaults.
  * @return as ms_stepper_create_ex(); MS_ERR_NOMEM with the estimate in msg
