@@ -80,9 +80,31 @@ static size_t layout(int neg, const char d[17], int e, char *out) {
   return n;
 }
 
+/* printf's "%.17g" with the C locale's '.' whatever LC_NUMERIC says (a
+ * program that set a locale with a decimal comma would otherwise write
+ * files no reader parses): the digits, signs, exponent and the letters of
+ * inf and nan are kept, any other run of bytes is the radix and becomes '.'. */
 static size_t g17_printf(double x, char *out) {
-  int n = snprintf(out, MS__G17_LEN, "%.17g", x);
-  return n > 0 ? (size_t)n : 0;
+  char tmp[64];
+  int r = snprintf(tmp, sizeof tmp, "%.17g", x);
+  if (r <= 0 || (size_t)r >= sizeof tmp) {
+    out[0] = '\0';
+    return 0;
+  }
+  size_t n = 0;
+  for (size_t i = 0; tmp[i] && n + 1 < MS__G17_LEN;) {
+    char c = tmp[i];
+    if ((c >= '0' && c <= '9') || c == '-' || c == '+' || (c >= 'a' && c <= 'z') ||
+        (c >= 'A' && c <= 'Z')) {
+      out[n++] = c;
+      i++;
+    } else {
+      out[n++] = '.';
+      while (tmp[i] && !(tmp[i] >= '0' && tmp[i] <= '9')) i++;
+    }
+  }
+  out[n] = '\0';
+  return n;
 }
 
 #if defined(__SIZEOF_INT128__)

@@ -13,7 +13,7 @@
 /* Writes x as snprintf(out, MS__G17_LEN, "%.17g", x) would, byte for byte,
  * and returns its length. Exact integer arithmetic for 1e-6 <= |x| < 1e17,
  * zero written directly, the C library's printf for the rest (tiny, huge,
- * subnormal, inf, nan). */
+ * subnormal, inf, nan). The radix is '.' in every locale. */
 size_t ms__g17(double x, char *out);
 
 /* Writes v in decimal (at most 20 characters, no NUL); returns the length. */

@@ -6,6 +6,8 @@
  * closing tags, which are then written again after it. */
 #include "trajectory_internal.h"
 
+#include "number_text.h"
+
 #include <errno.h>
 #include <inttypes.h>
 #include <stdio.h>
@@ -56,14 +58,16 @@ static void int_array(ms_trajectory *w, const char *name, const int *v) {
 /* The frame's PolyData document into w->text. */
 static void compose_vtp(ms_trajectory *w) {
   const size_t np = w->np, nl = w->nlinks;
+  char time[MS__G17_LEN]; /* through ms__g17: '.' in every locale */
+  ms__g17(w->t, time);
   ms__traj_printf(w, "<?xml version=\"1.0\"?>\n"
                      "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
                      "<PolyData>\n"
                      "<FieldData>\n"
                      "<DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
-                     "format=\"ascii\">%.17g</DataArray>\n"
+                     "format=\"ascii\">%s</DataArray>\n"
                      "</FieldData>\n",
-                  w->t);
+                  time);
   ms__traj_printf(w, "<Piece NumberOfPoints=\"%zu\" NumberOfVerts=\"%zu\" NumberOfLines=\"%zu\" "
                      "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
                      "<PointData Scalars=\"radius\" Vectors=\"axis_t\">\n",
@@ -141,8 +145,10 @@ ms_status ms__traj_vtk_frame(ms_trajectory *w) {
     return st;
   }
   /* the index entry goes where the closing tags were, and they follow it */
-  ms__traj_printf(w, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"0\" file=\"%s%s\"/>\n",
-                  w->t, w->base_xml, suffix);
+  char time[MS__G17_LEN];
+  ms__g17(w->t, time);
+  ms__traj_printf(w, "    <DataSet timestep=\"%s\" group=\"\" part=\"0\" file=\"%s%s\"/>\n",
+                  time, w->base_xml, suffix);
   long entry_end = w->pvd_footer + (long)w->text_len;
   ms__traj_printf(w, "%s", pvd_footer);
   const char *pvd = ms__traj_name(w, ".pvd");

@@ -4,6 +4,8 @@
  * per particle. */
 #include "trajectory_internal.h"
 
+#include "number_text.h"
+
 #include <errno.h>
 #include <string.h>
 
@@ -24,13 +26,17 @@ ms_status ms__traj_xyz_frame(ms_trajectory *w) {
   ms__traj_array extra[6];
   size_t nextra = ms__traj_arrays(w, extra);
   ms__traj_printf(w, "%zu\n", w->np);
-  if (w->periodic)
-    ms__traj_printf(w, "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" pbc=\"T T T\" ", w->box[0],
-                    w->box[1], w->box[2]);
+  char num[3][MS__G17_LEN]; /* numbers through ms__g17: '.' in every locale */
+  if (w->periodic) {
+    for (int k = 0; k < 3; k++) ms__g17(w->box[k], num[k]);
+    ms__traj_printf(w, "Lattice=\"%s 0 0 0 %s 0 0 0 %s\" pbc=\"T T T\" ", num[0], num[1],
+                    num[2]);
+  }
+  ms__g17(w->t, num[0]);
   ms__traj_printf(w,
-                  "Time=%.17g Properties=species:S:1:pos:R:3:radius:R:1:swimmer:I:1:particle:I:1"
+                  "Time=%s Properties=species:S:1:pos:R:3:radius:R:1:swimmer:I:1:particle:I:1"
                   ":axis_t:R:3:axis_p:R:3:axis_q:R:3",
-                  w->t);
+                  num[0]);
   for (size_t k = 0; k < nextra; k++) ms__traj_printf(w, ":%s:R:3", extra[k].name);
   ms__traj_put(w, "\n", 1);
   /* the particle lines, most of the text, without printf */
