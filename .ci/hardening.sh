@@ -34,7 +34,7 @@ tidy_baseline=(
   # va_start(ap, fmt) precedes vsnprintf; the analyzer loses it through the
   # format attribute
   "lib/internal.c clang-analyzer-valist.Uninitialized"
-  "lib/trajectory.c clang-analyzer-valist.Uninitialized"
+  "lib/trajectory_text.c clang-analyzer-valist.Uninitialized"
   # Ps/Pc are filled for every n that reads them: switch_x is increasing,
   # so x < switch_x[n] implies x < switch_x[3] (need_series) and vice versa
   "lib/fcm_kernels.c clang-analyzer-core.uninitialized.Assign"
