@@ -36,8 +36,11 @@ tidy_baseline=(
   "lib/internal.c clang-analyzer-valist.Uninitialized"
   "lib/trajectory_text.c clang-analyzer-valist.Uninitialized"
   # Ps/Pc are filled for every n that reads them: switch_x is increasing,
-  # so x < switch_x[n] implies x < switch_x[3] (need_series) and vice versa
+  # so x < switch_x[n] implies x < switch_x[nmax - 1] (need_series) and vice versa
   "lib/fcm_kernels.c clang-analyzer-core.uninitialized.Assign"
+  # buf[0..cnt) are all written: each candidate is stored at buf[cnt] before
+  # cnt counts it (the branch-free gather of the real-space sum)
+  "lib/ewald_real.c clang-analyzer-core.uninitialized.ArraySubscript"
   # keys[0..nm) are all written: nm counts the same chi > 0 the fill loop tests
   "lib/magnetics.c clang-analyzer-core.uninitialized.Assign"
   # radii[0..n) are all written: n sums the same ms_swimmer_n_particles()

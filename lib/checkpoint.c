@@ -10,6 +10,7 @@
  *   ... the state, doubles and counters, in the order of stepper_state.c
  *   8  FNV-1a checksum of every byte before it
  * (Version 1 had no warm starts, version 2 no scene record.) */
+#include "fluid_internal.h"
 #include "stepper_internal.h"
 
 #include <errno.h>
@@ -79,6 +80,7 @@ static void scene_record(const ms_stepper *s, double v[SCENE_ITEMS]) {
   ms_fluid_get_params(s->scene.fluid, &q);
   ms_field_get_params(s->scene.field, &f);
   int cb = f.kind == MS_FIELD_CALLBACK; /* H0, h0 and phase unused */
+  q.backend = ms__fluid_backend(s->scene.fluid); /* the periodic methods: one box, one backend */
   const double r[SCENE_ITEMS] = {
       (double)s->p.method, (double)s->scene.np, (double)s->scene.sc.nlinks, (double)s->scene.nswim,
       (double)q.backend, (double)q.level, q.viscosity, q.box[0], q.box[1], q.box[2],

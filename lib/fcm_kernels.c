@@ -37,28 +37,37 @@ unsigned ms__fcm_mask_transpose(unsigned mask) {
 
 /* P_n = ((1/x) d/dx)^n P = a_n(x) erf(x/sqrt2) + q exp(-x^2/2) b_n(x), with the
  * Laurent polynomials from a_{n+1} = a_n'/x, b_{n+1} = (a_n + b_n' - x b_n)/x,
- * a_0 = x + 1/x, b_0 = 1. Coefficients of x^-k, k = 0..9. */
-static const double coef_a[4][10] = {
-    {0, 1, 0, -1, 0, 0, 0, 0, 0, 0},
-    {0, 0, 0, -1, 0, 3, 0, 0, 0, 0},
-    {0, 0, 0, 0, 0, 3, 0, -15, 0, 0},
+ * a_0 = x + 1/x, b_0 = 1. Coefficients of x^-k, k = 0..15, orders 1..7
+ * (the couplings use 1..4; the periodic backend's real-space kernel, a
+ * Laplacian of them, up to 7). */
+static const double coef_a[MS__FCM_NRAD][16] = {
+    {0, 1, 0, -1},
+    {0, 0, 0, -1, 0, 3},
+    {0, 0, 0, 0, 0, 3, 0, -15},
     {0, 0, 0, 0, 0, 0, 0, -15, 0, 105},
+    {0, 0, 0, 0, 0, 0, 0, 0, 0, 105, 0, -945},
+    {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -945, 0, 10395},
+    {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 10395, 0, -135135},
 };
-static const double coef_b[4][10] = {
-    {0, 0, 1, 0, 0, 0, 0, 0, 0, 0},
-    {0, 0, 0, 0, -3, 0, 0, 0, 0, 0},
-    {0, 0, 0, 0, 2, 0, 15, 0, 0, 0},
-    {0, 0, 0, 0, -2, 0, -20, 0, -105, 0},
+static const double coef_b[MS__FCM_NRAD][16] = {
+    {0, 0, 1},
+    {0, 0, 0, 0, -3},
+    {0, 0, 0, 0, 2, 0, 15},
+    {0, 0, 0, 0, -2, 0, -20, 0, -105},
+    {0, 0, 0, 0, 2, 0, 28, 0, 210, 0, 945},
+    {0, 0, 0, 0, -2, 0, -36, 0, -378, 0, -2520, 0, -10395},
+    {0, 0, 0, 0, 2, 0, 44, 0, 594, 0, 5544, 0, 34650, 0, 135135},
 };
 
 /* Below these x = r/s the closed form of P_n cancels worse than the series
  * (measured against 50-digit references, docs/fcm.md): both are within
- * ~2e-15 relative at the switch. */
-static const double switch_x[4] = {1.0, 2.0, 2.25, 2.5};
+ * ~2e-15 relative at the switch (1e-14 for orders 6 and 7). */
+static const double switch_x[MS__FCM_NRAD] = {1.0, 2.0, 2.25, 2.5, 2.5, 2.75, 3.0};
 
-double ms__fcm_switch(int n) { return (n >= 1 && n <= 4) ? switch_x[n - 1] : 0.0; }
+double ms__fcm_switch(int n) { return (n >= 1 && n <= MS__FCM_NRAD) ? switch_x[n - 1] : 0.0; }
 
-static void p_closed(double x, double P[4]) {
+/* Orders 1..nmax. The powers run to x^-(2 nmax + 1), the last nonzero. */
+static void p_closed(double x, int nmax, double *P) {
   const double q = sqrt(2.0 / M_PI);
   double E, G;
   if (x > 10.0) { /* erfc(10/sqrt2) ~ 1e-23, G x^3 ~ 2e-19: exact to round-off */
@@ -68,12 +77,13 @@ static void p_closed(double x, double P[4]) {
     E = erf(x / sqrt(2.0));
     G = exp(-0.5 * x * x);
   }
-  double inv = 1.0 / x, pw[10];
+  const int kmax = nmax <= 4 ? 9 : 2 * nmax + 1;
+  double inv = 1.0 / x, pw[16];
   pw[0] = 1.0;
-  for (int k = 1; k < 10; k++) pw[k] = pw[k - 1] * inv;
-  for (int n = 0; n < 4; n++) {
+  for (int k = 1; k <= kmax; k++) pw[k] = pw[k - 1] * inv;
+  for (int n = 0; n < nmax; n++) {
     double a = 0.0, b = 0.0;
-    for (int k = 9; k >= 0; k--) {
+    for (int k = kmax; k >= 0; k--) {
       a += coef_a[n][k] * pw[k];
       b += coef_b[n][k] * pw[k];
     }
@@ -85,14 +95,14 @@ static void p_closed(double x, double P[4]) {
  * (2^k k! (4k^2 - 1)),
  *   P_n(x) = -2q (-1)^n sum_j (-x^2/2)^j / (j! (4 (j+n)^2 - 1)).
  * Terms fall like (x^2/2)^j / j!; stop when the next is below 1e-17 of
- * every partial sum (at x <= 2.5 within 40 terms). */
-static void p_series(double x, double P[4]) {
+ * every partial sum (at x <= 3 within 50 terms). */
+static void p_series(double x, int nmax, double *P) {
   const double q = sqrt(2.0 / M_PI);
-  double sum[4] = {0, 0, 0, 0};
+  double sum[MS__FCM_NRAD] = {0, 0, 0, 0, 0, 0, 0};
   double t = 1.0, y = -0.5 * x * x;
   for (int j = 0; j < 200; j++) {
     double smallest = INFINITY;
-    for (int n = 0; n < 4; n++) {
+    for (int n = 0; n < nmax; n++) {
       double m = (double)(j + n + 1);
       sum[n] += t / (4.0 * m * m - 1.0);
       if (fabs(sum[n]) < smallest) smallest = fabs(sum[n]);
@@ -100,28 +110,32 @@ static void p_series(double x, double P[4]) {
     t *= y / (double)(j + 1);
     if (fabs(t) < 1e-17 * smallest) break;
   }
-  for (int n = 0; n < 4; n++) P[n] = -2.0 * q * ((n % 2 == 0) ? -1.0 : 1.0) * sum[n];
+  for (int n = 0; n < nmax; n++) P[n] = -2.0 * q * ((n % 2 == 0) ? -1.0 : 1.0) * sum[n];
 }
 
-void ms__fcm_radial(double r, double s, int method, double f[4]) {
-  double x = r / s, P[4];
+void ms__fcm_radial_n(double r, double s, int method, int nmax, double *f) {
+  double x = r / s, P[MS__FCM_NRAD];
   if (method == 1) {
-    p_closed(x, P);
+    p_closed(x, nmax, P);
   } else if (method == 2) {
-    p_series(x, P);
+    p_series(x, nmax, P);
   } else {
-    double Pc[4], Ps[4];
-    int need_series = x < switch_x[3], need_closed = x >= switch_x[0];
-    if (need_series) p_series(x, Ps);
-    if (need_closed) p_closed(x, Pc);
-    for (int n = 0; n < 4; n++) P[n] = x < switch_x[n] ? Ps[n] : Pc[n];
+    double Pc[MS__FCM_NRAD], Ps[MS__FCM_NRAD];
+    int need_series = x < switch_x[nmax - 1], need_closed = x >= switch_x[0];
+    if (need_series) p_series(x, nmax, Ps);
+    if (need_closed) p_closed(x, nmax, Pc);
+    for (int n = 0; n < nmax; n++) P[n] = x < switch_x[n] ? Ps[n] : Pc[n];
   }
   /* f_n(r) = -(1/8pi) s^(1-2n) P_n(r/s) */
   double sc = -s / (8.0 * M_PI), is2 = 1.0 / (s * s);
-  for (int n = 0; n < 4; n++) {
+  for (int n = 0; n < nmax; n++) {
     sc *= is2;
     f[n] = sc * P[n];
   }
+}
+
+void ms__fcm_radial(double r, double s, int method, double f[4]) {
+  ms__fcm_radial_n(r, s, method, 4, f);
 }
 
 /* ---- derivative tensors ----------------------------------------------- */
@@ -196,10 +210,8 @@ static const sparse_dipole sdip[8] = {
 /* J1_abc = d_a J_bc = D3_abc - d_bc D3_aee with, for the radial psi,
  * D3_abc = f2 (d_ab x_c + d_ac x_b + d_bc x_a) + f3 x_a x_b x_c and
  * D3_aee = (5 f2 + f3 r^2) x_a. */
-static void make_j1(const double x[3], double s, double J1[27]) {
-  double f[4];
+static void make_j1(const double x[3], const double f[4], double J1[27]) {
   const double r2 = ms__dot3(x, x);
-  ms__fcm_radial(sqrt(r2), s, 0, f);
   const double f2 = f[1], f3 = f[2], t = 5.0 * f2 + f3 * r2;
   for (int a = 0; a < 3; a++)
     for (int b = 0; b < 3; b++) {
@@ -240,26 +252,45 @@ static void dipole_gradient(const double x[3], const double f[4], double t0, dou
 
 void ms__fcm_pair_block(const double x[3], const ms__fcm_width *recv, const ms__fcm_width *src,
                         unsigned mask, double eta, double B[MS__FCM_NC * MS__FCM_NC]) {
+  const double r = ms__norm3(x);
+  const unsigned vdip = MS__FCM_BLK(0, 1) | MS__FCM_BLK(0, 2);
+  const unsigned gforce = MS__FCM_BLK(1, 0) | MS__FCM_BLK(2, 0);
+  const unsigned dd = MS__FCM_BLK(1, 1) | MS__FCM_BLK(1, 2) | MS__FCM_BLK(2, 1) | MS__FCM_BLK(2, 2);
+  double fdd[4] = {0, 0, 0, 0}, fdx[4] = {0, 0, 0, 0}, fxd[4] = {0, 0, 0, 0}, fxx[4] = {0, 0, 0, 0};
+  const double s_dx = sqrt(recv->d * recv->d + src->x * src->x);
+  const double s_xd = sqrt(recv->x * recv->x + src->d * src->d);
+  if (mask & MS__FCM_BLK(0, 0)) ms__fcm_radial(r, sqrt(recv->d * recv->d + src->d * src->d), 0, fdd);
+  if (mask & vdip) ms__fcm_radial(r, s_dx, 0, fdx);
+  const double *pxd = fxd; /* equal widths share the radial values */
+  if (mask & gforce) {
+    if ((mask & vdip) && s_xd == s_dx)
+      pxd = fdx;
+    else
+      ms__fcm_radial(r, s_xd, 0, fxd);
+  }
+  if (mask & dd) ms__fcm_radial(r, sqrt(recv->x * recv->x + src->x * src->x), 0, fxx);
+  ms__fcm_pair_block_f(x, fdd, fdx, pxd, fxx, mask, eta, B);
+}
+
+void ms__fcm_pair_block_f(const double x[3], const double fdd[4], const double fdx[4],
+                          const double fxd[4], const double fxx[4], unsigned mask, double eta,
+                          double B[MS__FCM_NC * MS__FCM_NC]) {
   const double ie = 1.0 / eta;
+  const double r2 = ms__dot3(x, x);
   memset(B, 0, sizeof(double) * MS__FCM_NC * MS__FCM_NC);
 
   if (mask & MS__FCM_BLK(0, 0)) { /* V from F: J = D2 - I tr D2, D2 = f1 I + f2 x x */
-    double f[4];
-    const double r2 = ms__dot3(x, x);
-    ms__fcm_radial(sqrt(r2), sqrt(recv->d * recv->d + src->d * src->d), 0, f);
-    const double diag = -(2.0 * f[0] + f[1] * r2);
+    const double diag = -(2.0 * fdd[0] + fdd[1] * r2);
     for (int c = 0; c < 3; c++)
       for (int d = 0; d < 3; d++)
-        B[MS__FCM_NC * c + d] = ie * (f[1] * x[c] * x[d] + (c == d ? diag : 0.0));
+        B[MS__FCM_NC * c + d] = ie * (fdd[1] * x[c] * x[d] + (c == d ? diag : 0.0));
   }
 
   const unsigned vdip = MS__FCM_BLK(0, 1) | MS__FCM_BLK(0, 2);
   const unsigned gforce = MS__FCM_BLK(1, 0) | MS__FCM_BLK(2, 0);
-  const double s_dx = sqrt(recv->d * recv->d + src->x * src->x);
-  const double s_xd = sqrt(recv->x * recv->x + src->d * src->d);
   double J1[27];
   if (mask & vdip) { /* V from dipole: (d_b J_ca) G_ab */
-    make_j1(x, s_dx, J1);
+    make_j1(x, fdx, J1);
     for (int k = 0; k < 8; k++) {
       if (!(mask & MS__FCM_BLK(0, dip_group(k)))) continue;
       const sparse_dipole *g = &sdip[k];
@@ -271,8 +302,8 @@ void ms__fcm_pair_block(const double x[3], const ms__fcm_width *recv, const ms__
     }
   }
 
-  if (mask & gforce) { /* gradient from force: (d_a J_bc) F_c; equal widths share J1 */
-    if (!(mask & vdip) || s_xd != s_dx) make_j1(x, s_xd, J1);
+  if (mask & gforce) { /* gradient from force: (d_a J_bc) F_c; shared radial values share J1 */
+    if (!(mask & vdip) || fxd != fdx) make_j1(x, fxd, J1);
     for (int m = 0; m < 8; m++) {
       if (!(mask & MS__FCM_BLK(dip_group(m), 0))) continue;
       const sparse_dipole *g = &sdip[m];
@@ -286,15 +317,12 @@ void ms__fcm_pair_block(const double x[3], const ms__fcm_width *recv, const ms__
 
   const unsigned dd = MS__FCM_BLK(1, 1) | MS__FCM_BLK(1, 2) | MS__FCM_BLK(2, 1) | MS__FCM_BLK(2, 2);
   if (mask & dd) { /* gradient from dipole: (d_a d_e J_bd) G_de, W_ab = J2_aebd G_de */
-    double f[4];
-    const double r2 = ms__dot3(x, x);
-    ms__fcm_radial(sqrt(r2), sqrt(recv->x * recv->x + src->x * src->x), 0, f);
-    const double t0 = 5.0 * f[1] + f[2] * r2, t1 = 7.0 * f[2] + f[3] * r2;
+    const double t0 = 5.0 * fxx[1] + fxx[2] * r2, t1 = 7.0 * fxx[2] + fxx[3] * r2;
     for (int k = 0; k < 8; k++) {
       const unsigned cg = dip_group(k);
       if (!(mask & (MS__FCM_BLK(1, cg) | MS__FCM_BLK(2, cg)))) continue;
       double W[9];
-      dipole_gradient(x, f, t0, t1, dip[k], W);
+      dipole_gradient(x, fxx, t0, t1, dip[k], W);
       for (int m = 0; m < 8; m++) {
         if (!(mask & MS__FCM_BLK(dip_group(m), cg))) continue;
         const sparse_dipole *gm = &sdip[m];

@@ -41,8 +41,15 @@ unsigned ms__fcm_mask_transpose(unsigned mask);
  * r >= 0, s > 0. */
 void ms__fcm_radial(double r, double s, int method, double f[4]);
 
-/* Switch point r/s of order n (1..4) used by method 0. */
+/* Highest order of the radial functions (ms__fcm_radial_n). */
+enum { MS__FCM_NRAD = 7 };
+
+/* Switch point r/s of order n (1..MS__FCM_NRAD) used by method 0. */
 double ms__fcm_switch(int n);
+
+/* ms__fcm_radial to order nmax (1..MS__FCM_NRAD): f[n-1] for n = 1..nmax;
+ * the first four are those of ms__fcm_radial bit for bit. */
+void ms__fcm_radial_n(double r, double s, int method, int nmax, double *f);
 
 /* The coupling of receiver i (widths recv) to source j (widths src), with
  * x = Y_i - Y_j: B[11 rg' + c'] for the blocks set in mask (others zero),
@@ -50,6 +57,15 @@ double ms__fcm_switch(int n);
  * the point value of the flow (or its vorticity / strain) at x. */
 void ms__fcm_pair_block(const double x[3], const ms__fcm_width *recv, const ms__fcm_width *src,
                         unsigned mask, double eta, double B[MS__FCM_NC * MS__FCM_NC]);
+
+/* The same contractions for any radial master function, given its
+ * f_1..f_4 at |x| for the four width pairs: fdd (receiver Delta, source
+ * Delta: V from F), fdx (receiver Delta, source Xi: V from dipoles), fxd
+ * (gradient from F) and fxx (gradient from dipoles); only those the mask
+ * needs are read. fxd == fdx (the same pointer) shares their tensor. */
+void ms__fcm_pair_block_f(const double x[3], const double fdd[4], const double fdx[4],
+                          const double fxd[4], const double fxx[4], unsigned mask, double eta,
+                          double B[MS__FCM_NC * MS__FCM_NC]);
 
 /* Self mobilities of a sphere of radius a: 1/(6 pi eta a), 1/(8 pi eta a^3),
  * 3/(20 pi eta a^3) (the last is -E/S); no cross-group self coupling. */

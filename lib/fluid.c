@@ -7,6 +7,7 @@
 #include "fcm_wall.h"
 #include "workspace.h"
 #ifdef MS_HAVE_SPECTRAL
+#include "fcm_ewald.h"
 #include "fcm_spectral.h"
 #endif
 
@@ -22,6 +23,7 @@ struct ms_fluid {
   int wall;          /* MS_FLUID_WALL: ub plus the images of fcm_wall.c */
 #ifdef MS_HAVE_SPECTRAL
   ms__spectral *sp;
+  ms__ewald *ew; /* the periodic box by the Ewald split */
 #endif
   /* state of the last successful solve */
   int solved;
@@ -54,14 +56,18 @@ ms_status ms_fluid_params_default(ms_fluid_params *p) {
   return MS_OK;
 }
 
+static int is_periodic(ms_fluid_backend b) {
+  return b == MS_FLUID_PERIODIC || b == MS_FLUID_PERIODIC_EWALD;
+}
+
 static ms_status check_params(const ms_fluid_params *p, char *msg) {
   if (!isfinite(p->viscosity)) return ms__fail(msg, MS_ERR_NONFINITE, "viscosity is not finite");
   if (!(p->viscosity > 0))
     return ms__fail(msg, MS_ERR_INVALID, "viscosity = %g must be > 0", p->viscosity);
-  if (p->backend != MS_FLUID_UNBOUNDED && p->backend != MS_FLUID_PERIODIC &&
-      p->backend != MS_FLUID_WALL)
+  if (p->backend != MS_FLUID_UNBOUNDED && !is_periodic(p->backend) && p->backend != MS_FLUID_WALL)
     return ms__fail(msg, MS_ERR_INVALID,
-                    "backend = %d is not UNBOUNDED (0), PERIODIC (1) or WALL (2)", (int)p->backend);
+                    "backend = %d is not UNBOUNDED (0), PERIODIC (1), WALL (2) or PERIODIC_EWALD (3)",
+                    (int)p->backend);
   if (p->level != MS_FCM_FORCES && p->level != MS_FCM_TORQUES && p->level != MS_FCM_FULL)
     return ms__fail(msg, MS_ERR_INVALID, "level = %d is not FORCES (1), TORQUES (2) or FULL (3)",
                     (int)p->level);
@@ -79,9 +85,9 @@ static ms_status check_params(const ms_fluid_params *p, char *msg) {
   /* dense_max: every value is meaningful (0: always CG). */
   for (int k = 0; k < 3; k++) {
     if (!isfinite(p->box[k])) return ms__fail(msg, MS_ERR_NONFINITE, "box[%d] is not finite", k);
-    if (p->backend == MS_FLUID_PERIODIC ? !(p->box[k] > 0) : !(p->box[k] >= 0))
+    if (is_periodic(p->backend) ? !(p->box[k] > 0) : !(p->box[k] >= 0))
       return ms__fail(msg, MS_ERR_INVALID, "box[%d] = %g must be %s", k, p->box[k],
-                      p->backend == MS_FLUID_PERIODIC ? "> 0 for the periodic backend" : ">= 0");
+                      is_periodic(p->backend) ? "> 0 for the periodic backend" : ">= 0");
   }
   if (!isfinite(p->grid_tol)) return ms__fail(msg, MS_ERR_NONFINITE, "grid_tol is not finite");
   if (!(p->grid_tol >= 1e-12 && p->grid_tol <= 0.1))
@@ -111,6 +117,7 @@ void ms_fluid_destroy(ms_fluid *f) {
   ms__unbounded_destroy(f->ub);
 #ifdef MS_HAVE_SPECTRAL
   ms__spectral_destroy(f->sp);
+  ms__ewald_destroy(f->ew);
 #endif
   ms__wksp_release(&f->wk);
   free(f);
@@ -150,7 +157,7 @@ static ms_status create(const ms_fluid_params *p, size_t n, const double *radii,
       return ms__fail(msg, MS_ERR_INVALID, "radius %zu = %g must be > 0", i, radii[i]);
   }
 #ifndef MS_HAVE_SPECTRAL
-  if (p->backend == MS_FLUID_PERIODIC)
+  if (is_periodic(p->backend))
     return ms__fail(msg, MS_ERR_INVALID, "the periodic backend is not built in");
 #endif
   ms_fluid *f = calloc(1, sizeof *f);
@@ -172,8 +179,17 @@ static ms_status create(const ms_fluid_params *p, size_t n, const double *radii,
     st = ms__unbounded_create(p, n, radii, &f->ub, f->msg);
   } else {
 #ifdef MS_HAVE_SPECTRAL
-    st = ms__spectral_create(p, n, radii, &f->sp, f->msg);
-    if (st == MS_OK) ms__spectral_grid(f->sp, f->p.grid, &f->p.support, &(double){0});
+    if (p->backend == MS_FLUID_PERIODIC) {
+      st = ms__spectral_create(p, n, radii, &f->sp, f->msg);
+      if (st == MS_OK) ms__spectral_grid(f->sp, f->p.grid, &f->p.support, &(double){0});
+    } else {
+      st = ms__ewald_create(p, n, radii, NULL, &f->ew, f->msg);
+      if (st == MS_OK) {
+        const ms__ewald_split *sp = ms__ewald_get_split(f->ew);
+        for (int d = 0; d < 3; d++) f->p.grid[d] = sp->ng[d];
+        f->p.support = sp->support;
+      }
+    }
 #else
     st = MS_ERR_INVALID;
 #endif
@@ -230,7 +246,8 @@ const char *ms_fluid_last_error(const ms_fluid *f) { return f ? f->msg : ""; }
 
 ms_fcm_level ms__fluid_level(const ms_fluid *f) { return f ? f->p.level : MS_FCM_FULL; }
 ms_fluid_backend ms__fluid_backend(const ms_fluid *f) {
-  return f ? f->p.backend : MS_FLUID_UNBOUNDED;
+  if (!f) return MS_FLUID_UNBOUNDED;
+  return is_periodic(f->p.backend) ? MS_FLUID_PERIODIC : f->p.backend;
 }
 const double *ms__fluid_radii(const ms_fluid *f) { return f ? f->radii : NULL; }
 const ms__unbounded *ms__fluid_unbounded(const ms_fluid *f) { return f ? f->ub : NULL; }
@@ -273,7 +290,10 @@ static ms_status backend_solve(ms_fluid *f, const double *pos, const double *for
   }
 #ifdef MS_HAVE_SPECTRAL
   memcpy(f->t_S9, f->S9, 9 * n * sizeof(double));
-  st = ms__spectral_solve(f->sp, pos, force, torque, f->t_vel, f->t_rot, f->t_S9, f->msg);
+  if (f->ew)
+    st = ms__ewald_solve(f->ew, pos, force, torque, f->t_vel, f->t_rot, f->t_S9, f->msg);
+  else
+    st = ms__spectral_solve(f->sp, pos, force, torque, f->t_vel, f->t_rot, f->t_S9, f->msg);
   if (st != MS_OK) return st;
   for (size_t i = 0; i < n; i++) ms__fcm_sym_to5(f->t_S9 + 9 * i, f->t_s5 + 5 * i);
   return MS_OK;
@@ -287,7 +307,10 @@ static int backend_iterations(const ms_fluid *f) {
 #ifdef MS_HAVE_SPECTRAL
   int it = 0;
   double res = 0.0;
-  ms__spectral_stats(f->sp, &it, &res);
+  if (f->ew)
+    ms__ewald_stats(f->ew, &it, &res);
+  else
+    ms__spectral_stats(f->sp, &it, &res);
   return it;
 #else
   return 0;

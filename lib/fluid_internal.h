@@ -34,7 +34,8 @@ ms_status ms__fluid_mobility_matrix(ms_fluid *f, const double *pos, double *M);
  * implementations built on its kernels (mobility_split.c). */
 const ms__unbounded *ms__fluid_unbounded(const ms_fluid *f);
 
-/* The fluid's level (MS_FCM_FULL for NULL) and backend (UNBOUNDED for NULL). */
+/* The fluid's level (MS_FCM_FULL for NULL) and backend (UNBOUNDED for NULL;
+ * MS_FLUID_PERIODIC for either periodic method). */
 ms_fcm_level ms__fluid_level(const ms_fluid *f);
 ms_fluid_backend ms__fluid_backend(const ms_fluid *f);
 

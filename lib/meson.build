@@ -21,7 +21,8 @@ ms_sources = files(
 ms_c_args = ['-DMS_BUILDING_LIBRARY']
 # The periodic backend is built when FFTW is found (meson option periodic).
 if ms_have_spectral
-  ms_sources += files('spectral_grid.c', 'spectral_spread.c', 'fcm_spectral.c')
+  ms_sources += files('spectral_grid.c', 'spectral_spread.c', 'fcm_spectral.c',
+                      'ewald_kernel.c', 'ewald_real.c', 'ewald_grid.c', 'fcm_ewald.c')
   ms_c_args += ['-DMS_HAVE_SPECTRAL']
 endif
 if ms_have_openmp

@@ -10,7 +10,7 @@ ms_status ms__mobility_create(ms_fluid *f, ms__mobility **out, char *msg) {
   ms_fluid_get_params(f, &p);
   const size_t n = ms_fluid_n_particles(f);
   ms_status st;
-  if (p.backend != MS_FLUID_PERIODIC) {
+  if (ms__fluid_backend(f) != MS_FLUID_PERIODIC) { /* either periodic method */
     /* the unbounded full level keeps the stresslet elimination, the O(n^3)
      * part, apart while the dense workspaces are allowed (n <= dense_max);
      * the wall fluid's matrix is the unbounded one plus its images */

@@ -15,8 +15,8 @@ unit_tests = ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernel
 unit_tests += ['trajectory', 'number_text']
 slow_tests = []
 if ms_have_spectral
-  unit_tests += ['fcm_spectral']
-  slow_tests += ['fcm_spectral_slow']
+  unit_tests += ['fcm_spectral', 'fcm_ewald']
+  slow_tests += ['fcm_spectral_slow', 'fcm_ewald_slow']
 endif
 foreach t : unit_tests
   exe = executable('test_' + t, 'test_' + t + '.c', dependencies : test_deps)

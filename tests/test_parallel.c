@@ -184,9 +184,10 @@ static void unbounded_mobility(void **state) {
   free(M2);
 }
 
-/* Periodic: 300 particles (above the spectral threshold of 16) at volume
- * fraction ~0.02, forces and full levels. The spreading, interpolation and
- * wavenumber loops give the serial bits. The FFTs on 2 threads run a plan
+/* Periodic, both methods: 300 particles (above the spectral threshold of
+ * 16 and the Ewald real-space threshold of 64) at volume fraction ~0.02,
+ * forces and full levels. The spreading, interpolation, wavenumber and
+ * real-space loops give the serial bits. The FFTs on 2 threads run a plan
  * FFTW made for 2 threads: the same codelets on split loops, so far the
  * same bits too (the log says), but FFTW does not promise it. If a plan
  * reorders sums, the transforms differ by round-off, a few eps log2(N)
@@ -199,7 +200,8 @@ static void unbounded_mobility(void **state) {
  * a few tens of iterations here, which bounds it well below that). */
 #define NP 300
 
-static void periodic_run(ms_fcm_level level, int threads, double *vel, double *rot) {
+static void periodic_run(ms_fluid_backend method, ms_fcm_level level, int threads, double *vel,
+                         double *rot) {
   double pos[3 * NP], radii[NP], F[3 * NP], T[3 * NP];
   const double L = 40.0;
   scene(NP, L, 17, pos, radii);
@@ -211,7 +213,7 @@ static void periodic_run(ms_fcm_level level, int threads, double *vel, double *r
   }
   ms_fluid_params p;
   ms_fluid_params_default(&p);
-  p.backend = MS_FLUID_PERIODIC;
+  p.backend = method;
   p.level = level;
   p.box[0] = p.box[1] = p.box[2] = L;
   p.grid_tol = 1e-3;
@@ -220,8 +222,10 @@ static void periodic_run(ms_fcm_level level, int threads, double *vel, double *r
   assert_status(ms_fluid_create(&p, NP, radii, &f), MS_OK);
   ms_fluid_params got;
   assert_status(ms_fluid_get_params(f, &got), MS_OK);
-  /* above the grid threshold (24^3), so the FFTs and grid loops use threads */
-  assert_true(got.grid[0] >= 32 && got.grid[1] >= 32 && got.grid[2] >= 32);
+  /* spectral: above the grid threshold (24^3), so the FFTs and grid loops
+   * use threads; Ewald: its coarse grid, and the real-space sum on threads */
+  if (method == MS_FLUID_PERIODIC)
+    assert_true(got.grid[0] >= 32 && got.grid[1] >= 32 && got.grid[2] >= 32);
   assert_status(ms_fluid_solve(f, pos, F, T, vel, rot), MS_OK);
   set_threads(1);
   ms_fluid_destroy(f);
@@ -233,15 +237,17 @@ static void periodic_solve(void **state) {
   double *buf = malloc(12 * NP * sizeof(double));
   assert_non_null(buf);
   double *v1 = buf, *w1 = v1 + 3 * NP, *v2 = w1 + 3 * NP, *w2 = v2 + 3 * NP;
-  for (int l = 0; l < 2; l++) {
-    periodic_run(lv[l], 1, v1, w1);
-    periodic_run(lv[l], 2, v2, w2);
+  const ms_fluid_backend meth[2] = {MS_FLUID_PERIODIC, MS_FLUID_PERIODIC_EWALD};
+  for (int l = 0; l < 4; l++) {
+    periodic_run(meth[l / 2], lv[l % 2], 1, v1, w1);
+    periodic_run(meth[l / 2], lv[l % 2], 2, v2, w2);
     double dv = max_rel(v2, v1, 3 * NP), dw = max_rel(w2, w1, 3 * NP);
     int same = memcmp(v1, v2, 3 * NP * sizeof(double)) == 0 &&
                memcmp(w1, w2, 3 * NP * sizeof(double)) == 0;
-    test_note("periodic %s: %s (max rel. diff: velocities %.3g, rotations %.3g)\n",
-              l ? "full" : "forces", same ? "bit for bit" : "round-off of the FFT", dv, dw);
-    const double tol = lv[l] == MS_FCM_FULL ? 1e-8 : 1e-12; /* see above */
+    test_note("periodic %s, %s: %s (max rel. diff: velocities %.3g, rotations %.3g)\n",
+              l / 2 ? "Ewald" : "spectral", l % 2 ? "full" : "forces",
+              same ? "bit for bit" : "round-off of the FFT", dv, dw);
+    const double tol = lv[l % 2] == MS_FCM_FULL ? 1e-8 : 1e-12; /* see above */
     assert_true(dv <= tol);
     assert_true(dw <= tol);
     /* the velocities are not trivially zero */

@@ -11,7 +11,14 @@
  * - MS_FLUID_PERIODIC: a triply periodic box, Gaussian spreading on a grid
  *   and FFTW transforms. The zero Fourier mode is removed: the net force on
  *   the box is balanced by a uniform pressure gradient, and velocities are
- *   relative to the mean fluid velocity, which is zero.
+ *   relative to the mean fluid velocity, which is zero. The grid spacing is
+ *   set by the smallest particle: cost and memory follow the box volume.
+ * - MS_FLUID_PERIODIC_EWALD: the same periodic box and frame, the mobility
+ *   split (docs/fcm_periodic.md, "The Ewald split"): pairs closer than a
+ *   cut-off summed in closed form, the smooth rest on a grid whose spacing
+ *   is set by the splitting width, not by the particles; cost and memory
+ *   follow the particle count. Every entry of the mobility agrees with
+ *   MS_FLUID_PERIODIC's to grid_tol.
  * - MS_FLUID_WALL: the unbounded fluid above a no-slip plane wall z = 0
  *   (docs/wall.md): the unbounded couplings plus the wall's image system
  *   (Blake's for forces, and that of the rotlet), seen by each particle
@@ -49,7 +56,9 @@ MS_BEGIN_DECLS
 typedef enum ms_fluid_backend {
   MS_FLUID_UNBOUNDED = 0, /**< unbounded, fluid at rest at infinity. */
   MS_FLUID_PERIODIC = 1,  /**< triply periodic box. */
-  MS_FLUID_WALL = 2       /**< unbounded above a no-slip wall z = 0 (FORCES, TORQUES). */
+  MS_FLUID_WALL = 2,      /**< unbounded above a no-slip wall z = 0 (FORCES, TORQUES). */
+  MS_FLUID_PERIODIC_EWALD = 3 /**< triply periodic box by the Ewald split (near pairs in
+                                   closed form, the smooth rest on a coarse grid). */
 } ms_fluid_backend;
 
 /** Which FCM multipoles are kept. */
@@ -73,7 +82,8 @@ typedef struct ms_fluid_params {
                                  CG). The dense path keeps 55 n^2 doubles. Default 512. */
   double box[3];            /**< periodic: box side lengths, > 0. Default 0 (unset). */
   double grid_tol;          /**< periodic: requested relative accuracy of the
-                                 velocities, in [1e-12, 0.1]. Default 1e-4. */
+                                 velocities (PERIODIC_EWALD: of every entry of the
+                                 mobility), in [1e-12, 0.1]. Default 1e-4. */
   int grid[3];              /**< periodic: grid points per side, 0 = chosen from
                                  grid_tol (all three 0 or all three >= 8). Default 0. */
   int support;              /**< periodic: Gaussian support in grid points per
@@ -101,7 +111,11 @@ MS_API ms_status ms_fluid_params_check(const ms_fluid_params *p, char *msg, size
  * does not allocate. For the periodic backend the grid is chosen from the
  * smallest radius and grid_tol unless set; a box smaller than the Gaussian
  * support of the largest particle is refused with MS_ERR_BOX, and a user grid
- * too coarse for grid_tol with MS_ERR_GRID.
+ * too coarse for grid_tol with MS_ERR_GRID. MS_FLUID_PERIODIC_EWALD chooses
+ * its splitting width, cut-off and grid from grid_tol and the radii (any box
+ * size: stencils wider than the box wrap onto themselves); a grid or support
+ * of the caller's is kept if some split reaches grid_tol with it, else
+ * MS_ERR_GRID; a box needing more than 4096 points a side gives MS_ERR_NOMEM.
  * FFTW's planner is not thread-safe: create and destroy periodic fluids from
  * one thread at a time (solving on distinct fluids from distinct threads is
  * safe).

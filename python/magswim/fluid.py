@@ -17,6 +17,7 @@ class Backend(enum.IntEnum):
     UNBOUNDED = 0  #: unbounded, at rest at infinity
     PERIODIC = 1   #: triply periodic box
     WALL = 2       #: unbounded above a no-slip wall z = 0 (FORCES, TORQUES)
+    PERIODIC_EWALD = 3  #: triply periodic box by the Ewald split (docs/fcm_periodic.md)
 
 
 class Level(enum.IntEnum):
