@@ -36,6 +36,9 @@ if get_option('examples')
     ex_programs += {'bench_spectral' : executable('bench_spectral', 'bench_spectral.c',
       link_with : ex_common, dependencies : [magswim_static_dep, ms_test_support_dep],
       install : false)}
+    ex_programs += {'bench_ewald' : executable('bench_ewald', 'bench_ewald.c',
+      link_with : ex_common, dependencies : [magswim_static_dep, ms_test_support_dep],
+      install : false)}
   endif
   # The distributed solve's timing (docs/mpi.md), launched by mpiexec: not
   # among the programs the command-line checks run bare.

@@ -5,6 +5,8 @@
  * order of particles; the averaging writes each particle's own outputs. */
 #include "ewald_grid.h"
 
+#include "workspace.h"
+
 #include <fftw3.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,6 +33,7 @@ struct ms__ewald_grid {
   size_t *order, *key, *count, nblock;
   int bsz[3], nb[3];
   double *dd; /* 9n: integrals of u_c d_j (Xi Gaussian) */
+  ms__wksp wk;
   double t_spread, t_fft, t_interp;
 };
 
@@ -45,24 +48,7 @@ void ms__ewald_grid_destroy(ms__ewald_grid *g) {
   if (g->fwd) fftw_destroy_plan(g->fwd);
   if (g->inv) fftw_destroy_plan(g->inv);
   fftw_free(g->grid);
-  for (int d = 0; d < 3; d++) {
-    free(g->kv[d]);
-    free(g->ek[d]);
-    free(g->nyq[d]);
-  }
-  free(g->sd);
-  free(g->sx);
-  free(g->np);
-  free(g->off);
-  free(g->wd);
-  free(g->wx);
-  free(g->wp);
-  free(g->wi);
-  free(g->wrap);
-  free(g->order);
-  free(g->key);
-  free(g->count);
-  free(g->dd);
+  ms__wksp_release(&g->wk);
   free(g);
 }
 
@@ -97,6 +83,14 @@ static ms_status plan(ms__ewald_grid *g, unsigned flags) {
   return g->fwd && g->inv ? MS_OK : MS_ERR_NOMEM;
 }
 
+/* Points of a stencil cut at hw standard deviations on either side, for
+ * spread variance v and spacing h: at least 2; more than the grid's when
+ * a stencil wider than the box folds onto itself. */
+static int stencil_points(double hw, double v, double h) {
+  int P = (int)ceil(2 * hw * sqrt(v) / h - 1e-9);
+  return P < 2 ? 2 : P;
+}
+
 ms_status ms__ewald_grid_create(size_t n, const double *vd, const double *vx, const int ng[3],
                                 const double box[3], double hw, double c, double tau, double eta,
                                 unsigned fftw_flags, ms__ewald_grid **out) {
@@ -117,60 +111,50 @@ ms_status ms__ewald_grid_create(size_t n, const double *vd, const double *vx, co
   g->nzc = (size_t)ng[2] / 2 + 1;
   g->m = (size_t)ng[0] * (size_t)ng[1] * 2 * g->nzc;
   g->md = g->m + 24; /* three cache lines apart: the streams miss different L1 sets */
-  g->sd = malloc(n * sizeof(double));
-  g->sx = malloc(n * sizeof(double));
-  g->np = malloc(3 * n * sizeof(int));
-  g->off = malloc(3 * n * sizeof(size_t));
-  g->dd = malloc(9 * n * sizeof(double));
-  int ok = g->sd && g->sx && g->np && g->off && g->dd;
+  /* stencil points of each particle and axis; the blocks of about one
+   * stencil (particle 0's), whose particles share cache */
   size_t nw = 0;
+  for (size_t i = 0; i < n; i++)
+    for (int d = 0; d < 3; d++) nw += (size_t)stencil_points(hw, vd[i], g->dx[d]);
+  g->nblock = 1;
+  for (int d = 0; d < 3; d++) {
+    int b = stencil_points(hw, vd[0], g->dx[d]);
+    b = b < 4 ? 4 : b;
+    if (b > ng[d]) b = ng[d];
+    g->bsz[d] = b;
+    g->nb[d] = (ng[d] + b - 1) / b;
+    g->nblock *= (size_t)g->nb[d];
+  }
+  const size_t len[3] = {(size_t)ng[0], (size_t)ng[1], g->nzc};
+  const ms__wksp_item items[] = {
+      MS__WK(g->sd, n),         MS__WK(g->sx, n),         MS__WK(g->np, 3 * n),
+      MS__WK(g->off, 3 * n),    MS__WK(g->dd, 9 * n),     MS__WK(g->wd, nw),
+      MS__WK(g->wx, nw),        MS__WK(g->wp, nw),        MS__WK(g->wi, nw),
+      MS__WK(g->wrap, 3 * n),   MS__WK(g->order, n),      MS__WK(g->key, n),
+      MS__WK(g->count, g->nblock + 1), MS__WK(g->kv[0], len[0]), MS__WK(g->kv[1], len[1]),
+      MS__WK(g->kv[2], len[2]), MS__WK(g->ek[0], len[0]), MS__WK(g->ek[1], len[1]),
+      MS__WK(g->ek[2], len[2]), MS__WK(g->nyq[0], len[0]), MS__WK(g->nyq[1], len[1]),
+      MS__WK(g->nyq[2], len[2])};
+  int ok = ms__wksp_reserve(&g->wk, items, sizeof items / sizeof items[0]) == MS_OK;
+  nw = 0;
   for (size_t i = 0; ok && i < n; i++) {
     g->sd[i] = sqrt(vd[i]);
     g->sx[i] = sqrt(vx[i]);
     for (int d = 0; d < 3; d++) {
-      int P = (int)ceil(2 * hw * g->sd[i] / g->dx[d] - 1e-9);
-      if (P < 2) P = 2; /* may exceed ng: a stencil wider than the box folds onto itself */
+      int P = stencil_points(hw, vd[i], g->dx[d]);
       g->np[3 * i + d] = P;
       g->off[3 * i + d] = nw;
       nw += (size_t)P;
     }
   }
-  if (ok) {
-    g->wd = malloc(nw * sizeof(double));
-    g->wx = malloc(nw * sizeof(double));
-    g->wp = malloc(nw * sizeof(double));
-    g->wi = malloc(nw * sizeof(int));
-    g->wrap = malloc(3 * n * sizeof(int));
-    g->order = malloc(n * sizeof(size_t));
-    g->key = malloc(n * sizeof(size_t));
-    /* blocks of about one stencil: a block's particles share cache */
-    g->nblock = 1;
-    for (int d = 0; d < 3; d++) {
-      int b = g->np[d] < 4 ? 4 : g->np[d];
-      if (b > ng[d]) b = ng[d];
-      g->bsz[d] = b;
-      g->nb[d] = (ng[d] + b - 1) / b;
-      g->nblock *= (size_t)g->nb[d];
-    }
-    g->count = malloc((g->nblock + 1) * sizeof(size_t));
-    for (int d = 0; d < 3; d++) {
-      size_t len = d == 2 ? g->nzc : (size_t)ng[d];
-      g->kv[d] = malloc(len * sizeof(double));
-      g->ek[d] = malloc(len * sizeof(double));
-      g->nyq[d] = malloc(len);
-      ok = ok && g->kv[d] && g->ek[d] && g->nyq[d];
-    }
-    g->grid = fftw_malloc(3 * g->md * sizeof(double));
-    ok = ok && g->wd && g->wx && g->wp && g->wi && g->wrap && g->order && g->key && g->count &&
-         g->grid;
-  }
+  if (ok) g->grid = fftw_malloc(3 * g->md * sizeof(double));
+  ok = ok && g->grid;
   if (!ok || plan(g, fftw_flags) != MS_OK) {
     ms__ewald_grid_destroy(g);
     return MS_ERR_NOMEM;
   }
   for (int d = 0; d < 3; d++) {
-    size_t len = d == 2 ? g->nzc : (size_t)ng[d];
-    for (size_t j = 0; j < len; j++) {
+    for (size_t j = 0; j < len[d]; j++) {
       long q = (long)j <= ng[d] / 2 ? (long)j : (long)j - ng[d];
       double k = 2 * M_PI * (double)q / box[d];
       g->kv[d][j] = k;
@@ -187,8 +171,7 @@ ms_status ms__ewald_grid_create(size_t n, const double *vd, const double *vx, co
 
 size_t ms__ewald_grid_bytes(const ms__ewald_grid *g) {
   if (!g) return 0;
-  size_t nw = g->off[3 * g->n - 1] + (size_t)g->np[3 * g->n - 1];
-  return 3 * g->md * sizeof(double) + nw * (3 * sizeof(double) + sizeof(int));
+  return 3 * g->md * sizeof(double) + g->wk.bytes;
 }
 
 int ms__ewald_grid_support(const ms__ewald_grid *g) {

@@ -3,6 +3,7 @@
 
 #include "ewald_kernel.h"
 #include "fcm_kernels.h"
+#include "workspace.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -39,6 +40,7 @@ struct ms__ewald_real {
   double *ys;     /* 3n: wrapped centres, sorted */
   int *cs;        /* n: classes, sorted */
   double *src;    /* 11n: (F, tau, S5) sorted */
+  ms__wksp wk;
   size_t pairs;
 };
 
@@ -52,16 +54,7 @@ void ms__ewald_real_destroy(ms__ewald_real *r) {
   if (!r) return;
   if (r->tab)
     for (int k = 0; k < r->nclass * r->nclass; k++) ms__ewald_table_free(&r->tab[k]);
-  free(r->tab);
-  free(r->cls);
-  free(r->csd);
-  free(r->csx);
-  free(r->cstart);
-  free(r->order);
-  free(r->key);
-  free(r->ys);
-  free(r->cs);
-  free(r->src);
+  ms__wksp_release(&r->wk);
   free(r);
 }
 
@@ -84,53 +77,19 @@ ms_status ms__ewald_real_create(size_t n, const double *radii, const double box[
   r->rc = rc;
   r->rc2 = rc * rc;
   r->eta = eta;
-  r->cls = malloc(n * sizeof(int));
+  /* the distinct radii (a scratch list, freed here) */
   double *crad = malloc(n * sizeof(double));
-  if (!r->cls || !crad) {
-    free(crad);
-    ms__ewald_real_destroy(r);
+  if (!crad) {
+    free(r);
     return MS_ERR_NOMEM;
   }
-  for (size_t i = 0; i < n; i++) {
-    int k = class_of(crad, r->nclass, radii[i]);
-    if (k < 0) {
-      k = r->nclass++;
-      crad[k] = radii[i];
-    }
-    r->cls[i] = k;
+  for (size_t i = 0; i < n && r->nclass <= 64; i++)
+    if (class_of(crad, r->nclass, radii[i]) < 0) crad[r->nclass++] = radii[i];
+  if (r->nclass > 64) { /* polydisperse: a class per particle, no search (and no tables) */
+    memcpy(crad, radii, n * sizeof(double));
+    r->nclass = (int)n;
   }
-  int nc = r->nclass;
-  r->csd = malloc((size_t)nc * sizeof(double));
-  r->csx = malloc((size_t)nc * sizeof(double));
-  if (!r->csd || !r->csx) {
-    free(crad);
-    ms__ewald_real_destroy(r);
-    return MS_ERR_NOMEM;
-  }
-  for (int k = 0; k < nc; k++) {
-    ms__fcm_width w = ms__fcm_widths(crad[k]);
-    r->csd[k] = w.d;
-    r->csx[k] = w.x;
-  }
-  free(crad);
-  if (nc <= MS__EWALD_TABLE_CLASSES) {
-    r->tab = calloc((size_t)nc * nc, sizeof *r->tab);
-    if (!r->tab) {
-      ms__ewald_real_destroy(r);
-      return MS_ERR_NOMEM;
-    }
-    for (int a = 0; a < nc; a++)
-      for (int b = a; b < nc; b++) { /* (b, a) reads (a, b): see radial() */
-        double sv[4];
-        for (int t = 0; t < 4; t++) sv[t] = sqrt(pair_var(r, a, b, t));
-        ms_status st = ms__ewald_table_build(&r->tab[a * nc + b], 4, sv, fn_lo, fn_hi, fn_pw, c, r->rc,
-                                             eps);
-        if (st != MS_OK) {
-          ms__ewald_real_destroy(r);
-          return st;
-        }
-      }
-  }
+  const int nc = r->nclass;
   /* Cells of about rc / 2: the neighbours within rc are found in 5^3
    * cells of volume (rc/2)^3 (16 rc^3, 27 % of them within rc) instead of
    * 3^3 of rc^3 (27 rc^3, 16 %). At most about 2 cells per particle: wider
@@ -156,24 +115,45 @@ ms_status ms__ewald_real_create(size_t n, const double *radii, const double box[
     }
     r->ncell *= (size_t)r->nc[d];
   }
-  r->cstart = malloc((r->ncell + 1) * sizeof(size_t));
-  r->order = malloc(n * sizeof(size_t));
-  r->key = malloc(n * sizeof(size_t));
-  r->ys = malloc(3 * n * sizeof(double));
-  r->cs = malloc(n * sizeof(int));
-  r->src = malloc(11 * n * sizeof(double));
-  if (!r->cstart || !r->order || !r->key || !r->ys || !r->cs || !r->src) {
-    ms__ewald_real_destroy(r);
+  const size_t ntab = nc <= MS__EWALD_TABLE_CLASSES ? (size_t)nc * (size_t)nc : 0;
+  const ms__wksp_item items[] = {
+      MS__WK(r->cls, n),   MS__WK(r->csd, (size_t)nc), MS__WK(r->csx, (size_t)nc),
+      MS__WK(r->tab, ntab), MS__WK(r->cstart, r->ncell + 1), MS__WK(r->order, n),
+      MS__WK(r->key, n),   MS__WK(r->ys, 3 * n),      MS__WK(r->cs, n),
+      MS__WK(r->src, 11 * n)};
+  if (ms__wksp_reserve(&r->wk, items, sizeof items / sizeof items[0]) != MS_OK) {
+    free(crad);
+    free(r);
     return MS_ERR_NOMEM;
   }
+  if (!ntab) r->tab = NULL; /* more radii than tables: direct evaluation */
+  for (size_t i = 0; i < n; i++) r->cls[i] = (size_t)nc == n ? (int)i : class_of(crad, nc, radii[i]);
+  for (int k = 0; k < nc; k++) {
+    ms__fcm_width w = ms__fcm_widths(crad[k]);
+    r->csd[k] = w.d;
+    r->csx[k] = w.x;
+  }
+  free(crad);
+  if (r->tab)
+    for (int a = 0; a < nc; a++)
+      for (int b = a; b < nc; b++) { /* (b, a) reads (a, b): see radial() */
+        double sv[4];
+        for (int t = 0; t < 4; t++) sv[t] = sqrt(pair_var(r, a, b, t));
+        ms_status st = ms__ewald_table_build(&r->tab[a * nc + b], 4, sv, fn_lo, fn_hi, fn_pw, c,
+                                             r->rc, eps);
+        if (st != MS_OK) {
+          ms__ewald_real_destroy(r);
+          return st;
+        }
+      }
   *out = r;
   return MS_OK;
 }
 
 size_t ms__ewald_real_pairs(const ms__ewald_real *r) { return r ? r->pairs : 0; }
 
-size_t ms__ewald_real_table_bytes(const ms__ewald_real *r) {
-  size_t b = 0;
+size_t ms__ewald_real_bytes(const ms__ewald_real *r) {
+  size_t b = r ? r->wk.bytes : 0;
   if (r && r->tab)
     for (int k = 0; k < r->nclass * r->nclass; k++) /* those unbuilt are zero */
       b += 4 * (size_t)r->tab[k].nf * (size_t)r->tab[k].pieces * sizeof(double);

@@ -34,8 +34,9 @@ void ms__ewald_real_apply(ms__ewald_real *r, const double *F, const double *T, c
                           double *V, double *O, double *mE, int direct);
 
 /* Pairs within the cut-off (receiver-neighbour, both orders, self and own
- * images included) of the last ms__ewald_real_apply; bytes of tables. */
+ * images included) of the last ms__ewald_real_apply; bytes held (tables,
+ * cell list and sorted copies). */
 size_t ms__ewald_real_pairs(const ms__ewald_real *r);
-size_t ms__ewald_real_table_bytes(const ms__ewald_real *r);
+size_t ms__ewald_real_bytes(const ms__ewald_real *r);
 
 #endif

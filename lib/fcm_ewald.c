@@ -13,6 +13,7 @@
 #include "ewald_kernel.h"
 #include "ewald_real.h"
 #include "fcm_kernels.h"
+#include "workspace.h"
 
 #include <fftw3.h>
 #include <stdint.h>
@@ -34,6 +35,8 @@ struct ms__ewald {
   double *vr, *orr, *er;  /* real part: 3n 3n 5n (minus the strain) */
   double *va, *oa, *vt, *ot, *s9, *t5; /* 3n 3n 3n 3n 9n 5n */
   double *cx, *cr, *cz, *cp, *cq, *pre; /* 5n each, pre: n */
+  double *vd, *vx;                      /* n each: the grid's spreading variances */
+  ms__wksp wk;
   double t_real;
   int iters;
   double resid;
@@ -271,9 +274,7 @@ void ms__ewald_destroy(ms__ewald *e) {
   if (!e) return;
   ms__ewald_grid_destroy(e->grid);
   ms__ewald_real_destroy(e->real);
-  free(e->radius);
-  free(e->vg);
-  free(e->cx);
+  ms__wksp_release(&e->wk);
   free(e);
 }
 
@@ -296,32 +297,18 @@ ms_status ms__ewald_create(const ms_fluid_params *p, size_t n, const double *rad
   e->cg_tol = p->stresslet_tol;
   e->cg_max = p->stresslet_iter_max;
   e->sp = sp;
-  e->radius = malloc(n * sizeof(double));
-  e->vg = malloc(52 * n * sizeof(double));
-  e->cx = malloc(26 * n * sizeof(double));
-  double *vd = malloc(2 * n * sizeof(double));
-  if (!e->radius || !e->vg || !e->cx || !vd) {
-    free(vd);
-    ms__ewald_destroy(e);
+  const ms__wksp_item items[] = {
+      MS__WK(e->radius, n), MS__WK(e->vg, 3 * n),  MS__WK(e->og, 3 * n),  MS__WK(e->eg, 9 * n),
+      MS__WK(e->vr, 3 * n), MS__WK(e->orr, 3 * n), MS__WK(e->er, 5 * n),  MS__WK(e->va, 3 * n),
+      MS__WK(e->oa, 3 * n), MS__WK(e->vt, 3 * n),  MS__WK(e->ot, 3 * n),  MS__WK(e->s9, 9 * n),
+      MS__WK(e->t5, 5 * n), MS__WK(e->cx, 5 * n),  MS__WK(e->cr, 5 * n),  MS__WK(e->cz, 5 * n),
+      MS__WK(e->cp, 5 * n), MS__WK(e->cq, 5 * n),  MS__WK(e->pre, n),     MS__WK(e->vd, n),
+      MS__WK(e->vx, n)};
+  if (ms__wksp_reserve(&e->wk, items, sizeof items / sizeof items[0]) != MS_OK) {
+    free(e);
     return ms__fail(msg, MS_ERR_NOMEM, "ewald: out of memory for %zu particles", n);
   }
-  e->og = e->vg + 3 * n;
-  e->eg = e->og + 3 * n;
-  e->vr = e->eg + 9 * n;
-  e->orr = e->vr + 3 * n;
-  e->er = e->orr + 3 * n;
-  e->va = e->er + 5 * n;
-  e->oa = e->va + 3 * n;
-  e->vt = e->oa + 3 * n;
-  e->ot = e->vt + 3 * n;
-  e->s9 = e->ot + 3 * n;
-  e->t5 = e->s9 + 9 * n; /* 5n: ends at 52 n */
-  e->cr = e->cx + 5 * n;
-  e->cz = e->cr + 5 * n;
-  e->cp = e->cz + 5 * n;
-  e->cq = e->cp + 5 * n;
-  e->pre = e->cq + 5 * n;
-  double *vx = vd + n;
+  double *vd = e->vd, *vx = e->vx;
   for (size_t i = 0; i < n; i++) {
     ms__fcm_width w = ms__fcm_widths(radii[i]);
     e->radius[i] = radii[i];
@@ -332,7 +319,6 @@ ms_status ms__ewald_create(const ms_fluid_params *p, size_t n, const double *rad
   }
   st = ms__ewald_grid_create(n, vd, vx, sp.ng, p->box, sp.hw, sp.c, sp.tau, e->eta, opt.fftw_flags,
                              &e->grid);
-  free(vd);
   if (st == MS_OK && sp.c > 0)
     st = ms__ewald_real_create(n, radii, p->box, sp.c, sp.rc, (int)p->level, e->eta,
                                fmax((opt.tol_real > 0 ? opt.tol_real : p->grid_tol / 3) / 10, 1e-14),
@@ -361,8 +347,7 @@ size_t ms__ewald_pairs(const ms__ewald *e) { return e ? ms__ewald_real_pairs(e->
 
 size_t ms__ewald_bytes(const ms__ewald *e) {
   if (!e) return 0;
-  return ms__ewald_grid_bytes(e->grid) + ms__ewald_real_table_bytes(e->real) +
-         (52 + 26) * e->n * sizeof(double);
+  return ms__ewald_grid_bytes(e->grid) + ms__ewald_real_bytes(e->real) + e->wk.bytes;
 }
 
 void ms__ewald_stats(const ms__ewald *e, int *iterations, double *residual) {
