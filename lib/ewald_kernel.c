@@ -90,15 +90,19 @@ double ms__ewald_cutoff(const double s2[4], double c, double a, int level, doubl
   const double se = sqrt(fmax(fmax(s2[0], s2[1]), fmax(s2[2], s2[3])) + 2 * c), step = se / 4;
   /* up from 2 se in steps of se / 4 to the first r where this and the next
    * two steps are below tol (the tail falls like a Gaussian beyond ~2 se;
-   * the steps guard against a dip), then bisection in the step below it */
-  double r = 2 * se;
-  while (r < 16 * se && (dropped(r, s2, c, a, level, se, vol) > tol ||
-                         dropped(r + step, s2, c, a, level, se, vol) > tol ||
-                         dropped(r + 2 * step, s2, c, a, level, se, vol) > tol))
+   * the steps guard against a dip), each step evaluated once, then
+   * bisection in the step below it to se / 4096 */
+  double r = 2 * se, d[3];
+  for (int k = 0; k < 3; k++) d[k] = dropped(r + k * step, s2, c, a, level, se, vol);
+  while (r < 16 * se && (d[0] > tol || d[1] > tol || d[2] > tol)) {
     r += step;
+    d[0] = d[1];
+    d[1] = d[2];
+    d[2] = dropped(r + 2 * step, s2, c, a, level, se, vol);
+  }
   double lo = r - step, hi = r;
   if (dropped(lo, s2, c, a, level, se, vol) <= tol) return lo;
-  for (int it = 0; it < 24; it++) {
+  for (int it = 0; it < 10; it++) {
     double mid = 0.5 * (lo + hi);
     if (dropped(mid, s2, c, a, level, se, vol) > tol)
       lo = mid;

@@ -3,8 +3,7 @@
  * (ewald_real.h) and the smooth rest on a grid whose spacing is set by the
  * splitting width, not by the particles (ewald_grid.h). The same periodic
  * FCM mobility as fcm_spectral.h, to grid_tol per entry; lib/fluid.c
- * dispatches to it for MS_FLUID_PERIODIC_EWALD (and MS_FLUID_PERIODIC
- * without a grid or support of the caller's). Internal. */
+ * dispatches to it for MS_FLUID_PERIODIC_EWALD. Internal. */
 #ifndef MS_FCM_EWALD_H
 #define MS_FCM_EWALD_H
 
@@ -43,8 +42,8 @@ void ms__ewald_opts_default(ms__ewald_opts *o);
  * the options, the cheapest split whose error model is within p->grid_tol
  * (a grid of the caller's in p->grid / p->support is kept and checked).
  * MS_ERR_GRID (the caller's grid or support too coarse for any split),
- * MS_ERR_BOX (a box side shorter than the widest stencil), MS_ERR_NOMEM;
- * each with a message naming the numbers. */
+ * MS_ERR_NOMEM (more than 4096 points a side needed); each with a message
+ * naming the numbers. */
 ms_status ms__ewald_choose(const ms_fluid_params *p, size_t n, const double *radii,
                            const ms__ewald_opts *o, ms__ewald_split *out, char *msg);
 

@@ -147,17 +147,19 @@ static void test_real_paths(void **state) {
 
 /* ---- the split against exact periodic FCM and the spectral grid ---- */
 
-/* The default suite's reduced sets (about 3 s of CPU); the slow suite runs
- * every decade from 1e-3 to 1e-10 on both references. */
+/* The default suite's reduced sets: the tight end against the lattice
+ * sums (exact at any tolerance), the loose end and the middle against the
+ * spectral grid (whose reference costs more as it tightens); the slow
+ * suite runs every decade from 1e-3 to 1e-10 on both references. */
 static void test_against_lattice_sums(void **state) {
   (void)state;
-  const double tols[1] = {1e-6};
+  const double tols[1] = {1e-10};
   check_against_lattice(tols, 1);
 }
 
 static void test_against_spectral(void **state) {
   (void)state;
-  const double tols[2] = {1e-3, 1e-10};
+  const double tols[2] = {1e-3, 1e-6};
   check_against_spectral(tols, 2);
 }
 
@@ -270,7 +272,7 @@ static void test_zero_flux_frame(void **state) {
 }
 
 /* The cut-off alone (the same screen and grid, a reference with the
- * cut-off at 1e-13): a pair just inside r_c differs by the tables' error
+ * cut-off at 1e-10, five decades below the budget): a pair just inside r_c differs by the tables' error
  * only (a tenth of the budget), a pair just outside loses its whole
  * coupling, which is within the budget (the rule's estimate of the largest
  * entry there) and near it (the budget is spent, not wasted). */
@@ -283,7 +285,7 @@ static void test_cutoff(void **state) {
   o.c = 4;
   o.theta = 0.4;
   o.tol_res = o.tol_trunc = 1e-6;
-  o.tol_real = 1e-13;
+  o.tol_real = 1e-10;
   ms__ewald *ref = ew_make(&p, 2, rad, &o);
   o.tol_real = 1e-5;
   ms__ewald *e = ew_make(&p, 2, rad, &o);
