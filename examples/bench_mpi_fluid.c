@@ -8,8 +8,10 @@
  *   mpiexec -n 2 build/examples/bench_mpi_fluid --box=60
  *
  * Each timed solve starts after a barrier and lasts until the slowest rank
- * is done (the maximum over the ranks). Prints one line. */
+ * is done (the maximum over the ranks). Prints the times, each phase's
+ * mean per solve on the slowest rank, and the CPU time per solve. */
 #include "clock.h"
+#include "mpi_internal.h" /* the phase timings (the static libraries) */
 #include "options.h"
 
 #include <magswim/magswim.h>
@@ -107,6 +109,7 @@ int main(int argc, char **argv) {
   ms_mpi_fluid_get_params(f, &q);
   double *t = malloc((size_t)solves * sizeof(double));
   st = ms_mpi_fluid_solve(f, x + 3 * lo, F + 3 * lo, T + 3 * lo, v + 3 * lo, w + 3 * lo); /* warm */
+  double c0 = ex_cpu();
   for (int k = 0; k < solves && st == MS_OK; k++) {
     MPI_Barrier(MPI_COMM_WORLD);
     double t1 = ex_now();
@@ -114,7 +117,15 @@ int main(int argc, char **argv) {
     double dt = ex_now() - t1;
     MPI_Allreduce(&dt, &t[k], 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
   }
+  /* CPU seconds per solve (a waiting rank polls: its waits count too) */
+  double cpu = (ex_cpu() - c0) / solves, cpu_max = 0, cpu_sum = 0;
+  MPI_Reduce(&cpu, &cpu_max, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+  MPI_Reduce(&cpu, &cpu_sum, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
   double tm = st == MS_OK ? median(t, solves) : 0;
+  /* each phase's total over the solves (the warm-up's included), slowest rank */
+  double ph[MS__MPI_PHASES], phmax[MS__MPI_PHASES];
+  ms__mpi_fluid_timings(f, ph);
+  MPI_Reduce(ph, phmax, MS__MPI_PHASES, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
   ms_mpi_fluid_destroy(f);
   /* on one rank, the serial solver of the same scene for comparison */
   double ts = 0;
@@ -136,7 +147,12 @@ int main(int argc, char **argv) {
         "ranks %d  particles %d  grid %d^3  support %d  create %.3f s  solve %.4f s (median of %d)",
         size, n, q.grid[0], q.support, t_create, tm, solves);
     if (size == 1) printf("  serial ms_fluid_solve %.4f s", ts);
-    printf("\n");
+    static const char *const name[MS__MPI_PHASES] = {"route", "spread", "fft+stokes", "ghosts",
+                                                     "interp", "return"};
+    printf("\n  per solve, slowest rank:");
+    for (int k = 0; k < MS__MPI_PHASES; k++)
+      printf(" %s %.4f", name[k], phmax[k] / (solves + 1));
+    printf(" s\n  CPU per solve: %.4f s on the busiest rank, %.4f s on all\n", cpu_max, cpu_sum);
   }
   free(t);
   free(a);

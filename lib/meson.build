@@ -77,4 +77,9 @@ if ms_have_mpi
     install : get_option('default_library') != 'shared')
   magswim_mpi_dep = declare_dependency(link_with : [libmagswim_mpi, libmagswim.get_shared_lib()],
     include_directories : ms_inc, sources : version_h, dependencies : ms_mpi_deps)
+  # the benchmark's: both archives, internal headers (phase timings)
+  magswim_mpi_static_dep = declare_dependency(
+    link_with : [libmagswim_mpi_static, libmagswim.get_static_lib()],
+    include_directories : [ms_inc, include_directories('.')], sources : version_h,
+    dependencies : ms_mpi_deps)
 endif

@@ -315,3 +315,7 @@ ms_status ms_mpi_fluid_get_params(const ms_mpi_fluid *f, ms_fluid_params *out) {
 const char *ms_mpi_fluid_last_error(const ms_mpi_fluid *f) {
   return f ? f->msg : "";
 }
+
+void ms__mpi_fluid_timings(const ms_mpi_fluid *f, double t[MS__MPI_PHASES]) {
+  for (int k = 0; k < MS__MPI_PHASES; k++) t[k] = f ? f->t_phase[k] : 0;
+}

@@ -10,6 +10,10 @@
 #include <fftw3-mpi.h>
 #include <magswim/mpi_fluid.h>
 
+/* Phases of a solve, timed (ms__mpi_fluid_timings). */
+enum { MS__MPI_ROUTE, MS__MPI_SPREAD, MS__MPI_FFT, MS__MPI_GHOST, MS__MPI_INTERP, MS__MPI_RETURN,
+       MS__MPI_PHASES };
+
 struct ms_mpi_fluid {
   MPI_Comm comm; /* the caller's, duplicated */
   int rank, size;
@@ -36,8 +40,15 @@ struct ms_mpi_fluid {
   unsigned char *nyq[3];
   ms__spreader *own; /* the owned particles' stencils */
   ms__wksp wk;
+  double t_phase[MS__MPI_PHASES]; /* seconds per phase since create, this rank */
   char msg[MS_MSG_LEN];
 };
+
+/* Seconds this rank spent in each phase of its solves since create: the
+ * particle exchange and halo set-up, spreading, transforms with the Stokes
+ * multiply, the velocity planes' exchange, integration, the results'
+ * return (for the benchmark). */
+void ms__mpi_fluid_timings(const ms_mpi_fluid *f, double t[MS__MPI_PHASES]);
 
 /* Collective agreement on a status: every rank passes its own (MS_OK or a
  * failure with its message in msg); all return the failure of the lowest

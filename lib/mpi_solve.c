@@ -276,6 +276,7 @@ ms_status ms_mpi_fluid_solve(ms_mpi_fluid *f, const double *pos, const double *f
   memset(&h, 0, sizeof h);
   size_t nr = 0, ni = 0;
   MPI_Request *req = NULL;
+  double *tp = f->t_phase, t0 = ms__clock(), t1;
   st = route(f, &h, pos, force, any ? torque : NULL, rin, &nr, &ni);
   if (st == MS_OK) {
     req = malloc(6 * (size_t)f->size * sizeof(MPI_Request)); /* a handle, maybe a pointer */
@@ -288,17 +289,27 @@ ms_status ms_mpi_fluid_solve(ms_mpi_fluid *f, const double *pos, const double *f
     goto done;
   }
 
+  t1 = ms__clock();
+  tp[MS__MPI_ROUTE] += t1 - t0;
   if (f->nx > 0)
     ms__spreader_spread_planes(h.spread, h.frc, any && f->p.level == MS_FCM_TORQUES ? h.trq : NULL,
                                NULL, f->field, f->md, f->x0, f->nx);
+  t0 = ms__clock();
+  tp[MS__MPI_SPREAD] += t0 - t1;
   stokes(f);
+  t1 = ms__clock();
+  tp[MS__MPI_FFT] += t1 - t0;
   ghosts(f, req);
+  t0 = ms__clock();
+  tp[MS__MPI_GHOST] += t0 - t1;
   ms__spreader_interp_planes(h.interp, f->field, f->md, f->x0, h.vi, h.di);
   for (size_t k = 0; k < ni; k++) {
     ms__spread_rotation(h.di + 9 * k, h.oi + 3 * k);
     if (any && f->p.level == MS_FCM_FORCES)
       ms__self_rotlet(f->p.viscosity, h.irad[k], h.itrq + 3 * k, h.oi + 3 * k);
   }
+  t1 = ms__clock();
+  tp[MS__MPI_INTERP] += t1 - t0;
 
   /* the results to their owners */
   int *fill = h.scnt; /* the spreading counts are spent */
@@ -320,6 +331,7 @@ ms_status ms_mpi_fluid_solve(ms_mpi_fluid *f, const double *pos, const double *f
       st = ms__fail(msg, MS_ERR_NONFINITE, "non-finite result for particle %zu (inputs too large?)",
                     (size_t)q[0] - f->first);
   }
+  tp[MS__MPI_RETURN] += ms__clock() - t1;
   if ((st = ms__mpi_agree(f->comm, st, msg)) == MS_OK)
     for (size_t k = 0; k < nq; k++) {
       const double *q = h.qbuf + NOUT * k;
