@@ -7,14 +7,13 @@
  * against RFC 4648's vectors and a decoder. */
 #include "ms_test.h"
 
+#include "comma_locale.h"
 #include "number_text.h"
 
 #include <float.h>
-#include <locale.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 /* xorshift64*: the same sequence on every run and platform */
 static uint64_t next(uint64_t *s) {
@@ -199,35 +198,6 @@ static void test_base64(void **state) {
   }
 }
 
-/* Makes LC_NUMERIC a locale whose decimal point is not '.': an installed
- * one, else de_DE built by localedef into dir (then named by LOCPATH).
- * Returns 0 when there is none to be had. */
-static int comma_locale(char dir[64]) {
-  const char *names[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "fr_FR.utf8"};
-  dir[0] = '\0';
-  for (int pass = 0; pass < 2; pass++) {
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
-      if (setlocale(LC_NUMERIC, names[i]) && localeconv()->decimal_point[0] != '.') return 1;
-    if (pass == 1) break;
-    snprintf(dir, 64, "/tmp/ms_locale_XXXXXX");
-    if (!mkdtemp(dir)) return 0;
-    char cmd[200];
-    snprintf(cmd, sizeof cmd, "localedef -c -i de_DE -f UTF-8 %s/de_DE.UTF-8 >/dev/null 2>&1",
-             dir);
-    if (system(cmd) != 0) break;
-    setenv("LOCPATH", dir, 1);
-  }
-  setlocale(LC_NUMERIC, "C");
-  return 0;
-}
-
-static void remove_dir(const char *dir) {
-  if (!dir[0]) return;
-  char cmd[100];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-  assert_int_equal(system(cmd), 0);
-}
-
 static void test_decimal_comma_locale(void **state) {
   (void)state;
   /* a program that sets a locale with a decimal comma: the text is still
@@ -245,8 +215,8 @@ static void test_decimal_comma_locale(void **state) {
     snprintf(ref[i], MS__G17_LEN, "%.17g", v[i]); /* in the C locale */
   }
   char dir[64];
-  if (!comma_locale(dir)) {
-    remove_dir(dir);
+  if (!tf_comma_locale(dir)) {
+    tf_comma_locale_end(dir);
     print_message("# no locale with a decimal comma here (none installed, localedef failed)\n");
     skip();
   }
@@ -260,13 +230,12 @@ static void test_decimal_comma_locale(void **state) {
     snprintf(theirs, sizeof theirs, "%.17g", v[i]);
     if (strcmp(theirs, ref[i]) != 0) differ++;
     if (strcmp(mine, ref[i]) != 0) {
-      setlocale(LC_NUMERIC, "C");
+      tf_comma_locale_end(dir);
       print_error("x = %a in %s: ms__g17 '%s', the C locale's '%s'\n", v[i], probe, mine, ref[i]);
       fail();
     }
   }
-  setlocale(LC_NUMERIC, "C");
-  remove_dir(dir);
+  tf_comma_locale_end(dir);
   print_message("# %d values, %zu of which printf writes otherwise in that locale\n", (int)NV,
                 differ);
   assert_true(differ > NV / 2);

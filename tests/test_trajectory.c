@@ -4,6 +4,8 @@
  * content is read back by independent readers in test_trajectory_read.py. */
 #include "ms_test.h"
 
+#include "comma_locale.h"
+
 #include <magswim/magswim.h>
 
 #include <signal.h>
@@ -478,6 +480,55 @@ static void test_rerun_replaces_files(void **state) {
   free(dir);
 }
 
+/* In a program whose LC_NUMERIC has a decimal comma, every number of the
+ * files (the times in the XYZ comment line, the .vtp field data and the
+ * .pvd index as well as the columns) keeps its '.': no file has a comma. */
+static void test_decimal_comma_locale(void **state) {
+  (void)state;
+  char ldir[64];
+  if (!tf_comma_locale(ldir)) {
+    tf_comma_locale_end(ldir);
+    print_message("# no locale with a decimal comma here (none installed, localedef failed)\n");
+    skip();
+  }
+  scene s;
+  scene_make(&s, NULL, NULL);
+  char *dir = temp_dir();
+  char path[600];
+  snprintf(path, sizeof path, "%s/run", dir);
+  ms_trajectory_params p;
+  ms_trajectory_params_default(&p);
+  p.interval = s.T / 20;
+  p.fields = MS_TRAJ_MOMENTS;
+  ms_trajectory *w;
+  assert_status(ms_trajectory_create(&p, s.st, path, &w, NULL, 0), MS_OK);
+  assert_status(ms_trajectory_advance(w, 0.625 + 2 * p.interval), MS_OK);
+  char probe[16];
+  snprintf(probe, sizeof probe, "%.1f", 0.5);
+  tf_comma_locale_end(ldir);
+  ms_trajectory_destroy(w);
+  assert_string_equal(probe, "0,5"); /* the locale was in force */
+  const char *files[] = {"run.xyz", "run.pvd", "run_000000.vtp", "run_000002.vtp"};
+  for (int k = 0; k < 4; k++) {
+    char name[700];
+    snprintf(name, sizeof name, "%s/%s", dir, files[k]);
+    long len;
+    char *t = read_file(name, &len);
+    assert_non_null(t);
+    if (strchr(t, ',')) {
+      print_error("%s has a comma: %.80s\n", files[k], strchr(t, ','));
+      fail();
+    }
+    /* frame 0 is at t0 = 0.625, which a comma locale's printf writes 0,625 */
+    if (k == 0) assert_non_null(strstr(t, "Time=0.625 "));
+    if (k == 2) assert_non_null(strstr(t, ">0.625</DataArray>"));
+    free(t);
+  }
+  remove_tree(dir);
+  free(dir);
+  scene_free(&s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_params),
@@ -487,6 +538,7 @@ int main(void) {
       cmocka_unit_test(test_failed_run_leaves_whole_files),
       cmocka_unit_test(test_io_failure_mid_run),
       cmocka_unit_test(test_rerun_replaces_files),
+      cmocka_unit_test(test_decimal_comma_locale),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

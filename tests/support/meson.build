@@ -1,8 +1,9 @@
 # The tests' support library, linked (never included) by the tests and by
 # the benchmark that shares their reference: the exact periodic FCM by
 # lattice sums (lattice_sums.c, with the periodic backend) and the scene
-# fixture (fixture.c: swimmers, field, fluid and stepper in one call).
-ms_test_support_sources = files('fixture.c')
+# fixture (fixture.c: swimmers, field, fluid and stepper in one call), and
+# a decimal-comma locale (comma_locale.c).
+ms_test_support_sources = files('fixture.c', 'comma_locale.c')
 if ms_have_spectral
   ms_test_support_sources += files('lattice_sums.c')
 endif
