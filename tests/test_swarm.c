@@ -221,42 +221,37 @@ static void test_bad_params(void **state) {
   char msg[256];
   assert_status(ms_path_params_default(&p), MS_OK);
   assert_status(ms_path_params_check(&p, msg, sizeof msg), MS_OK);
-  ms_path_params q = p;
-  q.path = (ms_stepper_path)7;
-  assert_status(ms_path_params_check(&q, msg, sizeof msg), MS_ERR_INVALID);
-  assert_non_null(strstr(msg, "path"));
-  q = p;
-  q.memory_limit = 0;
-  assert_status(ms_path_params_check(&q, msg, sizeof msg), MS_ERR_INVALID);
-  assert_non_null(strstr(msg, "memory_limit"));
-  q = p;
-  q.coupling_interval = 1.5;
-  assert_status(ms_path_params_check(&q, msg, sizeof msg), MS_ERR_INVALID);
-  assert_non_null(strstr(msg, "coupling_interval"));
-  q = p;
-  q.coupling_tol = -1;
-  assert_status(ms_path_params_check(&q, msg, sizeof msg), MS_ERR_INVALID);
-  assert_non_null(strstr(msg, "coupling_tol"));
-  q = p;
-  q.extrapolation = 4;
-  assert_status(ms_path_params_check(&q, msg, sizeof msg), MS_ERR_INVALID);
-  assert_non_null(strstr(msg, "extrapolation"));
-  q = p;
-  q.order = 13;
-  assert_status(ms_path_params_check(&q, msg, sizeof msg), MS_ERR_INVALID);
-  assert_non_null(strstr(msg, "order"));
-  q = p;
-  q.theta = 1.0;
-  assert_status(ms_path_params_check(&q, msg, sizeof msg), MS_ERR_INVALID);
-  assert_non_null(strstr(msg, "theta"));
-  q = p;
-  q.cluster_reach = 0.5;
-  assert_status(ms_path_params_check(&q, msg, sizeof msg), MS_ERR_INVALID);
-  assert_non_null(strstr(msg, "cluster_reach"));
-  q = p;
-  q.theta = NAN;
-  assert_status(ms_path_params_check(&q, msg, sizeof msg), MS_ERR_NONFINITE);
-  assert_non_null(strstr(msg, "theta"));
+  /* one field out of range each, and the name the message must give */
+  const struct {
+    int field;
+    double value;
+    ms_status want;
+    const char *name;
+  } cases[] = {{0, 7, MS_ERR_INVALID, "path"},
+               {1, 0, MS_ERR_INVALID, "memory_limit"},
+               {2, 1.5, MS_ERR_INVALID, "coupling_interval"},
+               {3, -1, MS_ERR_INVALID, "coupling_tol"},
+               {4, 4, MS_ERR_INVALID, "extrapolation"},
+               {5, 13, MS_ERR_INVALID, "order"},
+               {6, 1.0, MS_ERR_INVALID, "theta"},
+               {7, 0.5, MS_ERR_INVALID, "cluster_reach"},
+               {6, NAN, MS_ERR_NONFINITE, "theta"}};
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    ms_path_params q = p;
+    const double v = cases[k].value;
+    switch (cases[k].field) {
+    case 0: q.path = (ms_stepper_path)(int)v; break;
+    case 1: q.memory_limit = v; break;
+    case 2: q.coupling_interval = v; break;
+    case 3: q.coupling_tol = v; break;
+    case 4: q.extrapolation = (int)v; break;
+    case 5: q.order = (int)v; break;
+    case 6: q.theta = v; break;
+    default: q.cluster_reach = v; break;
+    }
+    assert_status(ms_path_params_check(&q, msg, sizeof msg), cases[k].want);
+    assert_non_null(strstr(msg, cases[k].name));
+  }
   assert_status(ms_path_params_check(NULL, msg, sizeof msg), MS_ERR_NULL);
 }
 
