@@ -85,6 +85,12 @@ if ms_have_mpi
            args : ['--oversubscribe', '-n', np.to_string(), exe],
            suite : ['unit', 'mpi'], env : mpi_env, timeout : 180, is_parallel : false)
     endforeach
+    # more ranks than the machine has cores twice over: `meson test --suite slow`
+    foreach np : [4, 5]
+      test('mpi_fluid_np@0@'.format(np), mpiexec,
+           args : ['--oversubscribe', '-n', np.to_string(), exe],
+           suite : ['slow', 'mpi'], env : mpi_env, timeout : 300, is_parallel : false)
+    endforeach
   endif
 endif
 
