@@ -330,6 +330,19 @@ static ms_status failing_field(double t, double H[3], void *user) {
   return MS_OK;
 }
 
+/* A writer of both formats with moments at dir/run, 20 frames a period. */
+static ms_trajectory *record_moments(const scene *s, const char *dir) {
+  char path[600];
+  snprintf(path, sizeof path, "%s/run", dir);
+  ms_trajectory_params p;
+  ms_trajectory_params_default(&p);
+  p.interval = s->T / 20;
+  p.fields = MS_TRAJ_MOMENTS;
+  ms_trajectory *w;
+  assert_status(ms_trajectory_create(&p, s->st, path, &w, NULL, 0), MS_OK);
+  return w;
+}
+
 static void test_failed_run_leaves_whole_files(void **state) {
   (void)state;
   double t_fail = 0.625 + 4.5 * (2 * M_PI / 20);
@@ -337,13 +350,7 @@ static void test_failed_run_leaves_whole_files(void **state) {
   scene_make(&s, failing_field, &t_fail);
   char *dir = temp_dir();
   char path[600];
-  snprintf(path, sizeof path, "%s/run", dir);
-  ms_trajectory_params p;
-  ms_trajectory_params_default(&p);
-  p.interval = s.T / 20;
-  p.fields = MS_TRAJ_MOMENTS;
-  ms_trajectory *w;
-  assert_status(ms_trajectory_create(&p, s.st, path, &w, NULL, 0), MS_OK);
+  ms_trajectory *w = record_moments(&s, dir);
   assert_status(ms_trajectory_advance(w, 0.625 + s.T), MS_ERR_CALLBACK);
   assert_non_null(strstr(ms_trajectory_last_error(w), "callback"));
   /* frames 0..4 written; the stepper kept its last good state before t_fail */
@@ -494,15 +501,8 @@ static void test_decimal_comma_locale(void **state) {
   scene s;
   scene_make(&s, NULL, NULL);
   char *dir = temp_dir();
-  char path[600];
-  snprintf(path, sizeof path, "%s/run", dir);
-  ms_trajectory_params p;
-  ms_trajectory_params_default(&p);
-  p.interval = s.T / 20;
-  p.fields = MS_TRAJ_MOMENTS;
-  ms_trajectory *w;
-  assert_status(ms_trajectory_create(&p, s.st, path, &w, NULL, 0), MS_OK);
-  assert_status(ms_trajectory_advance(w, 0.625 + 2 * p.interval), MS_OK);
+  ms_trajectory *w = record_moments(&s, dir);
+  assert_status(ms_trajectory_advance(w, 0.625 + 2 * (s.T / 20)), MS_OK);
   char probe[16];
   snprintf(probe, sizeof probe, "%.1f", 0.5);
   tf_comma_locale_end(ldir);
