@@ -10,6 +10,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Clusters the automatic choice needs: measured per period at the torques
+ * level, 2 and 4 swimmers 1.5 L apart ran faster dense (0.95 s against
+ * 1.33, 3.7 against 4.2), 8 faster clustered (10.9 s against 16.5);
+ * docs/performance.md, "Many swimmers". */
+#define MS__AUTO_CLUSTERS_MIN 8
+
 ms_status ms_path_params_default(ms_path_params *p) {
   if (!p) return MS_ERR_NULL;
   memset(p, 0, sizeof *p);
@@ -110,12 +116,13 @@ static ms_status create_path(const ms_stepper_params *p, const ms_path_params *p
   if (eligible && pp->path != MS_PATH_DENSE) {
     st = ms__swarm_plan(p, pp, &fp, swimmers, nswim, &ncl, &largest, &bytes_c, msg);
     if (st != MS_OK) return st;
-    /* automatic: clusters pay when the scene falls apart into at least two,
-     * none holding more than half the particles (docs/choosing.md); at the
+    /* automatic: clusters pay when the scene falls apart into at least
+     * MS__AUTO_CLUSTERS_MIN, none holding more than half the particles
+     * (below it the dense path was the faster, docs/choosing.md); at the
      * full level the clusters' stresslet coupling is not yet within the
      * agreement docs/swarm.md asks, so the dense path stays there */
     clusters = pp->path == MS_PATH_CLUSTERS ||
-               (ncl >= 2 && 2 * largest <= np && fp.level != MS_FCM_FULL);
+               (ncl >= MS__AUTO_CLUSTERS_MIN && 2 * largest <= np && fp.level != MS_FCM_FULL);
   }
   if (!clusters) {
     const double bytes = ms__stepper_dense_bytes(p, &fp, swimmers, nswim);

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAXS 4
+#define MAXS 8
 
 typedef struct swarm_scene {
   size_t S;
@@ -255,18 +255,20 @@ static void test_bad_params(void **state) {
   assert_status(ms_path_params_check(NULL, msg, sizeof msg), MS_ERR_NULL);
 }
 
-/* The automatic choice (ms_stepper_create): well separated swimmers take
- * the clustered path at the torques level; one swimmer, swimmers whose
+/* The automatic choice (ms_stepper_create): eight well separated swimmers
+ * take the clustered path at the torques level; four (fewer clusters than
+ * the measured crossover), one swimmer, swimmers whose
  * spheres are 13 a apart (within cluster_reach 1.5 of their radii 6 + 6:
  * one cluster) and the full level take the dense one. The clustered path
  * is refused where it cannot go (the explicit method). */
 static void test_auto_choice(void **state) {
   (void)state;
-  const scene_spec scenes[4] = {{4, 1.5, 0.1, MS_FCM_TORQUES, 0, NULL, NULL},
+  const scene_spec scenes[5] = {{8, 1.5, 0.1, MS_FCM_TORQUES, 0, NULL, NULL},
+                                {4, 1.5, 0.1, MS_FCM_TORQUES, 0, NULL, NULL},
                                 {1, 1.5, 0.1, MS_FCM_TORQUES, 0, NULL, NULL},
                                 {2, 13.0 / 32.8, 0.0, MS_FCM_TORQUES, 0, NULL, NULL},
                                 {4, 1.5, 0.1, MS_FCM_FULL, 0, NULL, NULL}};
-  for (int k = 0; k < 4; k++) {
+  for (int k = 0; k < 5; k++) {
     swarm_scene z;
     scene_make(&z, &scenes[k], MS_PATH_DENSE);
     ms_stepper_destroy(z.st);
@@ -276,7 +278,7 @@ static void test_auto_choice(void **state) {
     ms_stepper *st = NULL;
     assert_status(ms_stepper_create(&p, z.sw, z.S, z.field, z.fluid, &st), MS_OK);
     assert_int_equal(ms_stepper_get_path(st), k == 0 ? MS_PATH_CLUSTERS : MS_PATH_DENSE);
-    assert_int_equal(ms_stepper_n_clusters(st), k == 0 ? 4 : 1);
+    assert_int_equal(ms_stepper_n_clusters(st), k == 0 ? 8 : 1);
     assert_true(ms_stepper_memory_estimate(st) > 0);
     ms_stepper_destroy(st);
     if (k == 0) {

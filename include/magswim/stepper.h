@@ -409,7 +409,8 @@ MS_API ms_status ms_path_params_check(const ms_path_params *p, char *msg, size_t
  *
  * With MS_PATH_AUTO the scene takes the clustered path when it can and it
  * pays: the implicit method, the unbounded fluid, and at least
- * two clusters of which the largest holds at most half the particles;
+ * eight clusters (below that the dense path was measured faster) of which
+ * the largest holds at most half the particles;
  * the dense path otherwise (one swimmer, packed swimmers, the wall or
  * periodic fluid, the explicit method). ms_stepper_create() and
  * ms_stepper_create_ex() are this function with the default path parameters.
