@@ -38,6 +38,15 @@
 
 static FILE *csv = NULL;
 
+/* The library's team size (its kernels and FFTW plans follow OpenMP's). */
+static int threads(void) {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
 /* deterministic uniform in [0, 1) (64-bit LCG, top 53 bits) */
 static double urand(unsigned long long *s) {
   *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -173,7 +182,7 @@ static void scale(size_t nmax, ms_fcm_level lev, double tol, size_t spec_max) {
     const ms__ewald_split *sp = ms__ewald_get_split(e);
     double emb = (double)ms__ewald_bytes(e) / 1e6;
     printf("scale.level = %d n = %zu L = %.1f tol = %.0e threads = %d\n", (int)lev, n, u.box[0],
-           tol, ms__threads());
+           tol, threads());
     if (s)
       printf("scale.spectral n = %zu grid = %d support = %d grid_MB = %.0f create_s = %.3g "
              "t_solve = %.4g cpu_solve = %.4g particle_solves_per_s = %.4g\n",
@@ -444,7 +453,7 @@ int main(int argc, char **argv) {
     }
     fprintf(csv, "# section,fields (see examples/bench_ewald.c)\n");
   }
-  printf("bench_ewald quick = %d nmax = %zu threads = %d\n", quick, nmax, ms__threads());
+  printf("bench_ewald quick = %d nmax = %zu threads = %d\n", quick, nmax, threads());
   if (section < 0 || section == 0)
     scale(nmax, (ms_fcm_level)level, tol, (size_t)spec_max_arg);
   if (section < 0 || section == 1) dilute(quick ? 200 : 1000, (ms_fcm_level)level, tol);

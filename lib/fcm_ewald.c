@@ -174,12 +174,10 @@ ms_status ms__ewald_choose(const ms_fluid_params *p, size_t n, const double *rad
   int fine_grid = 0, grid_ok = 0; /* some candidate passed everything / the grid test */
   double need_support = 0;
   /* candidate screens: 0, then geometric in sigma_Xi^2 until the grid
-   * would be coarser than 8 points on the shortest side, or until four in
-   * a row cost more than the best (the cost falls, then rises, with the
-   * screen: the grid's part shrinks, the pairs' grows) */
-  int worse = 0;
-  for (int kc = -1; kc < 200 && worse < 4; kc++) {
-    const double best_before = best.cost;
+   * would be coarser than 8 points on the shortest side (all of them: the
+   * cost is not unimodal in the screen, a narrow one adds pairs before the
+   * grid can coarsen) */
+  for (int kc = -1; kc < 200; kc++) {
     double c = kc < 0 ? 0 : sx2 * 0.05 * pow(2.0, kc / 3.0);
     if (opt.no_real && c > 0) break;
     if (opt.c > 0) {
@@ -253,7 +251,6 @@ ms_status ms__ewald_choose(const ms_fluid_params *p, size_t n, const double *rad
         best.pairs = pairs;
       }
     }
-    worse = best.cost < best_before ? 0 : best.cost < INFINITY ? worse + 1 : 0;
   }
   if (!(best.cost < INFINITY)) {
     if (need_support > 0 && fine_grid == 0 && (!user_grid || grid_ok))

@@ -439,7 +439,8 @@ static void test_full_level(void **state) {
 /* The rule: in a dilute box the grid follows the particles, not the volume
  * (eight times the volume at the same n: grid points within a factor 2,
  * where the spectral grid grows eight-fold); the grid spacing is set by the
- * splitting width, several bead sizes; refusals name the culprit. */
+ * splitting width, several bead sizes; the search finds the cheapest
+ * screen; refusals name the culprit. */
 static void test_rule(void **state) {
   (void)state;
   enum { N = 64 };
@@ -470,6 +471,28 @@ static void test_rule(void **state) {
   p.support = 3; /* three points cannot hold a Gaussian to 1e-6 */
   assert_status(ms__ewald_choose(&p, N, rad, NULL, &sp, msg), MS_ERR_GRID);
   assert_non_null(strstr(msg, "support 3"));
+  /* the search over screens finds the cheapest by its own cost model: in
+   * a dense box (1000 particles at volume fraction 0.1) no forced screen
+   * is estimated cheaper than the one chosen. The cost is not unimodal in
+   * the screen (narrow screens add pairs before the grid coarsens): a
+   * search that stopped after a few costlier screens kept the narrowest,
+   * at four times the estimate of a wide one. */
+  {
+    enum { ND = 1000 };
+    static double rd[ND];
+    for (size_t i = 0; i < ND; i++) rd[i] = 1;
+    const double L = cbrt(ND * 4 * M_PI / 3 / 0.1);
+    ms_fluid_params pd = ew_params(MS_FCM_TORQUES, L, L, L, 1e-4);
+    ms__ewald_split best, forced;
+    assert_status(ms__ewald_choose(&pd, ND, rd, NULL, &best, msg), MS_OK);
+    for (double cf = 0.5; cf <= 32; cf *= 2) {
+      ms__ewald_opts o;
+      ms__ewald_opts_default(&o);
+      o.c = cf;
+      assert_status(ms__ewald_choose(&pd, ND, rd, &o, &forced, msg), MS_OK);
+      assert_true(best.cost <= forced.cost * (1 + 1e-12));
+    }
+  }
   /* a box thinner than a particle's stencil: its Gaussians fold onto
    * themselves (the periodic images), no refusal */
   p = ew_params(MS_FCM_TORQUES, 30, 30, 3, 1e-4);
