@@ -20,9 +20,10 @@
  *   rule    grid_tol from 1e-2 to 1e-10, forces and torques levels: the worst
  *           grand-mobility entry error of each method over random pairs and
  *           triples (radii 0.85 to 1.6, box 12.5) against the exact lattice
- *           sums, in units of grid_tol, and the CPU time of one solve of a
- *           1000-particle suspension; rows "rule" (spectral) and
- *           "ewald_rule" for docs/figures/spectral_error_cost.gp.
+ *           sums, in units of grid_tol (torques rows: every block, the
+ *           split's full level for the stresslet ones), and the CPU time of
+ *           one solve of a 1000-particle suspension; rows "rule" (spectral)
+ *           and "ewald_rule" for docs/figures/spectral_error_cost.gp.
  * Threads: OMP_NUM_THREADS (one unless set). Links the static library
  * (internal entry points) and the tests' lattice sums (tests/support). */
 #include "clock.h"
@@ -297,15 +298,14 @@ typedef struct cfg {
   double V[33][9], O[33][9], E[33][27];
 } cfg;
 
-/* Worst entry error of the level's columns against the lattice sums, each
- * relative to the self term of its block at the smaller radius (the units
- * of grid_tol, docs/fcm_periodic.md section 3). Forces level: V and Omega
- * from F; torques: every block, stresslet couplings included (the grid
- * the full level shares). */
-static double cfg_error(const cfg *q, ms__spectral *s, ms__ewald *e, int forces_only) {
+/* Worst entry error of the columns against the lattice sums, each relative
+ * to the self term of its block at the smaller radius (the units of
+ * grid_tol, docs/fcm_periodic.md section 3): V and Omega from the first
+ * ncol columns (3: F; 6: F and tau; 11: also S), and with_e the strains. */
+static double cfg_error(const cfg *q, ms__spectral *s, ms__ewald *e, int ncol, int with_e) {
   double F[9], T[9], S[27], V[9], O[9], E[27], worst = 0;
   for (size_t j = 0; j < q->n; j++)
-    for (int c = 0; c < (forces_only ? 3 : 11); c++) {
+    for (int c = 0; c < ncol; c++) {
       size_t k = 11 * j + (size_t)c;
       unit_source(j, c, F, T, S);
       ms_status st = s ? ms__spectral_apply(s, q->Y, F, T, S, V, O, E, NULL)
@@ -319,7 +319,7 @@ static double cfg_error(const cfg *q, ms__spectral *s, ms__ewald *e, int forces_
           worst = fmax(worst, fabs(V[3 * i + m] - q->V[k][3 * i + m]) / (c < 3 ? st_ : sc));
           worst = fmax(worst, fabs(O[3 * i + m] - q->O[k][3 * i + m]) / (c < 3 ? sc : sr));
         }
-        if (!forces_only)
+        if (with_e)
           for (int m = 0; m < 9; m++)
             worst = fmax(worst, fabs(E[9 * i + m] - q->E[k][9 * i + m]) /
                                     (c < 3 ? sc : c < 6 ? sr : ss));
@@ -354,6 +354,8 @@ static void rule(int quick, size_t nsusp) {
   }
   susp u;
   if (!susp_make(&u, nsusp, 0.1, 7)) exit(2);
+  static char erows[8192]; /* 18 rows of under 120 characters */
+  erows[0] = 0;
   for (int lev = MS_FCM_FORCES; lev <= MS_FCM_TORQUES; lev++) {
     for (int e10 = 2; e10 <= 10; e10 += quick ? 4 : 1) {
       double tol = pow(10.0, -e10), err[2] = {0, 0};
@@ -367,10 +369,24 @@ static void rule(int quick, size_t nsusp) {
           printf("# rule: %s\n", msg);
           exit(3);
         }
-        err[0] = fmax(err[0], cfg_error(&q[k], s, NULL, lev == MS_FCM_FORCES));
-        err[1] = fmax(err[1], cfg_error(&q[k], NULL, e, lev == MS_FCM_FORCES));
+        /* the spectral grid of the torques level is the full level's and
+         * gives every block; the split chooses per level and gives the
+         * level's blocks: its torques row is the worse of the torques
+         * level's blocks and every block of its full level */
+        const int fo = lev == MS_FCM_FORCES;
+        err[0] = fmax(err[0], cfg_error(&q[k], s, NULL, fo ? 3 : 11, !fo));
+        err[1] = fmax(err[1], cfg_error(&q[k], NULL, e, fo ? 3 : 6, 0));
         ms__spectral_destroy(s);
         ms__ewald_destroy(e);
+        if (!fo) {
+          p.level = MS_FCM_FULL;
+          if (ms__ewald_create(&p, q[k].n, q[k].rad, NULL, &e, msg) != MS_OK) {
+            printf("# rule: %s\n", msg);
+            exit(3);
+          }
+          err[1] = fmax(err[1], cfg_error(&q[k], NULL, e, 11, 1));
+          ms__ewald_destroy(e);
+        }
       }
       /* cost: the suspension's solve by each, alternated */
       ms_fluid_params p = params((ms_fcm_level)lev, u.box, tol);
@@ -401,17 +417,20 @@ static void rule(int quick, size_t nsusp) {
              lname[lev], tol, g[0], err[0] / tol, cs, sp->ng[0], sp->rc, err[1] / tol, ce);
       /* the columns of bench_spectral's rule rows (spectral_error_cost.gp):
        * col 4 sigma_X/dx (spectral) or r_c (split), col 14 the CPU time */
-      if (csv) {
+      if (csv) { /* the split's rows after all the spectral ones: one line per series */
         fprintf(csv, "rule,%s,%.0e,%.4f,%d,%d,%.4g,%.4g,%zu,%.5g,,,,%.5g\n", lname[lev], tol, sdx,
                 sup, g[0], err[0], err[0] / tol, u.n, ws, cs);
-        fprintf(csv, "ewald_rule,%s,%.0e,%.4f,%d,%d,%.4g,%.4g,%zu,%.5g,,,,%.5g\n", lname[lev], tol,
-                sp->rc, sp->support, sp->ng[0], err[1], err[1] / tol, u.n, we, ce);
+        size_t used = strlen(erows);
+        snprintf(erows + used, sizeof erows - used,
+                 "ewald_rule,%s,%.0e,%.4f,%d,%d,%.4g,%.4g,%zu,%.5g,,,,%.5g\n", lname[lev], tol, sp->rc,
+                 sp->support, sp->ng[0], err[1], err[1] / tol, u.n, we, ce);
       }
       fflush(stdout);
       ms__spectral_destroy(s);
       ms__ewald_destroy(e);
     }
   }
+  if (csv) fputs(erows, csv);
   susp_free(&u);
 }
 
