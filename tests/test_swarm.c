@@ -145,8 +145,9 @@ static void agree_with_dense(size_t S, double periods) {
       if (dx > worst_x) worst_x = dx;
     }
   }
-  print_message("%zu swimmers: mean velocity within %.3g U, positions within %.3g a\n", S,
-                worst_v, worst_x);
+  /* a TAP comment: meson rejects plain lines in TAP output */
+  test_note("%zu swimmers: mean velocity within %.3g U, positions within %.3g a\n", S, worst_v,
+            worst_x);
   assert_true(worst_v <= 1e-4);
   assert_true(worst_x <= 1e-3);
   /* the gathered diagnostics are the clusters' */
