@@ -84,6 +84,15 @@ void susp_separation(const double a[3], const double b[3], double box, double d[
 void susp_phase_lock(const double *phi, const double *x, size_t n, double r, double box,
                      double *lock_nb, size_t *pairs_nb, double *lock_all);
 
+/* The turn of n points about the x axis through their centroid from x0 to
+ * x1 (3n each), in radians, positive from +y towards +z: 2 atan(w / 2),
+ * w = sum (r x d)_x / sum |r|^2 over the points' (y, z) parts, r the
+ * midway position and d the displacement, both from the centroid. Exact
+ * for a rigid turn of the points about that axis (any angle below pi) and
+ * the least-squares turn otherwise; NaN when the points are all on the
+ * axis. */
+double susp_swirl(const double *x0, const double *x1, size_t n);
+
 /* Mean and (population) standard deviation, smallest and largest of n
  * values (NaN for n = 0). */
 void susp_stats(const double *v, size_t n, double *mean, double *std, double *min, double *max);

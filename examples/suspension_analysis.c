@@ -167,6 +167,25 @@ void susp_phase_lock(const double *phi, const double *x, size_t n, double r, dou
   *lock_all = c_all ? s_all / (double)c_all : NAN;
 }
 
+double susp_swirl(const double *x0, const double *x1, size_t n) {
+  double c0[3] = {0, 0, 0}, c1[3] = {0, 0, 0};
+  for (size_t i = 0; i < n; i++)
+    for (int a = 1; a < 3; a++) {
+      c0[a] += x0[3 * i + a] / (double)n;
+      c1[a] += x1[3 * i + a] / (double)n;
+    }
+  double num = 0, den = 0;
+  for (size_t i = 0; i < n; i++) {
+    double r0y = x0[3 * i + 1] - c0[1], r0z = x0[3 * i + 2] - c0[2];
+    double r1y = x1[3 * i + 1] - c1[1], r1z = x1[3 * i + 2] - c1[2];
+    double ry = 0.5 * (r0y + r1y), rz = 0.5 * (r0z + r1z), dy = r1y - r0y, dz = r1z - r0z;
+    num += ry * dz - rz * dy;
+    den += ry * ry + rz * rz;
+  }
+  /* a turn by theta: |r| cos(theta / 2) midway, 2 |r| sin(theta / 2) apart */
+  return den > 0 ? 2 * atan(num / den / 2) : NAN;
+}
+
 void susp_stats(const double *v, size_t n, double *mean, double *std, double *min, double *max) {
   if (n == 0) {
     *mean = *std = *min = *max = NAN;

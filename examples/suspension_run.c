@@ -67,7 +67,7 @@ static int alloc_all(scene *s) {
            {&s->tk, K},              {&s->d, 3 * K * (ns + 1)}, {&s->c0, 3 * (ns + 1)},
            {&s->axis0, 3 * ns},      {&s->bbar, 3 * (ns + 1)}, {&s->U, ns + 1},
            {&s->drift, ns + 1},      {&s->amp, ns + 1},       {&s->phase, ns + 1},
-           {&s->ratio, ns + 1},      {&s->dphi, ns + 1},      {&s->work, 2 * K + ns + 1}};
+           {&s->ratio, ns + 1},      {&s->dphi, ns + 1},      {&s->work, 2 * K + 6 * ns + 1}};
   for (size_t k = 0; k < sizeof a / sizeof a[0]; k++)
     if (!(*a[k].p = calloc(a[k].n, sizeof(double)))) return 1;
   s->sw = calloc(ns + 1, sizeof *s->sw);
@@ -280,7 +280,7 @@ static const char *const csv_header =
     "period,t_over_T,U_iso,U_mean,U_std,U_min,U_max,drift_iso,drift_mean,drift_max,"
     "centroid_vx,centroid_vy,centroid_vz,polar,nematic,polar_x,tilt_deg,dpolar,dnematic,"
     "beat_amp_iso,beat_ratio_mean,beat_ratio_std,beat_ratio_min,beat_ratio_max,dphi_mean,"
-    "dphi_rms,sync_iso,lock_nb,pairs_nb,lock_all,rg,nn_mean,min_gap,steps,cpu_s";
+    "dphi_rms,sync_iso,lock_nb,pairs_nb,lock_all,rg,nn_mean,min_gap,swirl_deg,steps,cpu_s";
 
 /* The structure columns (rg, nn_mean, min_gap) from s->mid and s->all. */
 static void structure(const scene *s, double *rg, double *nn, double *gap) {
@@ -301,6 +301,19 @@ static void structure(const scene *s, double *rg, double *nn, double *gap) {
   *rg = s->box > 0 ? NAN : sqrt(r2 / (double)ns) / s->L;
   *nn = ns > 1 ? nsum / (double)ns / s->L : NAN;
   *gap = ns > 1 ? susp_min_gap(s->all, ns, s->np, s->radii, s->reach, s->box) : NAN;
+}
+
+/* The suspension's turn about the x axis over the period, in degrees
+ * (susp_swirl of the spheres' centres; unbounded fluid only). */
+static double swirl_deg(const scene *s) {
+  if (s->box > 0) return NAN;
+  double *x0 = s->work, *x1 = s->work + 3 * s->ns;
+  for (size_t i = 0; i < s->ns; i++)
+    for (int a = 0; a < 3; a++) {
+      x0[3 * i + a] = s->c0[3 * i + a];
+      x1[3 * i + a] = s->ends[6 * i + 3 + a];
+    }
+  return susp_swirl(x0, x1, s->ns) * 180 / M_PI;
 }
 
 /* The angle between the mean axis and -x, in degrees. */
@@ -329,6 +342,7 @@ static void write_row(FILE *f, const scene *s, const susp_options *o, int p, dou
     put(f, rg);
     put(f, nn);
     put(f, gap);
+    put(f, NAN);
     fprintf(f, ",0,0\n");
     fflush(f);
     return;
@@ -370,6 +384,7 @@ static void write_row(FILE *f, const scene *s, const susp_options *o, int p, dou
   put(f, rg);
   put(f, nn);
   put(f, gap);
+  put(f, swirl_deg(s));
   fprintf(f, ",%llu,%.3f\n", (unsigned long long)ms_stepper_steps(s->st), cpu);
   fflush(f);
   *sum = (susp_summary){.periods = p,

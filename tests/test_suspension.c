@@ -211,6 +211,39 @@ static void test_phase_lock(void **state) {
   assert_int_equal(pairs, 0);
 }
 
+/* Points turned rigidly about the x axis through their centroid by theta,
+ * and moved as a whole: the turn is theta to rounding (sums of 20 terms of
+ * size 1), at a small and a large angle and in both senses; a spreading
+ * about the centroid is none (r x d = 0 point by point); points on the
+ * axis have none to measure. */
+static void test_swirl(void **state) {
+  (void)state;
+  enum { N = 20 };
+  double x0[3 * N], x1[3 * N];
+  susp_rng r = {5};
+  for (int i = 0; i < 3 * N; i++) x0[i] = 4 * susp_rng_uniform(&r) - 2;
+  double c[3] = {0, 0, 0};
+  for (int i = 0; i < N; i++)
+    for (int a = 0; a < 3; a++) c[a] += x0[3 * i + a] / N;
+  const double angles[] = {0.01, 2.5, -1.0}, shift[3] = {0.3, -7, 11};
+  for (int t = 0; t < 3; t++) {
+    const double co = cos(angles[t]), si = sin(angles[t]);
+    for (int i = 0; i < N; i++) {
+      double y = x0[3 * i + 1] - c[1], z = x0[3 * i + 2] - c[2];
+      x1[3 * i] = x0[3 * i] + shift[0];
+      x1[3 * i + 1] = c[1] + co * y - si * z + shift[1];
+      x1[3 * i + 2] = c[2] + si * y + co * z + shift[2];
+    }
+    assert_close(susp_swirl(x0, x1, N), angles[t], 0, 1e-13);
+  }
+  /* a spreading about the centroid (the cloud growing by 30 %) is no turn */
+  for (int i = 0; i < N; i++)
+    for (int a = 0; a < 3; a++) x1[3 * i + a] = c[a] + 1.3 * (x0[3 * i + a] - c[a]);
+  assert_close(susp_swirl(x0, x1, N), 0, 0, 1e-14);
+  for (int i = 0; i < N; i++) x0[3 * i + 1] = x0[3 * i + 2] = x1[3 * i + 1] = x1[3 * i + 2] = 0;
+  assert_true(isnan(susp_swirl(x0, x1, N)));
+}
+
 static void test_stats(void **state) {
   (void)state;
   const double v[4] = {1, 2, 3, 6};
@@ -584,6 +617,7 @@ int main(void) {
       cmocka_unit_test(test_wrap_angle),
       cmocka_unit_test(test_phase_lock),
       cmocka_unit_test(test_stats),
+      cmocka_unit_test(test_swirl),
       cmocka_unit_test(test_place),
       cmocka_unit_test(test_place_along_paths),
       cmocka_unit_test(test_min_gap),

@@ -17,9 +17,9 @@ colour(i) = word('#1f77b4 #d62728 #2ca02c #9467bd #ff7f0e #17becf', (i - 1) % 6 
 t = '(column("t_over_T"))'
 r2d = 180 / pi
 
-set terminal pngcairo size 1300,1500 font ',11'
+set terminal pngcairo size 1300,1850 font ',11'
 set output png
-set multiplot layout 4,2 title title
+set multiplot layout 5,2 title title
 set grid
 set key bottom right
 set xlabel 't / T (field periods)'
@@ -90,4 +90,16 @@ set title '(h) closest approach: smallest surface gap between two swimmers'
 set ylabel 'gap / a'
 set yrange [0:*]
 plot for [i=1:n] word(csv, i) using @t:"min_gap" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i)
+
+set title '(i) turn of the suspension about the field axis x in each period'
+set ylabel 'degrees per period (+: from +y to +z)'
+set yrange [*:*]
+set key top right
+plot for [i=1:n] word(csv, i) using @t:"swirl_deg" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i), \
+     0 lc rgb '#888888' dt 2 notitle
+
+set title '(j) cost: CPU seconds of each period'
+set ylabel 'CPU s'
+set yrange [0:*]
+plot for [i=1:n] word(csv, i) using @t:"cpu_s" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i)
 unset multiplot
