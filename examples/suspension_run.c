@@ -203,9 +203,11 @@ static ms_status show_progress(double t, double t_end, uint64_t steps, void *use
 static int advance_both(scene *s, double t) {
   ms_status st = s->traj ? ms_trajectory_advance(s->traj, t) : ms_stepper_advance(s->st, t);
   if (st != MS_OK) {
+    /* the writer's message wraps the stepper's in a buffer of its own, which
+     * may cut it: the stepper's is said in full */
     fprintf(stderr, "\nsuspension: stopped at t = %.6g T: %s: %s\n", ms_stepper_time(s->st) / s->T,
-            ms_strerror(st),
-            s->traj ? ms_trajectory_last_error(s->traj) : ms_stepper_last_error(s->st));
+            ms_strerror(st), ms_stepper_last_error(s->st));
+    if (s->traj) fprintf(stderr, "suspension: trajectory: %s\n", ms_trajectory_last_error(s->traj));
     return 1;
   }
   st = ms_stepper_advance(s->iso_st, t);
