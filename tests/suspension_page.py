@@ -15,9 +15,16 @@ not a measured period); EXPR a column, or `A/B` the ratio of two columns on
 the row. The page's number may round the value: they agree within half a unit
 of its last digit. An unreadable mark, a missing file, row or column fails.
 
+A repeat of a run, docs/figures/suspension_NAME_swirl.csv (the same command
+run again by a later version of the program, which writes more columns),
+must agree with docs/figures/suspension_NAME.csv to the last digit in every
+column both have, CPU seconds aside, over the periods both reached: the page
+combines the two.
+
 Usage: suspension_page.py SOURCE_ROOT
 """
 import csv
+import glob
 import math
 import os
 import re
@@ -85,6 +92,21 @@ def main(argv):
                 passed += 1
             else:
                 failures.append(f"{where}: {path} {which} {expr} is {v:.9g}, the page says {shown}")
+    for rep in sorted(glob.glob(os.path.join(root, "docs", "figures", "suspension_*_swirl.csv"))):
+        orig = rep[: -len("_swirl.csv")] + ".csv"
+        with open(rep, newline="", encoding="utf-8") as f:
+            a = list(csv.DictReader(f))
+        with open(orig, newline="", encoding="utf-8") as f:
+            b = {r["period"]: r for r in csv.DictReader(f)}
+        for r in a:
+            o = b.get(r["period"])
+            if o is None:
+                failures.append(f"{rep}: period {r['period']} is not in {orig}")
+                continue
+            for k in r:
+                if k in o and k != "cpu_s" and r[k] != o[k]:
+                    failures.append(f"{rep}: period {r['period']} {k} = {r[k]}, {orig} has {o[k]}")
+        print(f"{os.path.basename(rep)}: {len(a)} rows as in {os.path.basename(orig)}")
     for f in failures:
         print("FAIL", f)
     print(f"{passed} numbers checked against {len(cache)} CSV files, {len(failures)} failures")

@@ -3,12 +3,15 @@
 #   gnuplot -e "csv='a.csv b.csv'; labels='dilute dense'; png='out.png'" \
 #     docs/figures/suspension_order.gp
 # csv: space-separated CSV files; labels: one word per file (underscores
-# print as spaces); title: the chart's heading.
+# print as spaces); title: the chart's heading; swirl, swirl_labels: the
+# files (and labels) of panel (i), the turn about x (default csv, labels).
 if (!exists("csv")) csv = 'suspension.csv'
 if (!exists("labels")) labels = ''
 if (!exists("png")) png = 'suspension_order.png'
 if (!exists("title")) title = 'Suspension of magnetic swimmers (Mn = 10, Sp = 3, h_0 = 1, N = 15, R = 6a)'
 n = words(csv)
+if (!exists("swirl")) swirl = csv
+if (!exists("swirl_labels")) swirl_labels = labels
 label(i) = (words(labels) >= i) ? system("echo '" . word(labels, i) . "' | tr _ ' '") : word(csv, i)
 set datafile separator ','
 set datafile columnheaders
@@ -50,9 +53,10 @@ set title '(d) spread of the speeds and sideways drift, over U_{isolated}'
 set ylabel 'speed / U_{isolated}'
 set logscale y
 set format y '10^{%T}'
-# the isolated swimmer's drift decays to rounding: the axis stops at 1e-4
-set yrange [1e-4:10]
-set key top right opaque
+# the isolated swimmer's drift decays to rounding: the axis stops at 1e-4;
+# the decades above 10 hold the key
+set yrange [1e-4:1e7]
+set key top right
 plot for [i=1:n] word(csv, i) using @t:(column("U_std") / column("U_iso")) w lp pt 7 ps 0.5 lc rgb colour(i) t label(i) . ': std of U', \
      for [i=1:n] word(csv, i) using @t:(column("drift_mean") / column("U_iso")) w l dt 2 lw 1.5 lc rgb colour(i) t label(i) . ': mean sideways drift', \
      for [i=1:n] word(csv, i) using @t:(sqrt(column("centroid_vy")**2 + column("centroid_vz")**2) / column("U_iso")) w l dt 3 lw 1.5 lc rgb colour(i) t label(i) . ': drift of the centroid', \
@@ -91,15 +95,16 @@ set ylabel 'gap / a'
 set yrange [0:*]
 plot for [i=1:n] word(csv, i) using @t:"min_gap" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i)
 
-set title '(i) turn of the suspension about the field axis x in each period'
+set title '(i) turn of the suspension about the field axis x in each period' . (swirl ne csv ? ' (repeat runs)' : '')
 set ylabel 'degrees per period (+: from +y to +z)'
 set yrange [*:*]
 set key top right
-plot for [i=1:n] word(csv, i) using @t:"swirl_deg" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i), \
+slabel(i) = (words(swirl_labels) >= i) ? system("echo '" . word(swirl_labels, i) . "' | tr _ ' '") : word(swirl, i)
+plot for [i=1:words(swirl)] word(swirl, i) using @t:"swirl_deg" w lp pt 7 ps 0.5 lc rgb colour(i + n - words(swirl)) t slabel(i), \
      0 lc rgb '#888888' dt 2 notitle
 
 set title '(j) cost: CPU seconds of each period'
 set ylabel 'CPU s'
 set yrange [0:*]
-plot for [i=1:n] word(csv, i) using @t:"cpu_s" w lp pt 7 ps 0.5 lc rgb colour(i) t label(i)
+plot for [i=1:n] word(csv, i) using @t:(column("period") > 0 ? column("cpu_s") : NaN) w lp pt 7 ps 0.5 lc rgb colour(i) t label(i)
 unset multiplot
