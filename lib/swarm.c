@@ -34,6 +34,7 @@ typedef struct cluster {
   size_t save_len;
   double *f, *tq, *m, *S9, *vel, *rot; /* np x 3, 3, 3, 9, 3, 3 */
   double *cpos;                        /* np x 3: its positions (full level) */
+  ms_status status;                    /* of its part of the last parallel loop */
 } cluster;
 
 struct ms__swarm {
@@ -51,9 +52,9 @@ struct ms__swarm {
   size_t ncl;
   cluster *cl;
   double t, period;
-  double h_next;     /* the next coupling interval (the controller's) */
-  double h_max;      /* coupling_interval periods (INFINITY for 0) */
-  double tol;        /* the coupling error an interval may make */
+  double h_next; /* the next coupling interval (the controller's) */
+  double h_max;  /* coupling_interval periods (INFINITY for 0) */
+  double tol;    /* the coupling error an interval may make */
   double min_radius;
   uint64_t rejected; /* intervals taken again smaller */
   /* the samples: scene arrays */
@@ -90,8 +91,8 @@ void ms__swarm_destroy(ms__swarm *w) {
   ms__fcm_far_destroy(w->far);
   ms__mag_far_destroy(w->mfar);
   ms__near_destroy(w->near);
-  double *b[] = {w->radius, w->pos, w->force, w->torque, w->mom, w->s5, w->vel, w->rot, w->e5,
-                 w->H, w->G, w->Muu, w->D, w->W, w->b};
+  double *b[] = {w->radius, w->pos, w->force, w->torque, w->mom, w->s5, w->vel, w->rot,
+                 w->e5,     w->H,   w->G,     w->Muu,    w->D,   w->W,  w->b};
   for (size_t k = 0; k < sizeof b / sizeof b[0]; k++) free(b[k]);
   for (int k = 0; k < HMAX; k++) {
     free(w->hw[k]);
@@ -229,6 +230,15 @@ static ms_status strain_response(ms__swarm *w) {
   return MS_OK;
 }
 
+/* The first cluster whose part of the last parallel loop failed, ncl if
+ * none: each thread writes its clusters' status, so no lock is needed (a
+ * named OpenMP critical section is a global symbol of the library). */
+static size_t first_failed(const ms__swarm *w) {
+  for (size_t c = 0; c < w->ncl; c++)
+    if (w->cl[c].status != MS_OK) return c;
+  return w->ncl;
+}
+
 /* The sample at the clusters' current time: each cluster's forces, torques,
  * moments (and stresslets at the full level) at its state, then the far
  * fields they give the other clusters, into the scene arrays (vel, rot, H,
@@ -237,21 +247,14 @@ static ms_status sample(ms__swarm *w) {
   double c0 = ms__clock();
   gather_positions(w);
   const int full = w->fp.level == MS_FCM_FULL;
-  ms_status first_st = MS_OK;
-  size_t first_bad = w->ncl;
   MS__OMP(parallel for schedule(dynamic, 1) if(w->ncl > 1))
   for (size_t c = 0; c < w->ncl; c++) {
     cluster *cl = &w->cl[c];
     ms_evaluation ev = {cl->f, cl->tq, cl->m, NULL, NULL, full ? cl->S9 : NULL};
-    ms_status st = ms_stepper_evaluate(cl->st, &ev, cl->np);
-    if (st != MS_OK) {
-      MS__OMP(critical(ms_swarm_fail))
-      if (c < first_bad) {
-        first_bad = c;
-        first_st = st;
-      }
-    }
+    cl->status = ms_stepper_evaluate(cl->st, &ev, cl->np);
   }
+  size_t first_bad = first_failed(w);
+  ms_status first_st = first_bad < w->ncl ? w->cl[first_bad].status : MS_OK;
   if (first_st != MS_OK)
     return ms__fail(w->msg, first_st, "cluster %zu at t = %.17g: %s", first_bad, w->t,
                     ms_stepper_last_error(w->cl[first_bad].st));
@@ -521,19 +524,11 @@ static ms_status advance_clusters(ms__swarm *w, double t_end) {
   }
   double c1 = ms__clock();
   w->prof.other += c1 - c0;
-  ms_status first_st = MS_OK;
-  size_t first_bad = w->ncl;
   MS__OMP(parallel for schedule(dynamic, 1) if(w->ncl > 1))
-  for (size_t c = 0; c < w->ncl; c++) {
-    ms_status st = ms__stepper_advance_dense(w->cl[c].st, t_end);
-    if (st != MS_OK) {
-      MS__OMP(critical(ms_swarm_fail))
-      if (c < first_bad) {
-        first_bad = c;
-        first_st = st;
-      }
-    }
-  }
+  for (size_t c = 0; c < w->ncl; c++)
+    w->cl[c].status = ms__stepper_advance_dense(w->cl[c].st, t_end);
+  size_t first_bad = first_failed(w);
+  ms_status first_st = first_bad < w->ncl ? w->cl[first_bad].status : MS_OK;
   if (first_st != MS_OK) {
     ms__fail(w->msg, first_st, "cluster %zu: %s", first_bad,
              ms_stepper_last_error(w->cl[first_bad].st));
@@ -555,7 +550,9 @@ static ms_status check_contacts(ms__swarm *w) {
   return MS_OK;
 }
 
-double ms__swarm_next(const ms__swarm *w) { return w->h_next; }
+double ms__swarm_next(const ms__swarm *w) {
+  return w->h_next;
+}
 
 /* The controller's factor for the next interval from this one's error,
  * 0.9 (tol / err)^(1/(q+2)), in [0.2, 2]. */
@@ -617,13 +614,13 @@ size_t ms__swarm_state_bytes(const ms__swarm *w) {
 /* The own part as doubles, written to (load = 0) or read from b. */
 static void own_copy(ms__swarm *w, double *b, int load) {
   size_t k = 0;
-#define MS__SW(x)                   \
-  do {                              \
-    if (load)                       \
-      (x) = b[k];                   \
-    else                            \
-      b[k] = (x);                   \
-    k++;                            \
+#define MS__SW(x) \
+  do {            \
+    if (load)     \
+      (x) = b[k]; \
+    else          \
+      b[k] = (x); \
+    k++;          \
   } while (0)
   double nh = (double)w->nh, rejected = (double)w->rejected, couplings = (double)w->prof.couplings;
   MS__SW(w->t);
@@ -685,8 +682,7 @@ ms_status ms__swarm_load(ms__swarm *w, const unsigned char *b, char *msg) {
                     "stepper's");
   const size_t nown = own_doubles(w) - 2 - w->nswim;
   double *own = malloc(nown * sizeof(double));
-  if (!own)
-    return ms__fail(msg, MS_ERR_NOMEM, "checkpoint: out of memory");
+  if (!own) return ms__fail(msg, MS_ERR_NOMEM, "checkpoint: out of memory");
   memcpy(own, b + (2 + w->nswim) * sizeof(double), nown * sizeof(double));
   const double nh = own[2], h_next = own[1];
   ms_status st = nh >= 1 && nh <= HMAX && h_next > 0 && isfinite(h_next) && isfinite(own[0])
@@ -723,10 +719,18 @@ ms_status ms__swarm_load(ms__swarm *w, const unsigned char *b, char *msg) {
   return st;
 }
 
-double ms__swarm_time(const ms__swarm *w) { return w->t; }
-const char *ms__swarm_error(const ms__swarm *w) { return w->msg; }
-size_t ms__swarm_n_clusters(const ms__swarm *w) { return w->ncl; }
-ms_path_profile ms__swarm_get_profile(const ms__swarm *w) { return w->prof; }
+double ms__swarm_time(const ms__swarm *w) {
+  return w->t;
+}
+const char *ms__swarm_error(const ms__swarm *w) {
+  return w->msg;
+}
+size_t ms__swarm_n_clusters(const ms__swarm *w) {
+  return w->ncl;
+}
+ms_path_profile ms__swarm_get_profile(const ms__swarm *w) {
+  return w->prof;
+}
 
 void ms__swarm_sync(const ms__swarm *w, ms_stepper *top) {
   ms__state *st = &top->st;
