@@ -13,6 +13,7 @@
 #include "ewald_kernel.h"
 #include "ewald_real.h"
 #include "fcm_kernels.h"
+#include "spectral_grid.h"
 #include "workspace.h"
 
 #include <fftw3.h>
@@ -77,17 +78,7 @@ void ms__ewald_opts_default(ms__ewald_opts *o) {
 #define E_RES 2.0
 #define E_TRUNC 2.0
 
-static double solve_xexp(double q) { /* C x e^-x = q on x >= 1 */
-  double lo = 1, hi = 800;
-  for (int it = 0; it < 200; it++) {
-    double mid = 0.5 * (lo + hi);
-    if (E_RES * mid * exp(-mid) > q)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  return hi;
-}
+
 
 static double solve_erfc(double q) { /* C erfc(h / sqrt2) = q */
   double lo = 0, hi = 40;
@@ -156,7 +147,7 @@ ms_status ms__ewald_choose(const ms_fluid_params *p, size_t n, const double *rad
   const ms__fcm_width wmin = ms__fcm_widths(amin), wmax = ms__fcm_widths(amax);
   const double sx2 = wmin.x * wmin.x, sd2 = wmin.d * wmin.d, sdmax2 = wmax.d * wmax.d;
   const double b_real = opt.tol_real > 0 ? opt.tol_real : tol / 3;
-  const double x_req = solve_xexp(opt.tol_res > 0 ? opt.tol_res : tol / 3);
+  const double x_req = ms__solve_xexp(E_RES, opt.tol_res > 0 ? opt.tol_res : tol / 3);
   const double hw_req = solve_erfc(opt.tol_trunc > 0 ? opt.tol_trunc : tol / 3);
   const double vol = p->box[0] * p->box[1] * p->box[2];
   double lmin = fmin(p->box[0], fmin(p->box[1], p->box[2]));

@@ -28,21 +28,24 @@
 /* (1 + (sigma_D/sigma_X)^2)/2 = (1 + (6 sqrt(pi))^(2/3)/pi)/2 */
 #define KAPPA_F 1.2699608
 
-void ms__spectral_rule(ms_fcm_level level, double tol, double *sigma_dx, double *half_width) {
-  if (!(tol > 0)) tol = 1e-300;
-  double q = tol / 2;
-  /* bisection: C_RES x e^-x is decreasing on [1, inf), C_TRUNC erfc on [0, inf) */
+double ms__solve_xexp(double c, double q) {
   double lo = 1, hi = 800;
   for (int it = 0; it < 200; it++) {
     double mid = 0.5 * (lo + hi);
-    if (C_RES * mid * exp(-mid) > q)
+    if (c * mid * exp(-mid) > q)
       lo = mid;
     else
       hi = mid;
   }
-  double x = hi / (level == MS_FCM_FORCES ? KAPPA_F : 1.0);
-  lo = 0;
-  hi = 40;
+  return hi;
+}
+
+void ms__spectral_rule(ms_fcm_level level, double tol, double *sigma_dx, double *half_width) {
+  if (!(tol > 0)) tol = 1e-300;
+  double q = tol / 2;
+  /* bisection: C_RES x e^-x is decreasing on [1, inf), C_TRUNC erfc on [0, inf) */
+  double x = ms__solve_xexp(C_RES, q) / (level == MS_FCM_FORCES ? KAPPA_F : 1.0);
+  double lo = 0, hi = 40;
   for (int it = 0; it < 200; it++) {
     double mid = 0.5 * (lo + hi);
     if (C_TRUNC * erfc(mid * R2) > q)

@@ -29,6 +29,9 @@ static inline double ms__sigma_xi(double a) { return a / cbrt(6.0 * sqrt(M_PI));
 /* The grid rule: for a requested relative accuracy tol at a level, the
  * smallest sigma_X,min / dx and the truncation half-width of the envelopes
  * in units of each particle's sigma_Delta (see docs/fcm_periodic.md). */
+/* The x >= 1 where c x e^-x = q (bisection; c x e^-x decreases there):
+ * the resolution rule of both periodic solvers. */
+double ms__solve_xexp(double c, double q);
 void ms__spectral_rule(ms_fcm_level level, double tol, double *sigma_dx, double *half_width);
 
 /* A grid and how its fields are stored: each real component is ng0 x ng1 x
