@@ -36,7 +36,21 @@ struct ms__fcm_far {
   double *mom;           /* 2 ngmax nodes x 4 potentials x nm */
   ms__harm_plan plan;
   ms__fcm_far_stats stats;
+  int cheaper;        /* ms__fcm_far_set_cheaper */
+  double pairs_per_m; /* a multipole evaluation's cost in direct pairs */
 };
+
+/* The cost of one (target, node) multipole evaluation in direct pairs, by
+ * operation counts: the derivatives' recurrence (about 14 flops each), the
+ * pairing of 4 potentials (5 flops per moment and local coefficient) and
+ * the flow's assembly (about 300), against a point-form pair of about 70
+ * flops (forces: 40) or an 11 x 11 block (about 1500). Fixed numbers, so
+ * that the choice, and the result, depend on the scene only. */
+static double multipole_cost(const ms__harm_plan *pl, ms_fcm_level level) {
+  const double m = 14.0 * (double)pl->nt + 5.0 * (double)(pl->nm * pl->nl) + 300.0;
+  const double pair = level == MS_FCM_FORCES ? 40.0 : level == MS_FCM_TORQUES ? 70.0 : 1500.0;
+  return m / pair;
+}
 
 void ms__fcm_far_destroy(ms__fcm_far *f) {
   if (!f) return;
@@ -72,6 +86,7 @@ ms_status ms__fcm_far_create(size_t n, const double *radii, size_t ngmax, ms_fcm
   /* V and Omega need the potentials' derivatives to order 2, the strain's
    * envelope correction (grad lap u) order 3 */
   ms__harm_plan_init(&f->plan, order, level == MS_FCM_FULL ? 3 : 2);
+  f->pairs_per_m = multipole_cost(&f->plan, level);
   f->w = malloc(n * sizeof *f->w);
   f->radius = malloc(n * sizeof *f->radius);
   f->mom = malloc(2 * ngmax * 4 * f->plan.nm * sizeof *f->mom);
@@ -88,6 +103,8 @@ ms_status ms__fcm_far_create(size_t n, const double *radii, size_t ngmax, ms_fcm
 }
 
 ms__fcm_far_stats ms__fcm_far_last_stats(const ms__fcm_far *f) { return f->stats; }
+
+void ms__fcm_far_set_cheaper(ms__fcm_far *f, int on) { f->cheaper = on != 0; }
 
 /* The FCM dipole G = S + eps.tau/2 of particle i at the level. */
 static void particle_dipole(const ms__fcm_far *f, size_t i, const double *torque,
@@ -187,20 +204,55 @@ static void add_multipole(const ms__fcm_far *f, const double *M, const double R[
   }
 }
 
-/* out (11: V, Omega, -E) += the exact pair blocks of particles perm[q0, q1) on target i. */
+/* out (V, Omega) += the point forms of particle j's force and torque at
+ * R = x_i - x_j, |R|^2 = r2, beyond FAR_WIDTHS combined widths, where they
+ * are the FCM couplings to 1e-15 (docs/swarm.md#far-field): the Stokeslet
+ * with its envelope term s2 (F/r^3 - 3 (F.R) R / r^5), s2 the sum of the
+ * two monopole variances, the rotlet (tau x R / r^3) and the vorticity of
+ * both, (F x R) / r^3 and (3 (tau.R) R / r^5 - tau / r^3) / 2, all over
+ * 8 pi eta. The dipole envelope terms vanish: the rotlet is harmonic and
+ * the Stokeslet's correction is a potential flow. */
+static inline void add_point_forms(const double R[3], double r2, double s2, const double *F,
+                                   const double *T, double c8, double out[6]) {
+  const double ir2 = 1.0 / r2, ir = sqrt(ir2), ir3 = ir * ir2, ir5 = ir3 * ir2;
+  const double FR = F[0] * R[0] + F[1] * R[1] + F[2] * R[2];
+  const double a = c8 * (ir + s2 * ir3), b = c8 * (FR * ir3 - 3.0 * s2 * FR * ir5), c = c8 * ir3;
+  for (int k = 0; k < 3; k++) out[k] += a * F[k] + b * R[k];
+  out[3] += c * (F[1] * R[2] - F[2] * R[1]);
+  out[4] += c * (F[2] * R[0] - F[0] * R[2]);
+  out[5] += c * (F[0] * R[1] - F[1] * R[0]);
+  if (!T) return;
+  const double TR = T[0] * R[0] + T[1] * R[1] + T[2] * R[2];
+  out[0] += c * (T[1] * R[2] - T[2] * R[1]);
+  out[1] += c * (T[2] * R[0] - T[0] * R[2]);
+  out[2] += c * (T[0] * R[1] - T[1] * R[0]);
+  const double d = 1.5 * c8 * TR * ir5, e = 0.5 * c;
+  for (int k = 0; k < 3; k++) out[3 + k] += d * R[k] - e * T[k];
+}
+
+/* out (11: V, Omega, -E) += the couplings of particles perm[q0, q1) on
+ * target i: the point forms beyond FAR_WIDTHS combined widths below the
+ * full level, the exact pair blocks otherwise. */
 static void add_pairs(const ms__fcm_far *f, size_t i, size_t q0, size_t q1, const double *pos,
                       const double *force, const double *torque, const double *s5, double out[11]) {
   const ms__gtree *t = f->tree;
+  const double *T = f->level != MS_FCM_FORCES ? torque : NULL;
+  const double sdi = f->w[i].d * f->w[i].d, c8 = 1.0 / (8.0 * M_PI * f->eta);
   double B[MS__FCM_NC * MS__FCM_NC];
   for (size_t q = q0; q < q1; q++) {
     const size_t j = t->perm[q];
     const double x[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
                          pos[3 * i + 2] - pos[3 * j + 2]};
+    const double r2 = ms__dot3(x, x), s2 = sdi + f->w[j].d * f->w[j].d;
+    if (f->level != MS_FCM_FULL && r2 >= FAR_WIDTHS * FAR_WIDTHS * s2) {
+      add_point_forms(x, r2, s2, force + 3 * j, T ? T + 3 * j : NULL, c8, out);
+      continue;
+    }
     ms__fcm_pair_block(x, &f->w[i], &f->w[j], f->mask, f->eta, B);
     double src[11] = {0};
     for (int k = 0; k < 3; k++) src[k] = force[3 * j + k];
-    if (f->level != MS_FCM_FORCES && torque)
-      for (int k = 0; k < 3; k++) src[3 + k] = torque[3 * j + k];
+    if (T)
+      for (int k = 0; k < 3; k++) src[3 + k] = T[3 * j + k];
     if (f->level == MS_FCM_FULL && s5)
       for (int k = 0; k < 5; k++) src[6 + k] = s5[5 * j + k];
     for (int r = 0; r < 11; r++) {
@@ -209,6 +261,20 @@ static void add_pairs(const ms__fcm_far *f, size_t i, size_t q0, size_t q1, cons
       out[r] += acc;
     }
   }
+}
+
+/* out += the pairs of node nd's groups other than gi; returns their count. */
+static size_t add_node_pairs(const ms__fcm_far *f, const ms__gtree_node *nd, size_t i, size_t gi,
+                             const double *pos, const double *force, const double *torque,
+                             const double *s5, double out[11]) {
+  const ms__gtree *t = f->tree;
+  size_t np = 0;
+  for (size_t g = nd->g0; g < nd->g1; g++) {
+    if (t->order[g] == gi) continue;
+    add_pairs(f, i, t->gstart[g], t->gstart[g + 1], pos, force, torque, s5, out);
+    np += t->gstart[g + 1] - t->gstart[g];
+  }
+  return np;
 }
 
 ms_status ms__fcm_far_eval(ms__fcm_far *f, const ms__gtree *t, const double *pos,
@@ -224,7 +290,8 @@ ms_status ms__fcm_far_eval(ms__fcm_far *f, const ms__gtree *t, const double *pos
   /* each node's moments are its own: any thread split gives the same bits */
   MS__OMP(parallel for schedule(dynamic, 4) if(nn >= 64))
   for (size_t k = 0; k < nn; k++)
-    if (f->theta > 0) node_moments(f, k, pos, force, torque, s5, f->mom + 4 * nm * k);
+    if (f->theta > 0 && !(f->cheaper && (double)(t->node[k].p1 - t->node[k].p0) <= f->pairs_per_m))
+      node_moments(f, k, pos, force, torque, s5, f->mom + 4 * nm * k);
   size_t nmul = 0, npair = 0;
   const double th = f->theta, c8 = 1.0 / (8.0 * M_PI * f->eta);
   /* each target is summed alone, in the tree's fixed order */
@@ -243,17 +310,20 @@ ms_status ms__fcm_far_eval(ms__fcm_far *f, const ms__gtree *t, const double *pos
       const double D = ms__norm3(R);
       const ms__fcm_width wn = ms__fcm_widths(nd->wmax);
       const double s = sqrt(f->w[i].d * f->w[i].d + wn.d * wn.d);
+      const double npart = (double)(nd->p1 - nd->p0);
+      /* a node cheaper pair by pair than by its moments is summed so (the
+       * pairs are exact), whether or not its moments would be accepted */
+      if (f->cheaper && npart <= f->pairs_per_m) {
+        npair += add_node_pairs(f, nd, i, gi, pos, force, torque, s5, out);
+        continue;
+      }
       if (nd->rho < th * D && D - nd->rho >= FAR_WIDTHS * s) {
         add_multipole(f, f->mom + 4 * nm * (size_t)(nd - t->node), R, &a);
         nmul++;
         continue;
       }
       if (nd->nchild == 0) {
-        for (size_t g = nd->g0; g < nd->g1; g++) {
-          if (t->order[g] == gi) continue;
-          add_pairs(f, i, t->gstart[g], t->gstart[g + 1], pos, force, torque, s5, out);
-          npair += t->gstart[g + 1] - t->gstart[g];
-        }
+        npair += add_node_pairs(f, nd, i, gi, pos, force, torque, s5, out);
         continue;
       }
       /* children pushed last first, so they are visited in their order */

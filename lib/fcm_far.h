@@ -18,8 +18,10 @@
  * and the receiver's envelope adds (s_r^2/2) lap u = -s_r^2 d_i d_j phi_j.
  * A node of the group tree of radius rho at distance D from a target is
  * summed by its moments of order <= order when rho < theta D and all its
- * particles are beyond 8 combined widths (erfc(8/sqrt2) ~ 1e-15); others by
- * exact pair blocks. The error falls as theta^(order+1). */
+ * particles are beyond 8 combined widths (erfc(8/sqrt2) ~ 1e-15); others
+ * pair by pair: by the point forms beyond 8 combined widths (below the full
+ * level), by the exact pair blocks closer. The error falls as
+ * theta^(order+1). */
 #ifndef MS_FCM_FAR_H
 #define MS_FCM_FAR_H
 
@@ -56,5 +58,13 @@ ms_status ms__fcm_far_eval(ms__fcm_far *f, const ms__gtree *t, const double *pos
                            const double *s5, double *vel, double *rot, double *e5, char *msg);
 
 ms__fcm_far_stats ms__fcm_far_last_stats(const ms__fcm_far *f);
+
+/* on != 0: a node whose particles are fewer than a multipole evaluation
+ * costs in direct pairs (fixed operation counts: about 180 pairs at order
+ * 8 and the torques level) is summed pair by pair, exactly, instead of by
+ * its moments, so the moments serve only where they are cheaper (the
+ * result is then at least as accurate). Off at creation: the pure
+ * multipole sums whose error the order and theta set. */
+void ms__fcm_far_set_cheaper(ms__fcm_far *f, int on);
 
 #endif

@@ -16,7 +16,20 @@ struct ms__mag_far {
   double *mom; /* 2 ngmax nodes x nm */
   ms__harm_plan plan;
   size_t nmul, npair;
+  int cheaper;        /* ms__mag_far_set_cheaper */
+  double pairs_per_m; /* a multipole evaluation's cost in direct pairs */
 };
+
+/* The cost of one (target, node) multipole evaluation in dipole pairs, by
+ * operation counts: the derivatives' recurrence (about 14 flops each), the
+ * pairing (4 flops per moment and local coefficient) and the assembly
+ * (about 50), against about 90 flops for a dipole's field and gradient.
+ * Fixed numbers, so that the choice depends on the scene only. */
+static double multipole_cost(const ms__harm_plan *pl) {
+  return (14.0 * (double)pl->nt + 4.0 * (double)(pl->nm * pl->nl) + 50.0) / 90.0;
+}
+
+void ms__mag_far_set_cheaper(ms__mag_far *m, int on) { m->cheaper = on != 0; }
 
 void ms__mag_far_destroy(ms__mag_far *m) {
   if (!m) return;
@@ -42,6 +55,7 @@ ms_status ms__mag_far_create(size_t n, size_t ngmax, int order, double theta, ms
   m->order = order;
   m->theta = theta;
   ms__harm_plan_init(&m->plan, order, 2);
+  m->pairs_per_m = multipole_cost(&m->plan);
   m->mom = malloc(2 * ngmax * m->plan.nm * sizeof *m->mom);
   if (!m->mom) {
     ms__mag_far_destroy(m);
@@ -87,6 +101,7 @@ ms_status ms__mag_far_eval(ms__mag_far *m, const ms__gtree *t, const double *pos
     for (size_t k = 0; k < nn; k++) {
       const ms__gtree_node *nd = &t->node[k];
       double *M = m->mom + nm * k;
+      if (m->cheaper && (double)(nd->p1 - nd->p0) <= m->pairs_per_m) continue; /* never used */
       memset(M, 0, nm * sizeof(double));
       for (size_t q = nd->p0; q < nd->p1; q++) {
         const size_t i = t->perm[q];
@@ -111,7 +126,9 @@ ms_status ms__mag_far_eval(ms__mag_far *m, const ms__gtree *t, const double *pos
     while (top > 0) {
       const ms__gtree_node *nd = &t->node[stack[--top]];
       const double R[3] = {x[0] - nd->c[0], x[1] - nd->c[1], x[2] - nd->c[2]};
-      if (nd->rho < th * ms__norm3(R)) {
+      /* a node cheaper pair by pair than by its moments is summed so */
+      const int direct = m->cheaper && (double)(nd->p1 - nd->p0) <= m->pairs_per_m;
+      if (!direct && nd->rho < th * ms__norm3(R)) {
         ms__harm_evaluate(&m->plan, 1, m->mom + nm * (size_t)(nd - t->node), R, tt, L);
         for (int b = 0; b < 3; b++) {
           int e[3] = {b == 0, b == 1, b == 2};
@@ -125,7 +142,7 @@ ms_status ms__mag_far_eval(ms__mag_far *m, const ms__gtree *t, const double *pos
         nmul++;
         continue;
       }
-      if (nd->nchild == 0) {
+      if (direct || nd->nchild == 0) {
         for (size_t k = nd->g0; k < nd->g1; k++) {
           if (t->order[k] == gi) continue;
           for (size_t q = t->gstart[k]; q < t->gstart[k + 1]; q++) {

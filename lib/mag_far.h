@@ -31,6 +31,11 @@ ms_status ms__mag_far_eval(ms__mag_far *m, const ms__gtree *t, const double *pos
                            const int *group, const double *moment, double *H, double *G,
                            char *msg);
 
+/* on != 0: a node whose particles are fewer than a multipole evaluation
+ * costs in dipole pairs (fixed operation counts) is summed pair by pair,
+ * exactly, instead of by its moments. Off at creation. */
+void ms__mag_far_set_cheaper(ms__mag_far *m, int on);
+
 /* (target, node) multipole evaluations and exact pairs of the last call. */
 void ms__mag_far_last_counts(const ms__mag_far *m, size_t *multipoles, size_t *pairs);
 

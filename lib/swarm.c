@@ -495,6 +495,11 @@ ms_status ms__swarm_create(const ms_stepper_params *sp, const ms_path_params *wp
     st = ms__fcm_far_create(n, w->radius, w->ncl, fp->level, fp->viscosity, wp->order, wp->theta,
                             &w->far, w->msg);
   if (st == MS_OK) st = ms__mag_far_create(n, w->ncl, wp->order, wp->theta, &w->mfar, w->msg);
+  if (st == MS_OK) {
+    /* moments only where they are cheaper than the pairs they stand for */
+    ms__fcm_far_set_cheaper(w->far, 1);
+    ms__mag_far_set_cheaper(w->mfar, 1);
+  }
   if (st == MS_OK) st = sample(w);
   if (st == MS_OK) commit(w, w->t);
   if (st != MS_OK) {

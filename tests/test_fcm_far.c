@@ -193,19 +193,23 @@ static void exact_sums(const scene *s, ms_fcm_level level, double *out) {
 
 /* Largest error of the far field, each row group relative to its largest
  * exact value over the scene. */
-static double far_error(const scene *s, ms_fcm_level level, int order, double theta,
-                        ms__fcm_far_stats *stats) {
+static double far_error_rule(const scene *s, ms_fcm_level level, int order, double theta,
+                             int cheaper, const double *exact, ms__fcm_far_stats *stats) {
   ms__fcm_far *f;
   ms__gtree *t;
   char msg[MS_MSG_LEN];
   assert_status(ms__fcm_far_create(s->n, s->rad, s->ng, level, 1.0, order, theta, &f, msg), MS_OK);
+  ms__fcm_far_set_cheaper(f, cheaper);
   assert_status(ms__gtree_create(s->n, s->ng, &t), MS_OK);
   assert_status(ms__gtree_build(t, s->pos, s->rad, s->group, s->ng), MS_OK);
   double *v = malloc(3 * s->n * sizeof(double)), *w = malloc(3 * s->n * sizeof(double));
   double *e = malloc(5 * s->n * sizeof(double)), *ex = malloc(11 * s->n * sizeof(double));
   assert_status(ms__fcm_far_eval(f, t, s->pos, s->group, s->F, s->T, s->S, v, w, e, msg), MS_OK);
   if (stats) *stats = ms__fcm_far_last_stats(f);
-  exact_sums(s, level, ex);
+  if (exact)
+    memcpy(ex, exact, 11 * s->n * sizeof(double));
+  else
+    exact_sums(s, level, ex);
   double scale[3] = {0, 0, 0}, err[3] = {0, 0, 0};
   for (size_t i = 0; i < s->n; i++)
     for (int r = 0; r < 11; r++) {
@@ -223,6 +227,12 @@ static double far_error(const scene *s, ms_fcm_level level, int order, double th
   ms__gtree_destroy(t);
   ms__fcm_far_destroy(f);
   return worst;
+}
+
+/* The pure multipole sums (moments wherever they are accepted). */
+static double far_error(const scene *s, ms_fcm_level level, int order, double theta,
+                        ms__fcm_far_stats *stats) {
+  return far_error_rule(s, level, order, theta, 0, NULL, stats);
 }
 
 /* theta = 0: every pair exact, so the unit is the pair sum itself: same
@@ -285,6 +295,85 @@ static void test_theta_convergence(void **state) {
   scene_free(&s);
 }
 
+/* Two particles (radii 1 and 6) at separations either side of the switch
+ * from the exact pair blocks to the point forms (8 combined widths, 5.5
+ * radii of the small one here) and far beyond: the point forms agree with
+ * the blocks to 1e-13 of the value, since the master function's erf and
+ * Gaussian terms they drop are below 1e-15 of it there (a wrong sign or
+ * envelope term would show at the percent level: s^2 / r^2 ~ 1/64). */
+static void test_point_forms(void **state) {
+  (void)state;
+  const double sw = 8.0 * sqrt(1.0 / M_PI + 36.0 / M_PI); /* 8 combined widths */
+  const double dist[4] = {0.99 * sw, 1.01 * sw, 2.0 * sw, 20.0 * sw};
+  for (int lv = 1; lv <= 2; lv++)
+    for (int k = 0; k < 4; k++) {
+      scene s;
+      scene_make(&s, 1, 1.0, 0.0, 3); /* one swimmer's arrays, rewritten below */
+      s.n = 2;
+      s.ng = 2;
+      const double e[3] = {0.48, -0.6, 0.64};
+      for (int c = 0; c < 3; c++) {
+        s.pos[c] = 0.0;
+        s.pos[3 + c] = dist[k] * e[c];
+      }
+      s.rad[0] = 1.0;
+      s.rad[1] = 6.0;
+      s.group[0] = 0;
+      s.group[1] = 1;
+      double err = far_error(&s, (ms_fcm_level)lv, 4, 0.0, NULL);
+      test_note("level %d, r = %.3g combined widths: %.3g\n", lv, dist[k] / sw * 8.0, err);
+      assert_true(err < 1e-13);
+      scene_free(&s);
+    }
+}
+
+/* With the cheaper rule on, a node is summed pair by pair whenever its
+ * particles are fewer than a multipole evaluation costs in pairs (about
+ * 180 at order 8, the torques level; at the full level the pairs are
+ * 1500-flop blocks and a multipole of order 4 costs 2 of them). In 27 swimmers of 16 particles 66a apart the root's
+ * children hold at most 8 swimmers (128 particles): at order 8 (torques)
+ * and order 12 (forces) every node the walk reaches is summed exactly,
+ * so the sums are the pair sums to round-off (1e-13) and no multipole is
+ * evaluated. At order 4 (46 pairs) the nodes of three or more swimmers
+ * still go by their moments at the torques level (at the forces level
+ * none is reached): fewer multipoles than the pure sums, and an
+ * error within the same bound 1.5 theta^(order+1) as they (the nodes that
+ * keep their moments are a subset of theirs, summed the same way). */
+static void test_cheaper_rule(void **state) {
+  (void)state;
+  scene s;
+  scene_make(&s, 3, 66.0, 8.0, 11);
+  const double theta = 0.5;
+  ms__fcm_far_stats st, pure;
+  double *ex = malloc(11 * s.n * sizeof(double));
+  exact_sums(&s, MS_FCM_TORQUES, ex);
+  double e = far_error_rule(&s, MS_FCM_TORQUES, 8, theta, 1, ex, &st);
+  test_note("cheaper, torques, order 8: error %.3g, %zu multipoles\n", e, st.multipoles);
+  assert_true(e < 1e-13);
+  assert_int_equal(st.multipoles, 0);
+  exact_sums(&s, MS_FCM_FORCES, ex);
+  e = far_error_rule(&s, MS_FCM_FORCES, 12, theta, 1, ex, &st);
+  test_note("cheaper, forces, order 12: error %.3g, %zu multipoles\n", e, st.multipoles);
+  assert_true(e < 1e-13);
+  assert_int_equal(st.multipoles, 0);
+  for (int lv = 1; lv <= 3; lv++) {
+    exact_sums(&s, (ms_fcm_level)lv, ex);
+    e = far_error_rule(&s, (ms_fcm_level)lv, 4, theta, 1, ex, &st);
+    double ep = far_error_rule(&s, (ms_fcm_level)lv, 4, theta, 0, ex, &pure);
+    test_note("level %d order 4: cheaper %.3g (%zu multipoles, %zu pairs), pure %.3g (%zu, %zu)\n",
+              lv, e, st.multipoles, st.pairs, ep, pure.multipoles, pure.pairs);
+    if (lv < 3) {
+      assert_true(st.multipoles < pure.multipoles);
+      assert_true(st.pairs > pure.pairs);
+    } else { /* a multipole costs 2 blocks: every node keeps its moments */
+      assert_int_equal(st.multipoles, pure.multipoles);
+    }
+    assert_true(e < 1.5 * pow(theta, 5));
+  }
+  free(ex);
+  scene_free(&s);
+}
+
 /* The tree: every group in one leaf, the node balls hold their particles,
  * and the children partition their parent's groups. */
 static void test_tree(void **state) {
@@ -337,6 +426,8 @@ int main(void) {
       cmocka_unit_test(test_exact_when_closed),
       cmocka_unit_test(test_order_convergence),
       cmocka_unit_test(test_theta_convergence),
+      cmocka_unit_test(test_point_forms),
+      cmocka_unit_test(test_cheaper_rule),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

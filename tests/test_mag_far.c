@@ -9,18 +9,25 @@
 #include <string.h>
 
 /* Builds the tree and evaluates. */
-static void far_field(const scene *s, const int *group, size_t ng, int order, double theta,
-                      const double *mom, double *H, double *G, size_t *nmul) {
+static void far_field_rule(const scene *s, const int *group, size_t ng, int order, double theta,
+                           int cheaper, const double *mom, double *H, double *G, size_t *nmul) {
   ms__mag_far *m;
   ms__gtree *t;
   char msg[MS_MSG_LEN];
   assert_status(ms__mag_far_create(s->n, ng, order, theta, &m, msg), MS_OK);
+  ms__mag_far_set_cheaper(m, cheaper);
   assert_status(ms__gtree_create(s->n, ng, &t), MS_OK);
   assert_status(ms__gtree_build(t, s->pos, s->rad, group, ng), MS_OK);
   assert_status(ms__mag_far_eval(m, t, s->pos, group, mom, H, G, msg), MS_OK);
   if (nmul) ms__mag_far_last_counts(m, nmul, NULL);
   ms__gtree_destroy(t);
   ms__mag_far_destroy(m);
+}
+
+/* The pure multipole sums (moments wherever they are accepted). */
+static void far_field(const scene *s, const int *group, size_t ng, int order, double theta,
+                      const double *mom, double *H, double *G, size_t *nmul) {
+  far_field_rule(s, group, ng, order, theta, 0, mom, H, G, nmul);
 }
 
 /* Every particle its own group, theta = 0: the field at each bead is the
@@ -166,11 +173,60 @@ static void test_convergence(void **state) {
   scene_free(&s);
 }
 
+/* The cheaper rule: a node of fewer particles than a multipole costs in
+ * dipole pairs (about 120 at order 8, 25 at order 3) is summed pair by
+ * pair. In 27 swimmers 66a apart no node of more than 8 swimmers (128
+ * particles) is ever accepted, so at order 8 every sum is exact (the pair
+ * sums to round-off, 1e-13 of the largest value, no multipole); at order 3
+ * the nodes of two or more swimmers keep their moments: fewer multipoles
+ * than the pure sums and the same bound as theirs (test_convergence). */
+static void test_cheaper_rule(void **state) {
+  (void)state;
+  scene s;
+  scene_make(&s, 3, 66.0, 8.0, 19);
+  double *mom = malloc(3 * s.n * sizeof(double));
+  for (size_t k = 0; k < 3 * s.n; k++) mom[k] = s.rad[k / 3] == 1.0 ? s.F[k] : 0.0;
+  double *H0 = malloc(3 * s.n * sizeof(double)), *G0 = malloc(9 * s.n * sizeof(double));
+  double *H = malloc(3 * s.n * sizeof(double)), *G = malloc(9 * s.n * sizeof(double));
+  far_field(&s, s.group, s.ng, 0, 0.0, mom, H0, G0, NULL);
+  double hs = 0, gs = 0;
+  for (size_t k = 0; k < 3 * s.n; k++) hs = fmax(hs, fabs(H0[k]));
+  for (size_t k = 0; k < 9 * s.n; k++) gs = fmax(gs, fabs(G0[k]));
+  const double theta = 0.5;
+  const int orders[2] = {8, 3};
+  for (int o = 0; o < 2; o++) {
+    const int order = orders[o];
+    size_t nmul, pure;
+    far_field(&s, s.group, s.ng, order, theta, mom, H, G, &pure);
+    far_field_rule(&s, s.group, s.ng, order, theta, 1, mom, H, G, &nmul);
+    double e = 0, eg = 0;
+    for (size_t k = 0; k < 3 * s.n; k++) e = fmax(e, fabs(H[k] - H0[k]) / hs);
+    for (size_t k = 0; k < 9 * s.n; k++) eg = fmax(eg, fabs(G[k] - G0[k]) / gs);
+    test_note("cheaper, order %d: error %.3g in H, %.3g in G (%zu multipoles, pure %zu)\n", order,
+              e, eg, nmul, pure);
+    if (order == 8) {
+      assert_int_equal(nmul, 0);
+      assert_true(e < 1e-13 && eg < 1e-13);
+    } else {
+      assert_true(nmul > 0 && nmul < pure);
+      assert_true(e < (order + 2) * pow(theta, order + 1));
+      assert_true(eg < (order + 2) * (order + 3) / 2.0 * pow(theta, order + 1));
+    }
+  }
+  free(mom);
+  free(H0);
+  free(G0);
+  free(H);
+  free(G);
+  scene_free(&s);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_matches_global_solve),
       cmocka_unit_test(test_gradient),
       cmocka_unit_test(test_convergence),
+      cmocka_unit_test(test_cheaper_rule),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
