@@ -30,7 +30,7 @@ static double peak_mb(void) {
 
 int main(int argc, char **argv) {
   int S = 8, path = MS_PATH_AUTO, level = MS_FCM_TORQUES, seed = 1;
-  double periods = 1.0, spacing = 1.5;
+  double periods = 1.0, spacing = 1.5, warmup = 0.0;
   static const ex_choice paths[] = {{"auto", MS_PATH_AUTO}, {"dense", MS_PATH_DENSE},
                                     {"clusters", MS_PATH_CLUSTERS}, {NULL, 0}};
   static const ex_choice levels[] = {{"forces", MS_FCM_FORCES}, {"torques", MS_FCM_TORQUES},
@@ -39,7 +39,10 @@ int main(int argc, char **argv) {
       {"swimmers", EX_INT, &S, .help = "swimmers S", .min = 1, .bounds = EX_GE_MIN},
       {"path", EX_CHOICE, &path, .help = "stepping path", .choices = paths, .deflt = "auto"},
       {"level", EX_CHOICE, &level, .help = "FCM level", .choices = levels, .deflt = "torques"},
-      {"periods", EX_DOUBLE, &periods, .help = "field periods to run", EX_POSITIVE},
+      {"periods", EX_DOUBLE, &periods, .help = "field periods to run (timed)", EX_POSITIVE},
+      {"warmup", EX_DOUBLE, &warmup,
+       .help = "field periods run first, untimed (past the start's initial layer)", .min = 0,
+       .bounds = EX_GE_MIN},
       {"spacing", EX_DOUBLE, &spacing, .help = "lattice spacing in filament lengths", EX_POSITIVE},
       {"seed", EX_INT, &seed, .help = "seed of the jitter", .min = 1, .bounds = EX_GE_MIN},
       EX_OPT_END};
@@ -97,8 +100,19 @@ int main(int argc, char **argv) {
     return 1;
   }
   const double T = ms_field_period(field);
+  ms_path_profile prof0 = {0};
+  ms_profile cprof0 = {0};
+  uint64_t steps0 = 0, rhs0 = 0, rej0 = 0;
+  if (warmup > 0) {
+    st = ms_stepper_advance(s, warmup * T);
+    steps0 = ms_stepper_steps(s);
+    rhs0 = ms_stepper_rhs_evals(s);
+    rej0 = ms_stepper_rejected_steps(s);
+    if (ms_stepper_get_path_profile(s, &prof0) != MS_OK) prof0 = (ms_path_profile){0};
+    ms_stepper_get_profile(s, &cprof0);
+  }
   c0 = ex_cpu();
-  st = ms_stepper_advance(s, periods * T);
+  if (st == MS_OK) st = ms_stepper_advance(s, (warmup + periods) * T);
   const double run = ex_cpu() - c0;
   if (st != MS_OK) {
     fprintf(stderr, "bench_swarm: advance: %s\n", ms_stepper_last_error(s));
@@ -107,26 +121,30 @@ int main(int argc, char **argv) {
   printf("swimmers = %d\nparticles = %zu\nlevel = %s\npath = %s\nclusters = %zu\n", S,
          ms_stepper_n_particles(s), levels[level - 1].name,
          ms_stepper_get_path(s) == MS_PATH_DENSE ? "dense" : "clusters", ms_stepper_n_clusters(s));
+  printf("warmup_periods = %g\n", warmup);
   printf("periods = %g\ncreate_cpu_s = %.3f\ncpu_s_per_period = %.3f\n", periods, create_s,
          run / periods);
   printf("cpu_s_per_swimmer_period = %.4f\n", run / periods / S);
   printf("peak_mb = %.1f\nestimate_mb = %.1f\n", peak_mb(), ms_stepper_memory_estimate(s) / 1048576.0);
   printf("steps = %llu\nrhs_evals = %llu\nrejected = %llu\n",
-         (unsigned long long)ms_stepper_steps(s), (unsigned long long)ms_stepper_rhs_evals(s),
-         (unsigned long long)ms_stepper_rejected_steps(s));
+         (unsigned long long)(ms_stepper_steps(s) - steps0),
+         (unsigned long long)(ms_stepper_rhs_evals(s) - rhs0),
+         (unsigned long long)(ms_stepper_rejected_steps(s) - rej0));
   ms_profile prof;
   ms_stepper_get_profile(s, &prof);
   printf("profile_magnetics_s = %.3f\nprofile_links_s = %.3f\nprofile_mobility_s = %.3f\n"
          "profile_jacobian_s = %.3f\nprofile_linear_algebra_s = %.3f\nprofile_checks_s = %.3f\n"
          "profile_total_s = %.3f\n",
-         prof.magnetics, prof.links, prof.mobility, prof.jacobian, prof.linear_algebra, prof.checks,
-         prof.total);
+         prof.magnetics - cprof0.magnetics, prof.links - cprof0.links,
+         prof.mobility - cprof0.mobility, prof.jacobian - cprof0.jacobian,
+         prof.linear_algebra - cprof0.linear_algebra, prof.checks - cprof0.checks,
+         prof.total - cprof0.total);
   ms_path_profile pprof;
   if (ms_stepper_get_path_profile(s, &pprof) == MS_OK)
     printf("path_clusters_s = %.3f\npath_sample_s = %.3f\npath_far_s = %.3f\npath_other_s = %.3f\n"
            "couplings = %llu\n",
-           pprof.clusters, pprof.sample, pprof.far, pprof.other,
-           (unsigned long long)pprof.couplings);
+           pprof.clusters - prof0.clusters, pprof.sample - prof0.sample, pprof.far - prof0.far,
+           pprof.other - prof0.other, (unsigned long long)(pprof.couplings - prof0.couplings));
   ms_stepper_destroy(s);
   ms_fluid_destroy(fluid);
   for (int k = 0; k < S; k++) ms_swimmer_destroy(sw[k]);
