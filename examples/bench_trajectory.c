@@ -49,7 +49,9 @@ static void config(ex_config *c) {
 }
 
 /* the variants that record */
-static int w_of(int var) { return var == FILES || var == FIELDS; }
+static int w_of(int var) {
+  return var == FILES || var == FIELDS;
+}
 
 static int run(int var, int periods, int frames, const char *dir, result *r) {
   ex_config c;
@@ -147,12 +149,10 @@ int main(int argc, char **argv) {
   int periods = 1, rounds = 3, frames = 20, cost_frames = 200;
   const char *dir = NULL;
   const ex_opt opts[] = {
-      {"periods", EX_INT, &periods, .help = "field periods per run", .min = 1,
-       .bounds = EX_GE_MIN},
+      {"periods", EX_INT, &periods, .help = "field periods per run", .min = 1, .bounds = EX_GE_MIN},
       {"rounds", EX_INT, &rounds, .help = "rounds of the three variants", .min = 1,
        .bounds = EX_GE_MIN},
-      {"frames", EX_INT, &frames, .help = "frames per field period", .min = 1,
-       .bounds = EX_GE_MIN},
+      {"frames", EX_INT, &frames, .help = "frames per field period", .min = 1, .bounds = EX_GE_MIN},
       {"tol", EX_DOUBLE, &step_tol, .help = "adaptive step tolerance; 0: fixed steps of T/1000",
        .min = 0, .bounds = EX_GE_MIN, .deflt = "the library's default"},
       {"cost-frames", EX_INT, &cost_frames, .help = "frames written per round to time a frame",
@@ -160,8 +160,8 @@ int main(int argc, char **argv) {
       {"dir", EX_STRING, &dir, .arg = "DIR", .help = "directory for the files",
        .deflt = "a fresh one under TMPDIR, removed"},
       EX_OPT_END};
-  const ex_cli cli = {"bench_trajectory",
-                      "Cost of recording a trajectory at fixed output times.", opts, NULL};
+  const ex_cli cli = {"bench_trajectory", "Cost of recording a trajectory at fixed output times.",
+                      opts, NULL};
   int pr = ex_cli_parse(&cli, argc, argv);
   if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   char tmpl[512];
@@ -203,20 +203,24 @@ int main(int argc, char **argv) {
   /* the writer's cost per frame, alternated like the runs; the share is
    * that of the frames of one period (frames + 1 with frame 0) in the
    * fastest plain period */
-  double cost[NVAR] = {0, 0, INFINITY, INFINITY}, cost_xyz = INFINITY, cost_vtp = INFINITY;
+  double cost[NVAR] = {0, 0, INFINITY, INFINITY}, cost_xyz = INFINITY, cost_vtp = INFINITY,
+         cost_ascii = INFINITY;
+  const unsigned ascii = MS_TRAJ_VTP | MS_TRAJ_VTP_ASCII;
   for (int k = 0; k < rounds; k++) {
-    for (int j = 0; j < 4; j++) {
-      const int v = (j + k) % 4 == 1 ? FIELDS : FILES;
-      const unsigned f = (j + k) % 4 == 2 ? MS_TRAJ_XYZ
-                         : (j + k) % 4 == 3 ? MS_TRAJ_VTP
-                                            : MS_TRAJ_XYZ | MS_TRAJ_VTP;
+    for (int j = 0; j < 5; j++) {
+      const int c = (j + k) % 5, v = c == 1 ? FIELDS : FILES;
+      const unsigned f = c == 2   ? MS_TRAJ_XYZ
+                         : c == 3 ? MS_TRAJ_VTP
+                         : c == 4 ? ascii
+                                  : MS_TRAJ_XYZ | MS_TRAJ_VTP;
       double pf;
       if (frame_cost(v, f, cost_frames, dir, &pf)) return 1;
-      double *best_pf = f == MS_TRAJ_XYZ ? &cost_xyz : f == MS_TRAJ_VTP ? &cost_vtp : &cost[v];
+      double *best_pf = c == 2 ? &cost_xyz : c == 3 ? &cost_vtp : c == 4 ? &cost_ascii : &cost[v];
       if (pf < *best_pf) *best_pf = pf;
     }
   }
-  printf("frame_cpu: xyz alone = %.1f us vtp alone = %.1f us\n", 1e6 * cost_xyz, 1e6 * cost_vtp);
+  printf("frame_cpu: xyz alone = %.1f us vtp alone = %.1f us vtp ascii alone = %.1f us\n",
+         1e6 * cost_xyz, 1e6 * cost_vtp, 1e6 * cost_ascii);
   for (int v = 0; v < NVAR; v++) {
     printf("%s: best_cpu = %.3f s ratio = %.4f", var_name[v], best[v].cpu,
            best[v].cpu / best[PLAIN].cpu);

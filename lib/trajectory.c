@@ -24,12 +24,16 @@ ms_status ms_trajectory_params_default(ms_trajectory_params *p) {
 }
 
 static ms_status check_params(const ms_trajectory_params *p, char *msg) {
-  const unsigned all_formats = MS_TRAJ_XYZ | MS_TRAJ_VTP;
+  const unsigned all_formats = MS_TRAJ_XYZ | MS_TRAJ_VTP | MS_TRAJ_VTP_ASCII;
   const unsigned all_fields = MS_TRAJ_MOMENTS | MS_TRAJ_FORCES | MS_TRAJ_VELOCITIES;
-  if (p->formats == 0 || (p->formats & ~all_formats))
+  if ((p->formats & (MS_TRAJ_XYZ | MS_TRAJ_VTP)) == 0 || (p->formats & ~all_formats))
     return ms__fail(msg, MS_ERR_INVALID,
                     "trajectory formats = %u must be a nonzero combination of MS_TRAJ_XYZ (1) "
-                    "and MS_TRAJ_VTP (2)",
+                    "and MS_TRAJ_VTP (2), with MS_TRAJ_VTP_ASCII (4)",
+                    p->formats);
+  if ((p->formats & MS_TRAJ_VTP_ASCII) && !(p->formats & MS_TRAJ_VTP))
+    return ms__fail(msg, MS_ERR_INVALID,
+                    "trajectory formats = %u: MS_TRAJ_VTP_ASCII (4) needs MS_TRAJ_VTP (2)",
                     p->formats);
   if (p->fields & ~all_fields)
     return ms__fail(msg, MS_ERR_INVALID,
@@ -40,8 +44,7 @@ static ms_status check_params(const ms_trajectory_params *p, char *msg) {
     return ms__fail(msg, MS_ERR_NONFINITE, "trajectory interval is not finite");
   if (!(p->interval > 0))
     return ms__fail(msg, MS_ERR_INVALID,
-                    "trajectory interval = %g must be > 0 (the time between frames)",
-                    p->interval);
+                    "trajectory interval = %g must be > 0 (the time between frames)", p->interval);
   return MS_OK;
 }
 
@@ -57,8 +60,8 @@ void ms_trajectory_destroy(ms_trajectory *w) {
   if (!w) return;
   if (w->xyz) fclose(w->xyz);
   if (w->pvd) fclose(w->pvd);
-  double *bufs[] = {w->pos, w->axes, w->moment, w->f_mag, w->f_elas, w->f_hydro,
-                    w->vel, w->rot, w->torque};
+  double *bufs[] = {w->pos,     w->axes, w->moment, w->f_mag, w->f_elas,
+                    w->f_hydro, w->vel,  w->rot,    w->torque};
   for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++) free(bufs[i]);
   free(w->swimmer);
   free(w->index);
@@ -66,7 +69,6 @@ void ms_trajectory_destroy(ms_trajectory *w) {
   free(w->link_i);
   free(w->link_j);
   free(w->name);
-  free(w->name_part);
   free(w->base_xml);
   free(w->text);
   free(w);
@@ -136,8 +138,8 @@ static ms_status gather(ms_trajectory *w) {
     double len_err;
     memset(w->f_elas, 0, 3 * w->np * sizeof(double));
     memset(w->torque, 0, 3 * w->np * sizeof(double));
-    ms__elastica_forces(s->scene.sc.nlinks, s->scene.sc.links, s->scene.penalty, s->st.pos, s->st.axes,
-                        s->scene.sc.radius, w->f_elas, w->torque, &len_err);
+    ms__elastica_forces(s->scene.sc.nlinks, s->scene.sc.links, s->scene.penalty, s->st.pos,
+                        s->st.axes, s->scene.sc.radius, w->f_elas, w->torque, &len_err);
     for (size_t i = 0; i < 3 * w->np; i++) w->f_hydro[i] = 0.0 - w->f_hydro[i]; /* no -0 */
   }
   return MS_OK;
@@ -163,9 +165,8 @@ static ms_status write_frame(ms_trajectory *w) {
   return MS_OK;
 }
 
-ms_status ms_trajectory_create(const ms_trajectory_params *p, ms_stepper *stepper,
-                               const char *path, ms_trajectory **out, char *msg,
-                               size_t msglen) {
+ms_status ms_trajectory_create(const ms_trajectory_params *p, ms_stepper *stepper, const char *path,
+                               ms_trajectory **out, char *msg, size_t msglen) {
   char buf[MS_MSG_LEN] = "";
   if (out) *out = NULL;
   if (!p || !stepper || !path || !out) {
@@ -218,12 +219,11 @@ ms_status ms_trajectory_create(const ms_trajectory_params *p, ms_stepper *steppe
   w->link_j = malloc((w->nlinks ? w->nlinks : 1) * sizeof(size_t));
   w->prefix_len = plen;
   w->name = malloc(plen + MS_TRAJ_SUFFIX_MAX);
-  w->name_part = malloc(plen + MS_TRAJ_SUFFIX_MAX);
   w->base_xml = xml_base(path, plen);
   w->text_cap = ms__traj_text_bound(np, w->nlinks);
   w->text = malloc(w->text_cap);
   if (!w->text) fail = 1;
-  if (fail || !w->swimmer || !w->index || !w->sphere || !w->link_i || !w->link_j || !w->name || !w->name_part ||
+  if (fail || !w->swimmer || !w->index || !w->sphere || !w->link_i || !w->link_j || !w->name ||
       !w->base_xml) {
     ms_trajectory_destroy(w);
     ms__copy_msg(msg, msglen, "trajectory: out of memory");
@@ -231,8 +231,6 @@ ms_status ms_trajectory_create(const ms_trajectory_params *p, ms_stepper *steppe
   }
   memcpy(w->name, path, plen);
   w->name[plen] = '\0';
-  memcpy(w->name_part, path, plen);
-  w->name_part[plen] = '\0';
   const ms__scene *sc = &stepper->scene.sc;
   for (size_t k = 0; k < sc->nswim; k++)
     for (size_t i = sc->first[k]; i < sc->first[k + 1]; i++) {
@@ -301,12 +299,13 @@ ms_status ms_trajectory_advance(ms_trajectory *w, double t_end) {
   double now = ms_stepper_time(s);
   ms_status st = ms_stepper_advance(s, t_end > now ? t_end : now);
   if (st != MS_OK)
-    return ms__fail(w->msg, st, "stepping to t_end = %.17g: %s", t_end,
-                    ms_stepper_last_error(s));
+    return ms__fail(w->msg, st, "stepping to t_end = %.17g: %s", t_end, ms_stepper_last_error(s));
   return MS_OK;
 }
 
-uint64_t ms_trajectory_frames(const ms_trajectory *w) { return w ? w->frames : 0; }
+uint64_t ms_trajectory_frames(const ms_trajectory *w) {
+  return w ? w->frames : 0;
+}
 
 double ms_trajectory_next_time(const ms_trajectory *w) {
   return w ? w->t0 + (double)w->k_next * w->p.interval : NAN;

@@ -37,7 +37,6 @@ struct ms_trajectory {
   double *torque;               /* 3np scratch */
   /* file names: the prefix and room for the longest suffix */
   char *name;      /* prefix + suffix, rewritten per file */
-  char *name_part; /* the same, for a frame's temporary file */
   size_t prefix_len;
   char *base_xml;  /* the prefix's last component, escaped for an XML attribute */
   /* a frame's text is composed here, then written with one call */
@@ -75,7 +74,7 @@ void ms__traj_int(ms_trajectory *w, char lead, int64_t v);
 ms_status ms__traj_put_text(ms_trajectory *w, FILE *f, long off, const char *name);
 
 /* The longest suffix appended to the prefix: "_" + a 64-bit frame number
- * (20 digits) + ".vtp.part". */
+ * (20 digits) + ".vtp", with room. */
 #define MS_TRAJ_SUFFIX_MAX 32
 
 /* Writes the name prefix + suffix into w->name and returns it. */

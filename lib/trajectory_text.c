@@ -80,17 +80,26 @@ void ms__traj_int(ms_trajectory *w, char lead, int64_t v) {
 }
 
 ms_status ms__traj_put_text(ms_trajectory *w, FILE *f, long off, const char *name) {
-  size_t len = w->text_len;
-  int over = w->text_over;
+  size_t len = w->text_len, done = 0;
+  int over = w->text_over, err = 0;
   w->text_len = 0;
   w->text_over = 0;
   if (over)
     return ms__fail(w->msg, MS_ERR_IO, "cannot write %s: the frame outgrew its buffer", name);
-  errno = 0;
-  if (fseek(f, off, SEEK_SET) == 0 && fwrite(w->text, 1, len, f) == len && fflush(f) == 0)
-    return MS_OK;
-  int err = errno ? errno : EIO;
-  clearerr(f);
-  if (ftruncate(fileno(f), off) == 0) fseek(f, off, SEEK_SET);
+  /* pwrite on the unbuffered stream's descriptor: one system call where
+   * fseek + fwrite made two; stdio's own position is never used */
+  const int fd = fileno(f);
+  while (done < len && !err) {
+    const ssize_t r = pwrite(fd, w->text + done, len - done, (off_t)off + (off_t)done);
+    if (r > 0)
+      done += (size_t)r;
+    else if (r < 0 && errno != EINTR)
+      err = errno;
+    else if (r == 0)
+      err = EIO;
+  }
+  if (!err) return MS_OK;
+  const int cut = ftruncate(fd, off); /* the message names the write's error */
+  (void)cut;
   return ms__fail(w->msg, MS_ERR_IO, "cannot write %s: %s", name, strerror(err));
 }

@@ -29,8 +29,7 @@ ms_status ms__traj_xyz_frame(ms_trajectory *w) {
   char num[3][MS__G17_LEN]; /* numbers through ms__g17: '.' in every locale */
   if (w->periodic) {
     for (int k = 0; k < 3; k++) ms__g17(w->box[k], num[k]);
-    ms__traj_printf(w, "Lattice=\"%s 0 0 0 %s 0 0 0 %s\" pbc=\"T T T\" ", num[0], num[1],
-                    num[2]);
+    ms__traj_printf(w, "Lattice=\"%s 0 0 0 %s 0 0 0 %s\" pbc=\"T T T\" ", num[0], num[1], num[2]);
   }
   ms__g17(w->t, num[0]);
   ms__traj_printf(w,
@@ -50,7 +49,8 @@ ms_status ms__traj_xyz_frame(ms_trajectory *w) {
     for (size_t k = 0; k < nextra; k++) put_vec(w, extra[k].data + 3 * i);
     ms__traj_put(w, "\n", 1);
   }
+  const long len = (long)w->text_len;
   ms_status st = ms__traj_put_text(w, w->xyz, w->xyz_end, ms__traj_name(w, ".xyz"));
-  if (st == MS_OK) w->xyz_end = ftell(w->xyz);
+  if (st == MS_OK) w->xyz_end += len;
   return st;
 }

@@ -151,8 +151,16 @@ static void test_params(void **state) {
   p.formats = 0;
   assert_status(ms_trajectory_params_check(&p, msg, sizeof msg), MS_ERR_INVALID);
   assert_non_null(strstr(msg, "formats"));
-  p.formats = 4;
+  p.formats = 8;
   assert_status(ms_trajectory_params_check(&p, msg, sizeof msg), MS_ERR_INVALID);
+  /* the ASCII encoding alone, or with XYZ only, is no VTP */
+  p.formats = MS_TRAJ_VTP_ASCII;
+  assert_status(ms_trajectory_params_check(&p, msg, sizeof msg), MS_ERR_INVALID);
+  p.formats = MS_TRAJ_XYZ | MS_TRAJ_VTP_ASCII;
+  assert_status(ms_trajectory_params_check(&p, msg, sizeof msg), MS_ERR_INVALID);
+  assert_non_null(strstr(msg, "MS_TRAJ_VTP_ASCII (4) needs MS_TRAJ_VTP (2)"));
+  p.formats = MS_TRAJ_VTP | MS_TRAJ_VTP_ASCII;
+  assert_status(ms_trajectory_params_check(&p, msg, sizeof msg), MS_OK);
   p.formats = MS_TRAJ_XYZ;
   p.fields = 8;
   assert_status(ms_trajectory_params_check(&p, msg, sizeof msg), MS_ERR_INVALID);
@@ -302,7 +310,8 @@ static void test_does_not_perturb(void **state) {
   ms_trajectory *w;
   assert_status(ms_trajectory_create(&p, a.st, path, &w, NULL, 0), MS_OK);
   assert_status(ms_trajectory_advance(w, 0.625 + 10 * p.interval), MS_OK);
-  for (int k = 1; k <= 10; k++) assert_status(ms_stepper_advance(b.st, 0.625 + k * p.interval), MS_OK);
+  for (int k = 1; k <= 10; k++)
+    assert_status(ms_stepper_advance(b.st, 0.625 + k * p.interval), MS_OK);
   assert_int_equal(ms_stepper_steps(a.st), ms_stepper_steps(b.st));
   double *pa = malloc(12 * a.np * sizeof(double)), *pb = malloc(12 * a.np * sizeof(double));
   ms_swimmer_get_positions(a.sw, pa, 3 * a.np);
@@ -371,7 +380,8 @@ static void test_failed_run_leaves_whole_files(void **state) {
 }
 
 /* I/O failures part-way: a file-size limit cuts an XYZ frame short (the
- * partial frame is removed again), and a directory that vanishes makes
+ * partial frame is removed again) and a .vtp short (the partial file is
+ * removed, the .pvd does not name it), and a directory that vanishes makes
  * the next .vtp impossible (the .pvd keeps its earlier frames, whole). */
 static void test_io_failure_mid_run(void **state) {
   (void)state;
@@ -411,6 +421,32 @@ static void test_io_failure_mid_run(void **state) {
   /* the limit gone, the same frame goes through */
   assert_status(ms_trajectory_write(w), MS_OK);
   assert_int_equal(ms_trajectory_frames(w), 4);
+  ms_trajectory_destroy(w);
+
+  /* a .vtp cut short: the limit at half of the first frame's file, which
+   * the .pvd (a few hundred bytes) stays below */
+  p.formats = MS_TRAJ_VTP;
+  snprintf(path, sizeof path, "%s/c", dir);
+  assert_status(ms_trajectory_create(&p, s.st, path, &w, msg, sizeof msg), MS_OK);
+  assert_status(ms_trajectory_advance(w, ms_trajectory_next_time(w)), MS_OK);
+  snprintf(path, sizeof path, "%s/c_000001.vtp", dir);
+  t = read_file(path, &len);
+  free(t);
+  lim.rlim_cur = (rlim_t)len / 2;
+  prev = signal(SIGXFSZ, SIG_IGN);
+  assert_int_equal(setrlimit(RLIMIT_FSIZE, &lim), 0);
+  st = ms_trajectory_advance(w, ms_trajectory_next_time(w));
+  setrlimit(RLIMIT_FSIZE, &old);
+  signal(SIGXFSZ, prev);
+  assert_status(st, MS_ERR_IO);
+  snprintf(path, sizeof path, "%s/c_000002.vtp", dir);
+  assert_non_null(strstr(ms_trajectory_last_error(w), path));
+  assert_int_equal(access(path, F_OK), -1);
+  assert_int_equal(ms_trajectory_frames(w), 2);
+  snprintf(path, sizeof path, "%s/c.pvd", dir);
+  assert_pvd(path, 2);
+  assert_status(ms_trajectory_write(w), MS_OK);
+  assert_pvd(path, 3);
   ms_trajectory_destroy(w);
 
   p.formats = MS_TRAJ_XYZ | MS_TRAJ_VTP;

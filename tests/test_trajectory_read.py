@@ -2,9 +2,10 @@
 that share no code with the library: ASE's extended XYZ reader, VTK's
 vtkXMLPolyDataReader, and the .pvd parsed as XML. Every frame is compared
 with the state the writer program took from memory through the public
-getters. Numbers are printed with 17 significant digits, so positions, axes,
-radii, times, moments, velocities and the hydrodynamic force (minus the
-evaluated total force) must come back bit for bit.
+getters. Numbers are printed with 17 significant digits or stored as raw
+doubles, so positions, axes, radii, times, moments, velocities and the
+hydrodynamic force (minus the evaluated total force) must come back bit for
+bit.
 
 Usage: test_trajectory_read.py PATH/TO/test_trajectory_write [periodic|no-periodic]
 (no-periodic: the library was built without the periodic backend)
@@ -154,6 +155,21 @@ class Trajectories(unittest.TestCase):
     def test_free_vtk(self):
         self.check_vtk("free", ["moment", "f_mag", "f_elas", "f_hydro", "velo", "omega"])
 
+    def test_ascii_vtk(self):
+        """MS_TRAJ_VTP_ASCII: the same values from ASCII arrays, which the
+        default's raw appended block does not use, and the reverse."""
+        fields = ["moment", "f_mag", "f_elas", "f_hydro", "velo", "omega"]
+        self.check_vtk("ascii", fields)
+        with open(os.path.join(DIR, "ascii_000001.vtp"), "rb") as f:
+            text = f.read()
+        self.assertNotIn(b"AppendedData", text)
+        self.assertNotIn(b'format="appended"', text)
+        with open(os.path.join(DIR, "free_000001.vtp"), "rb") as f:
+            raw = f.read()
+        self.assertIn(b'<AppendedData encoding="raw">', raw)
+        self.assertEqual(raw.count(b'format="ascii"'), 1)  # the TimeValue only
+        self.assertLess(len(raw), len(text))
+
     def test_frames_at_output_times(self):
         """Frames fall on t0 + k T / 20 as the library computes them."""
         ref = reference("free")
@@ -175,8 +191,9 @@ class Trajectories(unittest.TestCase):
         self.assertEqual(len(reference("failed")), frames)
         self.check_xyz("failed", ["moment"])
         self.check_vtk("failed", ["moment"])
-        leftovers = [f for f in os.listdir(DIR) if f.endswith(".part")]
-        self.assertEqual(leftovers, [])
+        # no file beyond the frames the index names
+        vtps = sorted(f for f in os.listdir(DIR) if f.startswith("failed_"))
+        self.assertEqual(vtps, [f"failed_{k:06d}.vtp" for k in range(frames)])
 
 
 def main():

@@ -22,13 +22,13 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-#define CHECK(call)                                                                   \
-  do {                                                                                \
-    ms_status st_ = (call);                                                           \
-    if (st_ != MS_OK) {                                                               \
+#define CHECK(call)                                                                       \
+  do {                                                                                    \
+    ms_status st_ = (call);                                                               \
+    if (st_ != MS_OK) {                                                                   \
       fprintf(stderr, "%s:%d: %s: %s\n", __FILE__, __LINE__, #call, ms_status_name(st_)); \
-      exit(1);                                                                        \
-    }                                                                                 \
+      exit(1);                                                                            \
+    }                                                                                     \
   } while (0)
 
 typedef struct scene {
@@ -107,9 +107,9 @@ static void scene_free(scene *s) {
 static void dump(const scene *s, FILE *ref) {
   size_t n = s->np;
   double *buf = calloc(31 * n + 1, sizeof(double));
-  double *pos = buf + 1, *axes = pos + 3 * n, *rad = axes + 9 * n, *swi = rad + n,
-         *idx = swi + n, *kind = idx + n, *force = kind + n, *mom = force + 3 * n,
-         *vel = mom + 3 * n, *rot = vel + 3 * n;
+  double *pos = buf + 1, *axes = pos + 3 * n, *rad = axes + 9 * n, *swi = rad + n, *idx = swi + n,
+         *kind = idx + n, *force = kind + n, *mom = force + 3 * n, *vel = mom + 3 * n,
+         *rot = vel + 3 * n;
   buf[0] = ms_stepper_time(s->st);
   size_t i0 = 0;
   for (size_t k = 0; k < s->nswim; k++) {
@@ -134,8 +134,8 @@ static void dump(const scene *s, FILE *ref) {
 
 /* Runs a scene frame by frame to t_end, dumping the state after each frame;
  * returns the status that ended the run. */
-static ms_status run(const char *dir, const char *name, size_t nswim, int periodic,
-                     failing *fail, unsigned fields, double t_end) {
+static ms_status run(const char *dir, const char *name, size_t nswim, int periodic, failing *fail,
+                     unsigned formats, unsigned fields, double t_end) {
   scene s;
   scene_make(&s, nswim, periodic, fail);
   char path[512], refname[600];
@@ -150,6 +150,7 @@ static ms_status run(const char *dir, const char *name, size_t nswim, int period
   CHECK(ms_trajectory_params_default(&p));
   p.interval = ms_field_period(s.field) / 20;
   p.fields = fields;
+  if (formats) p.formats = formats;
   ms_trajectory *w;
   char msg[256];
   ms_status st = ms_trajectory_create(&p, s.st, path, &w, msg, sizeof msg);
@@ -185,10 +186,13 @@ int main(int argc, char **argv) {
   const double T = 2 * M_PI;
   const unsigned all = MS_TRAJ_MOMENTS | MS_TRAJ_FORCES | MS_TRAJ_VELOCITIES;
   int bad = 0;
-  bad |= run(argv[1], "free", 2, 0, NULL, all, 0.375 + T / 2) != MS_OK;
-  if (periodic) bad |= run(argv[1], "periodic", 1, 1, NULL, 0, 0.375 + T / 5) != MS_OK;
+  bad |= run(argv[1], "free", 2, 0, NULL, 0, all, 0.375 + T / 2) != MS_OK;
+  /* the same scene with the .vtp arrays as ASCII text */
+  const unsigned ascii = MS_TRAJ_XYZ | MS_TRAJ_VTP | MS_TRAJ_VTP_ASCII;
+  bad |= run(argv[1], "ascii", 2, 0, NULL, ascii, all, 0.375 + T / 4) != MS_OK;
+  if (periodic) bad |= run(argv[1], "periodic", 1, 1, NULL, 0, 0, 0.375 + T / 5) != MS_OK;
   /* the field fails between frames 6 and 7 */
   failing f = {0.375 + 6.5 * T / 20};
-  bad |= run(argv[1], "failed", 1, 0, &f, MS_TRAJ_MOMENTS, 0.375 + T / 2) != MS_ERR_CALLBACK;
+  bad |= run(argv[1], "failed", 1, 0, &f, 0, MS_TRAJ_MOMENTS, 0.375 + T / 2) != MS_ERR_CALLBACK;
   return bad;
 }

@@ -22,14 +22,15 @@
  * - MS_TRAJ_XYZ: P.xyz, extended XYZ, one frame after another. The comment
  *   line carries Time=, Properties= and, for a periodic fluid only, Lattice=
  *   and pbc=. Species B is a bead, S the tethered sphere.
- * - MS_TRAJ_VTP: one VTK XML PolyData file P_NNNNNN.vtp per frame (ASCII;
- *   points are the centres, radius and the other fields are point data, the
- *   links are lines) and the time index P.pvd (a VTK Collection) naming them.
+ * - MS_TRAJ_VTP: one VTK XML PolyData file P_NNNNNN.vtp per frame (points
+ *   are the centres, radius and the other fields are point data, the links
+ *   are lines; the time as ASCII field data, the arrays as raw binary in the
+ *   machine's byte order, or ASCII with MS_TRAJ_VTP_ASCII) and the time index
+ *   P.pvd (a VTK Collection) naming them.
  *
  * After every frame the files are complete and flushed: a run that stops or
  * fails part-way leaves valid files holding every frame written so far.
- * A frame allocates nothing beyond what the C library's fopen() needs for
- * the frame's .vtp file; every buffer is sized at ms_trajectory_create().
+ * A frame allocates nothing; every buffer is sized at ms_trajectory_create().
  *
  * The writer borrows the stepper, which must outlive it. One writer per
  * stepper at a time; a writer is used from one thread at a time.
@@ -48,8 +49,11 @@ MS_BEGIN_DECLS
 
 /** The files a writer produces (bit flags; combine with |). */
 typedef enum ms_trajectory_format {
-  MS_TRAJ_XYZ = 1, /**< extended XYZ, P.xyz (OVITO, ASE). */
-  MS_TRAJ_VTP = 2  /**< VTK XML PolyData per frame, P_NNNNNN.vtp, and P.pvd (ParaView). */
+  MS_TRAJ_XYZ = 1,      /**< extended XYZ, P.xyz (OVITO, ASE). */
+  MS_TRAJ_VTP = 2,      /**< VTK XML PolyData per frame, P_NNNNNN.vtp, and P.pvd (ParaView);
+                             the arrays in one raw appended binary block. */
+  MS_TRAJ_VTP_ASCII = 4 /**< with MS_TRAJ_VTP only: the .vtp arrays as ASCII text instead
+                             (readable; about three times the bytes and twice the cost). */
 } ms_trajectory_format;
 
 /** Optional per-particle data (bit flags; combine with |). Each costs one

@@ -15,7 +15,8 @@ from .errors import Status, check
 class Format(enum.IntFlag):
     """The files a writer produces (ms_trajectory_format), combined with |."""
     XYZ = 1  #: extended XYZ, P.xyz
-    VTP = 2  #: VTK XML PolyData per frame, P_NNNNNN.vtp, and P.pvd
+    VTP = 2  #: VTK XML PolyData per frame, P_NNNNNN.vtp, and P.pvd (raw binary arrays)
+    VTP_ASCII = 4  #: with VTP: the .vtp arrays as ASCII text
 
 
 class Fields(enum.IntFlag):

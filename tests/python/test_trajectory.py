@@ -53,3 +53,20 @@ def test_params_and_refusals(small_scene, tmp_path):
     with pytest.raises(ms.MagswimError) as e:
         Trajectory(run, tmp_path / "missing-dir" / "run", interval=1.0)
     assert e.value.status is ms.Status.ERR_IO and "missing-dir" in e.value.message
+
+
+def test_vtp_encoding_by_name(small_scene, tmp_path):
+    """"vtp|vtp_ascii" picks the text arrays; the default is the raw block."""
+    s, f, fl = small_scene
+    T = f.period
+    for formats, marker in (("vtp", b'<AppendedData encoding="raw">'),
+                            ("vtp|vtp_ascii", b'Name="Points" NumberOfComponents="3" format="ascii"')):
+        run = ms.Stepper(s, f, fl)
+        prefix = tmp_path / formats.replace("|", "_")
+        with Trajectory(run, prefix, interval=T / 8, formats=formats) as traj:
+            traj.advance(T / 8)
+        with open(f"{prefix}_000001.vtp", "rb") as fh:
+            assert marker in fh.read()
+    with pytest.raises(ms.MagswimError) as e:
+        Trajectory(ms.Stepper(s, f, fl), tmp_path / "bad", interval=1.0, formats="xyz|vtp_ascii")
+    assert e.value.status is ms.Status.ERR_INVALID and "MS_TRAJ_VTP_ASCII" in e.value.message
