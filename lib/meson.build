@@ -49,22 +49,23 @@ magswim_static_dep = declare_dependency(link_with : libmagswim.get_static_lib(),
   include_directories : [ms_inc, include_directories('.')], sources : version_h,
   dependencies : ms_deps)
 
-# The distributed periodic solver (include/magswim/mpi_fluid.h): libmagswim_mpi,
-# linked by MPI programs beside libmagswim. The shared library carries hidden
-# copies of the internal units it calls (libmagswim.so does not export
-# them); the static archive leaves them to libmagswim.a, which an MPI
-# program links anyway.
+# The distributed solvers (include/magswim/mpi_fluid.h, mpi_stepper.h):
+# libmagswim_mpi, linked by MPI programs beside libmagswim. The shared
+# library carries a private copy of the serial library's units (the
+# stepper's internals are hidden in libmagswim.so): its version script
+# exports ms_mpi_* only and binds the rest inside it. The static archive
+# leaves them to libmagswim.a, which an MPI program links anyway.
 if ms_have_mpi
-  ms_mpi_sources = files('mpi_fluid.c', 'mpi_solve.c')
+  ms_mpi_sources = files('mpi_fluid.c', 'mpi_solve.c', 'mpi_stepper.c')
   ms_mpi_deps = ms_deps + [mpi_dep, fftw_mpi_dep]
-  ms_mpi_internal = libmagswim.get_shared_lib().extract_objects(
-    'internal.c', 'workspace.c', 'spectral_grid.c', 'spectral_spread.c')
+  ms_mpi_map = meson.current_source_dir() / 'mpi.map'
   libmagswim_mpi = shared_library('magswim_mpi', ms_mpi_sources, version_h,
-    objects : ms_mpi_internal,
+    objects : libmagswim.get_shared_lib().extract_all_objects(recursive : true),
     include_directories : ms_inc,
     dependencies : ms_mpi_deps,
-    link_with : libmagswim.get_shared_lib(),
     c_args : ms_c_args,
+    link_args : ['-Wl,--version-script=' + ms_mpi_map],
+    link_depends : files('mpi.map'),
     gnu_symbol_visibility : 'hidden',
     version : meson.project_version(),
     soversion : ms_soversion,

@@ -69,6 +69,9 @@ struct ms__swarm {
   ms__near *near;
   double *Muu, *D, *W, *b; /* full level: the largest cluster's mobility blocks */
   ms_path_profile prof;
+  size_t c0, c1; /* the clusters this process advances (ms__swarm_distribute) */
+  ms__swarm_share_fn share;
+  void *share_ctx;
   char msg[MS_MSG_LEN];
 };
 
@@ -248,7 +251,7 @@ static ms_status sample(ms__swarm *w) {
   gather_positions(w);
   const int full = w->fp.level == MS_FCM_FULL;
   MS__OMP(parallel for schedule(dynamic, 1) if(w->ncl > 1))
-  for (size_t c = 0; c < w->ncl; c++) {
+  for (size_t c = w->c0; c < w->c1; c++) {
     cluster *cl = &w->cl[c];
     ms_evaluation ev = {cl->f, cl->tq, cl->m, NULL, NULL, full ? cl->S9 : NULL};
     cl->status = ms_stepper_evaluate(cl->st, &ev, cl->np);
@@ -256,9 +259,9 @@ static ms_status sample(ms__swarm *w) {
   size_t first_bad = first_failed(w);
   ms_status first_st = first_bad < w->ncl ? w->cl[first_bad].status : MS_OK;
   if (first_st != MS_OK)
-    return ms__fail(w->msg, first_st, "cluster %zu at t = %.17g: %s", first_bad, w->t,
-                    ms_stepper_last_error(w->cl[first_bad].st));
-  for (size_t c = 0; c < w->ncl; c++) {
+    ms__fail(w->msg, first_st, "cluster %zu at t = %.17g: %s", first_bad, w->t,
+             ms_stepper_last_error(w->cl[first_bad].st));
+  for (size_t c = w->c0; c < w->c1 && first_st == MS_OK; c++) {
     const cluster *cl = &w->cl[c];
     for (size_t k = 0; k < cl->np; k++) {
       const size_t i = cl->gidx[k];
@@ -270,6 +273,9 @@ static ms_status sample(ms__swarm *w) {
       if (full) ms__fcm_sym_to5(cl->S9 + 9 * k, w->s5 + 5 * i);
     }
   }
+  double *const arrays[4] = {w->force, w->torque, w->mom, w->s5};
+  if (w->share) first_st = w->share(w->share_ctx, first_st, w->msg, arrays);
+  if (first_st != MS_OK) return first_st;
   double c1 = ms__clock();
   w->prof.sample += c1 - c0;
   ms_status st = ms__gtree_build(w->tree, w->pos, w->radius, w->group, w->ncl);
@@ -469,6 +475,7 @@ ms_status ms__swarm_create(const ms_stepper_params *sp, const ms_path_params *wp
     return st;
   }
   for (size_t i = 0; i < n; i++) w->group[i] = w->label[w->swimmer_of[i]];
+  w->c1 = w->ncl;
   w->min_radius = INFINITY;
   for (size_t i = 0; i < n; i++)
     if (w->radius[i] < w->min_radius) w->min_radius = w->radius[i];
@@ -515,7 +522,7 @@ nomem:
 }
 
 static void restore_all(ms__swarm *w) {
-  for (size_t c = 0; c < w->ncl; c++)
+  for (size_t c = w->c0; c < w->c1; c++)
     ms_stepper_restore(w->cl[c].st, w->cl[c].save, w->cl[c].save_len);
 }
 
@@ -523,22 +530,22 @@ static void restore_all(ms__swarm *w) {
  * them all back. */
 static ms_status advance_clusters(ms__swarm *w, double t_end) {
   double c0 = ms__clock();
-  for (size_t c = 0; c < w->ncl; c++) {
+  for (size_t c = w->c0; c < w->c1; c++) {
     ms_status st = ms_stepper_save(w->cl[c].st, w->cl[c].save, w->cl[c].save_len);
     if (st != MS_OK) return ms__fail(w->msg, st, "cluster %zu: save failed", c);
   }
   double c1 = ms__clock();
   w->prof.other += c1 - c0;
   MS__OMP(parallel for schedule(dynamic, 1) if(w->ncl > 1))
-  for (size_t c = 0; c < w->ncl; c++)
+  for (size_t c = w->c0; c < w->c1; c++)
     w->cl[c].status = ms__stepper_advance_dense(w->cl[c].st, t_end);
   size_t first_bad = first_failed(w);
   ms_status first_st = first_bad < w->ncl ? w->cl[first_bad].status : MS_OK;
-  if (first_st != MS_OK) {
+  if (first_st != MS_OK)
     ms__fail(w->msg, first_st, "cluster %zu: %s", first_bad,
              ms_stepper_last_error(w->cl[first_bad].st));
-    restore_all(w);
-  }
+  if (w->share) first_st = w->share(w->share_ctx, first_st, w->msg, NULL);
+  if (first_st != MS_OK) restore_all(w);
   w->prof.clusters += ms__clock() - c1;
   return first_st;
 }
@@ -764,4 +771,17 @@ void ms__swarm_sync(const ms__swarm *w, ms_stepper *top) {
   st->rejected += w->rejected;
   st->h_next = w->h_next;
   ms__scene_gather(&top->scene, st->pos, st->axes);
+}
+
+void ms__swarm_distribute(ms__swarm *w, size_t c0, size_t c1, ms__swarm_share_fn share, void *ctx) {
+  w->c0 = c0;
+  w->c1 = c1;
+  w->share = share;
+  w->share_ctx = ctx;
+}
+const int *ms__swarm_labels(const ms__swarm *w) {
+  return w->label;
+}
+ms_stepper *ms__swarm_cluster(const ms__swarm *w, size_t c) {
+  return w->cl[c].st;
 }

@@ -54,4 +54,17 @@ ms_status ms__swarm_load(ms__swarm *w, const unsigned char *b, char *msg);
  * profiles summed. */
 void ms__swarm_sync(const ms__swarm *w, ms_stepper *top);
 
+/* Distribution over processes (lib/mpi_stepper.c): this process advances
+ * and evaluates clusters [c0, c1) only. share() is called with this
+ * process's status and message (agreed ones are returned, the message in
+ * msg) after the clusters' advance (sample NULL: it then brings the other
+ * clusters' swimmers to their positions) and after their evaluation
+ * (sample: the scene's force, torque, moment and s5 arrays, whose other
+ * clusters' entries it fills). Serial: all clusters, no share. */
+typedef ms_status (*ms__swarm_share_fn)(void *ctx, ms_status st, char *msg,
+                                        double *const sample[4]);
+void ms__swarm_distribute(ms__swarm *w, size_t c0, size_t c1, ms__swarm_share_fn share, void *ctx);
+const int *ms__swarm_labels(const ms__swarm *w); /* the cluster of each swimmer */
+ms_stepper *ms__swarm_cluster(const ms__swarm *w, size_t c);
+
 #endif

@@ -91,6 +91,14 @@ if ms_have_mpi
            args : ['--oversubscribe', '-n', np.to_string(), exe],
            suite : ['slow', 'mpi'], env : mpi_env, timeout : 300, is_parallel : false)
     endforeach
+    # The distributed clustered stepper against the serial path, its
+    # checkpoints across rank counts and its failures (test_mpi_stepper.c).
+    exe_st = executable('test_mpi_stepper', 'test_mpi_stepper.c', dependencies : magswim_mpi_dep)
+    foreach np : [1, 2, 3]
+      test('mpi_stepper_np@0@'.format(np), mpiexec,
+           args : ['--oversubscribe', '-n', np.to_string(), exe_st],
+           suite : ['unit', 'mpi'], env : mpi_env, timeout : 180, is_parallel : false)
+    endforeach
   endif
 endif
 

@@ -12,5 +12,5 @@ ms_public_headers = files('magswim.h', 'export.h', 'status.h', 'field.h', 'swimm
 install_headers(ms_public_headers, version_h, subdir : 'magswim')
 ms_inc = include_directories('..', '.')
 if ms_have_mpi
-  install_headers('mpi_fluid.h', subdir : 'magswim')
+  install_headers('mpi_fluid.h', 'mpi_stepper.h', subdir : 'magswim')
 endif
