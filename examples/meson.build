@@ -45,6 +45,8 @@ if get_option('examples')
   if ms_have_mpi
     executable('bench_mpi_fluid', 'bench_mpi_fluid.c', link_with : ex_common,
                dependencies : magswim_mpi_static_dep, install : false)
+    executable('bench_mpi_stepper', 'bench_mpi_stepper.c', link_with : ex_common,
+               dependencies : magswim_mpi_static_dep, install : false)
   endif
   # The main job installed as the command magswim-swim (docs/swim.md); its
   # rpath finds the library in the same prefix.

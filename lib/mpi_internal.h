@@ -9,10 +9,19 @@
 
 #include <fftw3-mpi.h>
 #include <magswim/mpi_fluid.h>
+#include <magswim/mpi_stepper.h>
+#include <stdint.h>
 
 /* Phases of a solve, timed (ms__mpi_fluid_timings). */
-enum { MS__MPI_ROUTE, MS__MPI_SPREAD, MS__MPI_FFT, MS__MPI_GHOST, MS__MPI_INTERP, MS__MPI_RETURN,
-       MS__MPI_PHASES };
+enum {
+  MS__MPI_ROUTE,
+  MS__MPI_SPREAD,
+  MS__MPI_FFT,
+  MS__MPI_GHOST,
+  MS__MPI_INTERP,
+  MS__MPI_RETURN,
+  MS__MPI_PHASES
+};
 
 struct ms_mpi_fluid {
   MPI_Comm comm; /* the caller's, duplicated */
@@ -55,5 +64,17 @@ void ms__mpi_fluid_timings(const ms_mpi_fluid *f, double t[MS__MPI_PHASES]);
  * failing rank, its message prefixed with "rank R: " into msg, or MS_OK
  * when none failed. */
 ms_status ms__mpi_agree(MPI_Comm comm, ms_status st, char *msg);
+
+/* A distributed stepper's counters on this rank since create (for the
+ * benchmark): the path's profile (its clusters' advance, their evaluation,
+ * the far fields), the seconds in the exchanges (the agreements, the waits
+ * for the other ranks, the copies) and the bytes this rank put into them. */
+typedef struct ms__mpi_stepper_stats {
+  double clusters_s, sample_s, far_s;
+  double share_s;
+  double bytes_sent;
+  uint64_t shares;
+} ms__mpi_stepper_stats;
+void ms__mpi_stepper_get_stats(const ms_mpi_stepper *m, ms__mpi_stepper_stats *out);
 
 #endif

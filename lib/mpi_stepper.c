@@ -16,6 +16,7 @@
 
 #include <errno.h>
 #include <limits.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,15 +30,17 @@ struct ms_mpi_stepper {
   ms__swarm *w;
   ms_swimmer **sw; /* borrowed */
   size_t nswim, np, ncl;
-  size_t c0, c1;       /* this rank's clusters */
-  size_t *sorder;      /* nswim: the swimmers in cluster order */
-  size_t *cs_first;    /* ncl + 1: each cluster's first in sorder */
-  size_t *porder;      /* np: the particles in cluster order */
-  size_t *cp_first;    /* ncl + 1: each cluster's first in porder */
-  size_t *sfirst;      /* nswim + 1: each swimmer's first particle */
-  size_t *rank_c0;     /* size + 1: each rank's first cluster */
-  int *cnt, *dsp;      /* size each: the exchange's counts in doubles */
-  double *sbuf, *rbuf; /* NSAMPLE per particle: this rank's, the scene's */
+  size_t c0, c1;              /* this rank's clusters */
+  size_t *sorder;             /* nswim: the swimmers in cluster order */
+  size_t *cs_first;           /* ncl + 1: each cluster's first in sorder */
+  size_t *porder;             /* np: the particles in cluster order */
+  size_t *cp_first;           /* ncl + 1: each cluster's first in porder */
+  size_t *sfirst;             /* nswim + 1: each swimmer's first particle */
+  size_t *rank_c0;            /* size + 1: each rank's first cluster */
+  int *cnt, *dsp;             /* size each: the exchange's counts in doubles */
+  double *sbuf, *rbuf;        /* NSAMPLE per particle: this rank's, the scene's */
+  double share_s, bytes_sent; /* ms__mpi_stepper_get_stats */
+  uint64_t shares;
   char msg[MS_MSG_LEN];
 };
 
@@ -100,13 +103,18 @@ static void share_samples(ms_mpi_stepper *m, double *const a[4]) {
 /* The path's hook (ms__swarm_share_fn). */
 static ms_status share(void *ctx, ms_status st, char *msg, double *const sample[4]) {
   ms_mpi_stepper *m = ctx;
+  const double c0 = ms__clock();
   st = ms__mpi_agree(m->comm, st, msg);
-  if (st != MS_OK) return st;
-  if (sample)
-    share_samples(m, sample);
-  else
-    share_positions(m);
-  return MS_OK;
+  if (st == MS_OK) {
+    if (sample)
+      share_samples(m, sample);
+    else
+      share_positions(m);
+    m->bytes_sent += (double)m->cnt[m->rank] * sizeof(double);
+  }
+  m->shares++;
+  m->share_s += ms__clock() - c0;
+  return st;
 }
 
 /* 64-bit FNV-1a of n bytes. */
@@ -124,8 +132,12 @@ static size_t first_differing(MPI_Comm comm, const double *mine, double *root, s
     size_t k = n - at < (1u << 26) ? n - at : (1u << 26);
     MPI_Bcast(root + at, (int)k, MPI_DOUBLE, 0, comm);
   }
-  for (size_t i = 0; i < n; i++)
-    if (memcmp(mine + i, root + i, sizeof(double)) != 0) return i;
+  for (size_t i = 0; i < n; i++) {
+    uint64_t a, b; /* the bits: -0 differs from 0, a NaN equals itself */
+    memcpy(&a, mine + i, sizeof a);
+    memcpy(&b, root + i, sizeof b);
+    if (a != b) return i;
+  }
   return n;
 }
 
@@ -181,6 +193,8 @@ static ms_status same_scene(ms_mpi_stepper *m, const ms_stepper_params *p, const
   if ((k = first_differing(m->comm, reach, rreach, 2)) < 2)
     return ms__fail(msg, MS_ERR_INVALID, "%s = %.17g differs from rank 0's %.17g",
                     k == 0 ? "cluster_reach" : "memory_limit", reach[k], rreach[k]);
+  if (!m->sw || !m->sfirst) /* agreed allocated: said for the analyzer */
+    return ms__fail(msg, MS_ERR_STATE, "no swimmer tables");
   double *pos = malloc(6 * m->np * sizeof(double));
   int ok = pos != NULL, okall = 0;
   MPI_Allreduce(&ok, &okall, 1, MPI_INT, MPI_MIN, m->comm);
@@ -308,12 +322,12 @@ static ms_status create(MPI_Comm comm, const ms_stepper_params *p, const ms_path
   ms_status st = check_local(p, swimmers, nswim, field, fluid, out, msg);
   if (st == MS_OK) {
     m->nswim = nswim;
-    m->sw = malloc(nswim * sizeof *m->sw);
+    m->sw = malloc(nswim * sizeof(ms_swimmer *));
     m->sfirst = malloc((nswim + 1) * sizeof(size_t));
     if (!m->sw || !m->sfirst) {
       st = ms__fail(msg, MS_ERR_NOMEM, "out of memory for %zu swimmers", nswim);
     } else {
-      memcpy(m->sw, swimmers, nswim * sizeof *m->sw);
+      memcpy(m->sw, swimmers, nswim * sizeof(ms_swimmer *));
       m->sfirst[0] = 0;
       for (size_t s = 0; s < nswim; s++) m->sfirst[s + 1] = m->sfirst[s] + swimmers[s]->np;
       m->np = m->sfirst[nswim];
@@ -334,6 +348,7 @@ static ms_status create(MPI_Comm comm, const ms_stepper_params *p, const ms_path
   m->ncl = ms__swarm_n_clusters(m->w);
   st = partition(m, msg);
   if ((st = ms__mpi_agree(m->comm, st, msg)) != MS_OK) goto fail;
+  if (!out) goto fail; /* refused above, on every rank: said for the analyzer */
   ms__swarm_distribute(m->w, m->c0, m->c1, share, m);
   *out = m;
   return MS_OK;
@@ -424,7 +439,7 @@ ms_status ms_mpi_stepper_checkpoint_write(ms_mpi_stepper *m, const char *path) {
   /* this rank's clusters' states, one after the other */
   size_t mine = 0;
   for (size_t c = m->c0; c < m->c1; c++) mine += ms_stepper_state_size(ms__swarm_cluster(m->w, c));
-  unsigned char *b = malloc(mine ? mine : 1);
+  unsigned char *b = malloc(mine ? mine : 1), *all = NULL;
   int *cnt = m->rank == 0 ? malloc(2 * (size_t)m->size * sizeof(int)) : NULL;
   ms_status st = MS_OK;
   if (!b || (m->rank == 0 && !cnt))
@@ -443,8 +458,7 @@ ms_status ms_mpi_stepper_checkpoint_write(ms_mpi_stepper *m, const char *path) {
   }
   int n = (int)mine;
   MPI_Gather(&n, 1, MPI_INT, cnt, 1, MPI_INT, 0, m->comm);
-  unsigned char *all = NULL;
-  if (m->rank == 0) {
+  if (m->rank == 0 && cnt) {
     size_t total = 0;
     for (int r = 0; r < m->size; r++) {
       cnt[m->size + r] = (int)total;
@@ -455,7 +469,7 @@ ms_status ms_mpi_stepper_checkpoint_write(ms_mpi_stepper *m, const char *path) {
   }
   if ((st = ms__mpi_agree(m->comm, st, msg)) != MS_OK) goto done;
   MPI_Gatherv(b, n, MPI_BYTE, all, cnt, cnt ? cnt + m->size : NULL, MPI_BYTE, 0, m->comm);
-  if (m->rank == 0) {
+  if (m->rank == 0 && all) {
     /* rank 0's copies of the others' clusters brought up to date */
     q = all;
     for (size_t c = 0; c < m->ncl && st == MS_OK; c++) {
@@ -473,10 +487,10 @@ ms_status ms_mpi_stepper_checkpoint_write(ms_mpi_stepper *m, const char *path) {
       st = ms_stepper_checkpoint_write(m->s, path);
       if (st != MS_OK) ms__copy_msg(msg, MS_MSG_LEN, ms_stepper_last_error(m->s));
     }
-    free(all);
   }
   st = ms__mpi_agree(m->comm, st, msg);
 done:
+  free(all);
   free(b);
   free(cnt);
   return st;
@@ -531,4 +545,16 @@ ms_status ms_mpi_stepper_checkpoint_read(ms_mpi_stepper *m, const char *path) {
 done:
   free(b);
   return st;
+}
+
+void ms__mpi_stepper_get_stats(const ms_mpi_stepper *m, ms__mpi_stepper_stats *out) {
+  memset(out, 0, sizeof *out);
+  ms_path_profile pr;
+  if (!m || ms_stepper_get_path_profile(m->s, &pr) != MS_OK) return;
+  out->clusters_s = pr.clusters;
+  out->sample_s = pr.sample;
+  out->far_s = pr.far;
+  out->share_s = m->share_s;
+  out->bytes_sent = m->bytes_sent;
+  out->shares = m->shares;
 }

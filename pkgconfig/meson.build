@@ -11,7 +11,7 @@ if ms_have_mpi
   pkg.generate(libmagswim_mpi,
     name : 'magswim-mpi',
     filebase : 'magswim-mpi',
-    description : 'libmagswim\'s periodic fluid solver distributed over MPI ranks',
+    description : 'libmagswim\'s periodic fluid solver and clustered stepper distributed over MPI ranks',
     url : 'https://example.invalid/libmagswim',
     requires : ['magswim', mpi_dep],
     libraries_private : ['-lfftw3_mpi'])

@@ -221,6 +221,7 @@ int main(int argc, char **argv) {
     char want[32];
     snprintf(want, sizeof want, "rank %d: cluster", last);
     check_agreed(st, ms_mpi_stepper_last_error(m), MS_ERR_CALLBACK, want, "failing rank");
+    if (rank == 0) printf("failing rank's message: %s\n", ms_mpi_stepper_last_error(m));
     CHECK(ms_mpi_stepper_time(m) == t1, "time %.17g after the failure, want %.17g",
           ms_mpi_stepper_time(m), t1);
     check_positions(m, pos1, "after the failure");

@@ -1,10 +1,10 @@
 /**
  * @file mpi_stepper.h
  * @brief The clustered many-swimmer stepper distributed over the ranks of an
- *        MPI communicator (library magswim_mpi; docs/mpi.md#the-stepper).
+ *        MPI communicator (library magswim_mpi; docs/mpi.md, "The stepper").
  *
  * The scene takes the clustered path of ms_stepper_create_path()
- * (MS_PATH_CLUSTERS, docs/swarm.md#stepping): clusters of close swimmers,
+ * (MS_PATH_CLUSTERS, docs/swarm.md, "Stepping"): clusters of close swimmers,
  * each stepped by the dense implicit method, coupled by the far fields of
  * the other clusters sampled every coupling interval. Here each rank
  * advances a contiguous range of the clusters, whole (their implicit solves
@@ -24,7 +24,7 @@
  * The design is an all-gather one: every rank holds the whole scene (the
  * swimmers, every cluster's stepper, the scene's samples), so memory per
  * rank is O(scene), and the far fields are evaluated on every rank for the
- * whole scene; docs/scaling.md models what this costs at many ranks.
+ * whole scene (docs/mpi.md, "The stepper").
  *
  * Collective calls: ms_mpi_stepper_create(), ms_mpi_stepper_advance(),
  * ms_mpi_stepper_checkpoint_write(), ms_mpi_stepper_checkpoint_read() and
