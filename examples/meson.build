@@ -24,7 +24,7 @@ if get_option('examples')
                'bench_stepper', 'bench_units', 'stability_map', 'accuracy_chart', 'fig2_side_planar',
                'fig3_side_rotating_snapshots', 'fig4_side_rotating', 'fig6_consecutive_snapshots',
                'fig7_consecutive', 'fig8_no_magnetic', 'fig1_wall', 'bench_wall',
-               'bench_trajectory', 'suspension', 'bench_swarm']
+               'bench_trajectory', 'suspension', 'bench_swarm', 'bench_periodic_step']
     ex_programs += {e : executable(e, e + '.c', dependencies : [ex_support_dep, magswim_dep],
                                    install : false)}
   endforeach

@@ -50,7 +50,7 @@ static ms_status make_dynamics(const ex_config *c, ex_sim *s, double t0) {
   ms_fluid_params_default(&qp);
   qp.level = c->level;
   qp.backend = c->backend;
-  if (c->backend == MS_FLUID_PERIODIC) {
+  if (c->backend == MS_FLUID_PERIODIC || c->backend == MS_FLUID_PERIODIC_EWALD) {
     double side = c->box > 0 ? c->box : 8 * s->L;
     qp.box[0] = qp.box[1] = qp.box[2] = side;
     qp.grid_tol = c->grid_tol;

@@ -5,7 +5,7 @@ ms_sources = files(
   'magnetics.c', 'elastica.c', 'farfield.c',
   # the fluid: kernels, the unbounded backend, the handle, the stepper's mobility
   'fcm_kernels.c', 'fcm_unbounded.c', 'fcm_wall.c', 'fluid.c',
-  'mobility_create.c', 'mobility_dense.c', 'mobility_split.c', 'mobility_solve.c',
+  'mobility_create.c', 'mobility_dense.c', 'mobility_split.c', 'mobility_solve.c', 'mobility_image.c',
   # the far field between groups of particles (many swimmers)
   'harmonic.c', 'group_tree.c', 'fcm_far.c', 'mag_far.c', 'near_pairs.c',
   # the stepper

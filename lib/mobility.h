@@ -22,7 +22,8 @@
  *   matrix_double     the same in double
  *
  * A matrix form may be the exact M or an approximation of it (the periodic
- * implementation returns the unbounded fluid's): it serves only the Newton
+ * implementation returns the unbounded fluid's plus a lagged image
+ * correction, or the unbounded one alone for many particles): it serves only the Newton
  * matrix, whose iteration converges to the root of the exact residual. The
  * matrices stay valid until the next freeze; matrix_double may reuse the
  * storage of the single-precision one's inputs.
@@ -36,6 +37,10 @@
  *                     elimination only for a matrix form
  *   mobility_solve.c  matrix-free: apply is a solve of the fluid (periodic),
  *                     the matrix forms those of another mobility
+ *   mobility_image.c  the unbounded matrix plus an image correction from
+ *                     a periodic fluid's unit solves, refreshed when it has
+ *                     drifted: the Newton matrix of the periodic
+ *                     matrix-free mobility for a few swimmers
  * Another implementation (pair blocks applied without a matrix, a
  * block-diagonal Newton form) fills the same table; the stepper does not
  * change. Not thread-safe: one mobility per thread. */
@@ -78,6 +83,24 @@ ms_status ms__mobility_split_create(ms_fluid *f, ms__mobility **out);
  * with the mobility, as is `aux`, the fluid newton was made for, if not NULL). */
 ms_status ms__mobility_solve_create(ms_fluid *f, ms__mobility *newton, ms_fluid *aux,
                                     ms__mobility **out);
+
+/* M = the unbounded fluid aux's matrix (aux taken over, destroyed with
+ * the mobility, as f is if own_f) + the image correction from the periodic
+ * fluid f's unit solves, kept within `budget` per entry relative to its
+ * block's self term (mobility_image.c). On failure both are destroyed as
+ * they would have been with the mobility. MS_ERR_NOMEM, MS_ERR_SIZE. */
+ms_status ms__mobility_image_create(ms_fluid *f, int own_f, ms_fluid *aux, double budget,
+                                    ms__mobility **out);
+
+/* What the image mobility did since creation (zero for another kind):
+ * freezes, refreshes of the correction (6n periodic solves each), and the
+ * largest drift of the correction found at a refresh, relative to the
+ * self terms (the error the lag carried, to compare with the budget). */
+typedef struct ms__image_stats {
+  unsigned long freezes, refreshes;
+  double worst_drift;
+} ms__image_stats;
+void ms__mobility_image_stats(const ms__mobility *m, ms__image_stats *s);
 
 static inline void ms__mobility_destroy(ms__mobility *m) {
   if (m) m->ops->destroy(m);

@@ -15,7 +15,7 @@ unit_tests = ['status', 'field', 'swimmer', 'magnetics', 'elastica', 'fcm_kernel
 unit_tests += ['trajectory', 'number_text']
 slow_tests = []
 if ms_have_spectral
-  unit_tests += ['fcm_spectral', 'fcm_ewald']
+  unit_tests += ['fcm_spectral', 'fcm_ewald', 'periodic_step']
   slow_tests += ['fcm_spectral_slow', 'fcm_ewald_slow']
 endif
 foreach t : unit_tests

@@ -204,9 +204,10 @@ static void test_dense(void **state) {
 }
 
 /* The matrix-free implementation on the periodic fluid: apply is its solve
- * (at TORQUES, no iteration: the same bits), the matrix forms are the
- * unbounded fluid's at the same configuration (the same bits as that
- * fluid's matrix). */
+ * (at TORQUES, no iteration: the same bits), the matrix forms above
+ * dense_max (0 here) are the unbounded fluid's at the same configuration
+ * (the same bits as that fluid's matrix; up to dense_max they carry the
+ * images' correction, tests/test_periodic_step.c). */
 static void test_solve(void **state) {
   (void)state;
   scene c;
@@ -218,6 +219,7 @@ static void test_solve(void **state) {
   p.backend = MS_FLUID_PERIODIC;
   p.box[0] = p.box[1] = p.box[2] = 40.0;
   p.grid_tol = 0.1; /* a coarse grid: this compares bits, not accuracy */
+  p.dense_max = 0;
   ms_fluid *f = NULL, *u = NULL;
   assert_status(ms_fluid_create_for_swimmers(&p, c.s, 1, &f), MS_OK);
   ms_fluid_params_default(&p);
