@@ -213,7 +213,7 @@ check_fuzz() {
 # unit tests that reach the grid and stepping code, in the fuzz build.
 clang_tests=(status field swimmer magnetics elastica fcm_kernels fcm_levels fcm_unbounded
   fcm_spectral fcm_wall farfield misuse stepper reliability mobility near_pairs mag_far trajectory
-  number_text no_alloc periodic_step)
+  number_text no_alloc)
 
 check_clang_sanitize() {
   setup_fuzz

@@ -48,14 +48,18 @@ static void start_free(start *a) {
   free(a->axes);
 }
 
-static ms_fluid *periodic_fluid(const start *a, ms_fluid_backend b, ms_fcm_level level,
-                                double box, double grid_tol) {
+/* A fluid for the start's swimmer: backend b (box and grid_tol unused
+ * when unbounded). */
+static ms_fluid *make_fluid(const start *a, ms_fluid_backend b, ms_fcm_level level, double box,
+                            double grid_tol) {
   ms_fluid_params p;
   ms_fluid_params_default(&p);
   p.backend = b;
   p.level = level;
-  p.box[0] = p.box[1] = p.box[2] = box;
-  p.grid_tol = grid_tol;
+  if (b != MS_FLUID_UNBOUNDED) {
+    p.box[0] = p.box[1] = p.box[2] = box;
+    p.grid_tol = grid_tol;
+  }
   ms_fluid *f = NULL;
   ms_swimmer *const sw[1] = {a->s.sw[0]};
   assert_status(ms_fluid_create_for_swimmers(&p, sw, 1, &f), MS_OK);
@@ -91,7 +95,7 @@ static void test_image_matrix(void **state) {
   start_make(&a, MS_FCM_TORQUES);
   const size_t n = a.s.np, lu = 6 * n;
   const double gt = 1e-3;
-  ms_fluid *f = periodic_fluid(&a, MS_FLUID_PERIODIC_EWALD, MS_FCM_TORQUES, 2 * a.s.L, gt);
+  ms_fluid *f = make_fluid(&a, MS_FLUID_PERIODIC_EWALD, MS_FCM_TORQUES, 2 * a.s.L, gt);
   const double *radii = ms__fluid_radii(f);
   ms__mobility *mob = NULL;
   assert_status(ms__mobility_create(f, &mob, NULL), MS_OK);
@@ -127,11 +131,7 @@ static void test_image_matrix(void **state) {
   assert_true(e2 < 1e-12);
   ms__mobility_destroy(mob);
   /* the rule's counters, on the image mobility itself (f borrowed) */
-  ms_fluid_params up;
-  ms_fluid_params_default(&up);
-  up.level = MS_FCM_TORQUES;
-  ms_fluid *u = NULL;
-  assert_status(ms_fluid_create_ex(&up, n, radii, &u, NULL, 0), MS_OK);
+  ms_fluid *u = make_fluid(&a, MS_FLUID_UNBOUNDED, MS_FCM_TORQUES, 0, 0);
   assert_status(ms__mobility_image_create(f, 0, u, 1e-2, &mob), MS_OK);
   assert_status(ms__mobility_freeze(mob, a.pos), MS_OK);
   for (size_t k = 0; k < 3 * n; k++) x[k] = a.pos[k] + 0.37 * a.s.L;
@@ -176,7 +176,7 @@ static void test_spectral_newton_matrix(void **state) {
   start_make(&a, MS_FCM_TORQUES);
   const size_t n = a.s.np, lu = 6 * n;
   const double gt = 1e-2;
-  ms_fluid *f = periodic_fluid(&a, MS_FLUID_PERIODIC, MS_FCM_TORQUES, 2 * a.s.L, gt);
+  ms_fluid *f = make_fluid(&a, MS_FLUID_PERIODIC, MS_FCM_TORQUES, 2 * a.s.L, gt);
   ms__mobility *mob = NULL;
   assert_status(ms__mobility_create(f, &mob, NULL), MS_OK);
   double *Mp = malloc(lu * lu * sizeof(double));
@@ -188,11 +188,7 @@ static void test_spectral_newton_matrix(void **state) {
   test_note("spectral against its Newton matrix: %.3g\n", e);
   assert_true(e < gt + 1e-3);
   /* and far from the unbounded matrix: the images are several per cent */
-  ms_fluid_params up;
-  ms_fluid_params_default(&up);
-  up.level = MS_FCM_TORQUES;
-  ms_fluid *u = NULL;
-  assert_status(ms_fluid_create_ex(&up, n, ms__fluid_radii(f), &u, NULL, 0), MS_OK);
+  ms_fluid *u = make_fluid(&a, MS_FLUID_UNBOUNDED, MS_FCM_TORQUES, 0, 0);
   double *Mu = malloc(lu * lu * sizeof(double));
   assert_status(ms__fluid_mobility_matrix(u, a.pos, Mu), MS_OK);
   double eu = worst_rel(n, ms__fluid_radii(f), Mu, Mp);
@@ -262,14 +258,9 @@ static void test_step_ewald_vs_spectral(void **state) {
   const double gt = 1e-3, box = 2 * a.s.L, t = 0.05 * a.s.T;
   double *xe = malloc(3 * np * sizeof(double)), *xs = malloc(3 * np * sizeof(double));
   double *xu = malloc(3 * np * sizeof(double));
-  ms_fluid_params up;
-  ms_fluid_params_default(&up);
-  up.level = MS_FCM_TORQUES;
-  ms_fluid *u = NULL;
-  ms_swimmer *const sw[1] = {a.s.sw[0]};
-  assert_status(ms_fluid_create_for_swimmers(&up, sw, 1, &u), MS_OK);
-  run_from(&a, periodic_fluid(&a, MS_FLUID_PERIODIC_EWALD, MS_FCM_TORQUES, box, gt), t, 0, xe, NULL);
-  run_from(&a, periodic_fluid(&a, MS_FLUID_PERIODIC, MS_FCM_TORQUES, box, gt), t, 0, xs, NULL);
+  ms_fluid *u = make_fluid(&a, MS_FLUID_UNBOUNDED, MS_FCM_TORQUES, 0, 0);
+  run_from(&a, make_fluid(&a, MS_FLUID_PERIODIC_EWALD, MS_FCM_TORQUES, box, gt), t, 0, xe, NULL);
+  run_from(&a, make_fluid(&a, MS_FLUID_PERIODIC, MS_FCM_TORQUES, box, gt), t, 0, xs, NULL);
   run_from(&a, u, t, 0, xu, NULL);
   double d_es = max_dist(np, xe, xs), d_su = max_dist(np, xs, xu), d_0 = max_dist(np, xs, a.pos);
   test_note("ewald-spectral %.3g, spectral-unbounded %.3g, moved %.3g\n", d_es, d_su, d_0);
@@ -298,17 +289,12 @@ static void test_box_convergence(void **state) {
   const double dt = 1e-4 * a.s.T;
   double *x = malloc(3 * np * sizeof(double)), *vu = malloc(3 * np * sizeof(double));
   double *v = malloc(3 * np * sizeof(double));
-  ms_fluid_params up;
-  ms_fluid_params_default(&up);
-  up.level = MS_FCM_TORQUES;
-  ms_fluid *u = NULL;
-  ms_swimmer *const sw[1] = {a.s.sw[0]};
-  assert_status(ms_fluid_create_for_swimmers(&up, sw, 1, &u), MS_OK);
+  ms_fluid *u = make_fluid(&a, MS_FLUID_UNBOUNDED, MS_FCM_TORQUES, 0, 0);
   run_from(&a, u, dt, dt, x, vu);
   double D[4];
   for (int k = 0; k < 4; k++) {
     double box = a.s.L * (2 << k);
-    run_from(&a, periodic_fluid(&a, MS_FLUID_PERIODIC_EWALD, MS_FCM_TORQUES, box, 1e-8), dt, dt,
+    run_from(&a, make_fluid(&a, MS_FLUID_PERIODIC_EWALD, MS_FCM_TORQUES, box, 1e-8), dt, dt,
              x, v);
     const size_t s = np - 1; /* the sphere */
     double d = 0, m = 0;
