@@ -212,7 +212,7 @@ check_fuzz() {
 # that wraps, as a periodic stencil indexed below its row once did): the
 # unit tests that reach the grid and stepping code, in the fuzz build.
 clang_tests=(status field swimmer magnetics elastica fcm_kernels fcm_levels fcm_unbounded
-  fcm_spectral fcm_wall farfield misuse stepper reliability mobility near_pairs mag_far trajectory
+  fcm_spectral fcm_wall farfield misuse stepper reliability mobility near_pairs mag_far fcm_far trajectory
   number_text no_alloc)
 
 check_clang_sanitize() {

@@ -29,7 +29,8 @@ static double peak_mb(void) {
 }
 
 int main(int argc, char **argv) {
-  int S = 8, path = MS_PATH_AUTO, level = MS_FCM_TORQUES, seed = 1;
+  int S = 8, path = MS_PATH_AUTO, level = MS_FCM_TORQUES, seed = 1, extrap = -1, order = -1;
+  double ctol = -1.0;
   double periods = 1.0, spacing = 1.5, warmup = 0.0;
   static const ex_choice paths[] = {{"auto", MS_PATH_AUTO}, {"dense", MS_PATH_DENSE},
                                     {"clusters", MS_PATH_CLUSTERS}, {NULL, 0}};
@@ -44,6 +45,12 @@ int main(int argc, char **argv) {
        .help = "field periods run first, untimed (past the start's initial layer)", .min = 0,
        .bounds = EX_GE_MIN},
       {"spacing", EX_DOUBLE, &spacing, .help = "lattice spacing in filament lengths", EX_POSITIVE},
+      {"extrapolation", EX_INT, &extrap, .help = "clusters: extrapolation order (-1: default)",
+       .min = -1, .bounds = EX_GE_MIN},
+      {"order", EX_INT, &order, .help = "clusters: multipole order (-1: default)", .min = -1,
+       .bounds = EX_GE_MIN},
+      {"coupling-tol", EX_DOUBLE, &ctol, .help = "clusters: coupling_tol (-1: default)",
+       .min = -1, .bounds = EX_GE_MIN},
       {"seed", EX_INT, &seed, .help = "seed of the jitter", .min = 1, .bounds = EX_GE_MIN},
       EX_OPT_END};
   const ex_cli cli = {"bench_swarm", "Time per period and memory of the many-swimmer paths.",
@@ -89,6 +96,9 @@ int main(int argc, char **argv) {
   ms_path_params pp;
   ms_path_params_default(&pp);
   pp.path = (ms_stepper_path)path;
+  if (extrap >= 0) pp.extrapolation = extrap;
+  if (order >= 0) pp.order = order;
+  if (ctol >= 0) pp.coupling_tol = ctol;
   ms_stepper *s = NULL;
   char msg[512] = "";
   double c0 = ex_cpu();

@@ -60,7 +60,9 @@ struct ms__swarm {
   /* the samples: scene arrays */
   double *pos, *force, *torque, *mom, *s5;
   double *vel, *rot, *e5, *H, *G;
-  int nh; /* samples in the history */
+  double *s6; /* 6np: the newest sample packed as the history */
+  int nh;    /* samples in the history */
+  int q_cur; /* the extrapolation order of the interval under way */
   double th[HMAX];
   double *hw[HMAX], *hH[HMAX], *hG[HMAX]; /* 6np, 3np, 9np each */
   ms__gtree *tree;
@@ -95,7 +97,7 @@ void ms__swarm_destroy(ms__swarm *w) {
   ms__mag_far_destroy(w->mfar);
   ms__near_destroy(w->near);
   double *b[] = {w->radius, w->pos, w->force, w->torque, w->mom, w->s5, w->vel, w->rot,
-                 w->e5,     w->H,   w->G,     w->Muu,    w->D,   w->W,  w->b};
+                 w->e5,     w->H,   w->G,     w->Muu,    w->D,   w->W,  w->b, w->s6};
   for (size_t k = 0; k < sizeof b / sizeof b[0]; k++) free(b[k]);
   for (int k = 0; k < HMAX; k++) {
     free(w->hw[k]);
@@ -110,16 +112,22 @@ void ms__swarm_destroy(ms__swarm *w) {
   free(w);
 }
 
-/* Lagrange weights of the history samples for the value at t. */
-static int weights(const ms__swarm *w, double t, double c[HMAX]) {
-  const int q = w->nh < w->wp.extrapolation + 1 ? w->nh : w->wp.extrapolation + 1;
-  for (int k = 0; k < q; k++) {
+/* Lagrange weights c[0..q] of the samples h0 .. h0 + q of the history
+ * for the value at t. */
+static void lagrange(const ms__swarm *w, int h0, int q, double t, double c[HMAX]) {
+  for (int k = 0; k <= q; k++) {
     double v = 1.0;
-    for (int j = 0; j < q; j++)
-      if (j != k) v *= (t - w->th[j]) / (w->th[k] - w->th[j]);
+    for (int j = 0; j <= q; j++)
+      if (j != k) v *= (t - w->th[h0 + j]) / (w->th[h0 + k] - w->th[h0 + j]);
     c[k] = v;
   }
-  return q;
+}
+
+/* Weights of the interval under way (order q_cur from the newest sample);
+ * returns the samples used. */
+static int weights(const ms__swarm *w, double t, double c[HMAX]) {
+  lagrange(w, 0, w->q_cur, t, c);
+  return w->q_cur + 1;
 }
 
 /* The forcing of a cluster (ms__ext_fn): the extrapolated samples at its
@@ -319,25 +327,59 @@ static void commit(ms__swarm *w, double t) {
   w->prof.couplings++;
 }
 
-/* The coupling error of an interval [t0, t0 + h] just taken: the flow the
- * clusters were given at its end (the extrapolation of the history) against
- * the flow sampled there. The extrapolation of order q errs as
- * (t - t0)^(q+1), so the positions it moved err by about 1/(q+2) of the
- * end difference times h: in bead radii for a velocity (the smallest
- * radius), in radians for a rotation rate, as the steppers' tol. */
-static double coupling_error(const ms__swarm *w, double t_end, double h, int *q) {
+/* The coupling error of an interval [t0, t0 + h] of order q: the flow an
+ * extrapolation of order q through the samples h0 .. h0 + q of the history
+ * gives at t_end against the flow sam (6 per particle: the velocities,
+ * then the rotation rates, as the history). The extrapolation of order q
+ * errs as (t - t0)^(q+1), so the positions it moved err by about 1/(q+2)
+ * of the end difference times h: in bead radii for a velocity (the
+ * smallest radius), in radians for a rotation rate, as the steppers' tol. */
+static double order_error(const ms__swarm *w, int h0, int q, double t_end, double h,
+                          const double *sam) {
   double cw[HMAX] = {0};
-  *q = weights(w, t_end, cw) - 1;
+  lagrange(w, h0, q, t_end, cw);
   double worst = 0.0;
   for (size_t i = 0; i < w->np; i++)
     for (int e = 0; e < 6; e++) {
       double v = 0.0;
-      for (int k = 0; k <= *q; k++) v += cw[k] * w->hw[k][6 * i + e];
-      const double got = e < 3 ? w->vel[3 * i + e] : w->rot[3 * i + e - 3];
-      const double d = fabs(v - got) / (e < 3 ? w->min_radius : 1.0);
+      for (int k = 0; k <= q; k++) v += cw[k] * w->hw[h0 + k][6 * i + e];
+      const double d = fabs(v - sam[6 * i + e]) / (e < 3 ? w->min_radius : 1.0);
       if (d > worst) worst = d;
     }
-  return worst * h / (*q + 2);
+  return worst * h / (q + 2);
+}
+
+/* The controller's factor for the next interval from this one's error,
+ * 0.9 (tol / err)^(1/(q+2)), in [0.2, 2]. */
+static double interval_factor(double err, double tol, int q) {
+  if (!(err > 0)) return 2.0;
+  double f = 0.9 * pow(tol / err, 1.0 / (q + 2));
+  return f < 0.2 ? 0.2 : f > 2.0 ? 2.0 : f;
+}
+
+/* The order of the next interval, from the history just committed (the
+ * newest sample against the extrapolations of every order through the
+ * older ones, as if the last interval had been taken at that order): the
+ * order, at most `extrapolation`, whose controller allows the longest
+ * next interval, the lower one on a tie. Samples whose history is not
+ * smooth in time (the start's initial layer, where the clusters' forces
+ * relax fast) favour a low order, smooth ones a high one. A function of
+ * the history only, so a restored checkpoint picks the same order; *f
+ * is the controller's factor at that order. */
+static int choose_order(const ms__swarm *w, double *f) {
+  int best = 0;
+  *f = 2.0;
+  if (w->nh < 2) return 0;
+  const double h = w->th[0] - w->th[1];
+  const int qmax = w->nh - 2 < w->wp.extrapolation ? w->nh - 2 : w->wp.extrapolation;
+  for (int q = 0; q <= qmax; q++) {
+    const double fq = interval_factor(order_error(w, 1, q, w->th[0], h, w->hw[0]), w->tol, q);
+    if (q == 0 || fq > *f) {
+      best = q;
+      *f = fq;
+    }
+  }
+  return best;
 }
 
 /* The scene's flat arrays that the clustering needs: particle offsets,
@@ -459,6 +501,7 @@ ms_status ms__swarm_create(const ms_stepper_params *sp, const ms_path_params *wp
   w->e5 = alloc0(5 * n, &fail);
   w->H = alloc0(3 * n, &fail);
   w->G = alloc0(9 * n, &fail);
+  w->s6 = alloc0(6 * n, &fail);
   for (int k = 0; k < HMAX; k++) {
     w->hw[k] = alloc0(6 * n, &fail);
     w->hH[k] = alloc0(3 * n, &fail);
@@ -479,9 +522,15 @@ ms_status ms__swarm_create(const ms_stepper_params *sp, const ms_path_params *wp
   w->min_radius = INFINITY;
   for (size_t i = 0; i < n; i++)
     if (w->radius[i] < w->min_radius) w->min_radius = w->radius[i];
-  /* the first interval: the clusters' first step (dt, or T/1000) */
+  /* the first interval: the clusters' first step (dt, or T/1000), a 64th
+   * of it with adaptive steps: with one sample the extrapolation is of
+   * order 0, and a straight start's initial layer changes the flow fast
+   * (measured, 16 swimmers: a first interval of T/1000 erred 500 times
+   * over the default tol and was taken again 1/250 as long); the
+   * controller doubles it in a few intervals where it can */
   w->h_max = wp->coupling_interval > 0 ? wp->coupling_interval * w->period : INFINITY;
   w->h_next = sp->dt > 0 ? sp->dt : w->period / 1000.0;
+  if (sp->tol > 0) w->h_next /= 64.0;
   if (w->h_next > w->h_max) w->h_next = w->h_max;
   w->tol = wp->coupling_tol > 0 ? wp->coupling_tol : sp->tol > 0 ? sp->tol : MS_SWARM_TOL_FIXED;
   w->cl = calloc(w->ncl, sizeof *w->cl);
@@ -566,14 +615,6 @@ double ms__swarm_next(const ms__swarm *w) {
   return w->h_next;
 }
 
-/* The controller's factor for the next interval from this one's error,
- * 0.9 (tol / err)^(1/(q+2)), in [0.2, 2]. */
-static double interval_factor(double err, double tol, int q) {
-  if (!(err > 0)) return 2.0;
-  double f = 0.9 * pow(tol / err, 1.0 / (q + 2));
-  return f < 0.2 ? 0.2 : f > 2.0 ? 2.0 : f;
-}
-
 ms_status ms__swarm_step(ms__swarm *w, double t_limit) {
   w->msg[0] = '\0';
   const double t0 = w->t, h_min = 1e-12 * w->period;
@@ -594,11 +635,14 @@ ms_status ms__swarm_step(ms__swarm *w, double t_limit) {
       gather_positions(w);
       return st;
     }
-    int q;
-    const double err = coupling_error(w, t_end, hh, &q), f = interval_factor(err, w->tol, q);
+    ms__pack6(w->np, w->vel, w->rot, w->s6);
+    const int q = w->q_cur;
+    const double err = order_error(w, 0, q, t_end, hh, w->s6), f = interval_factor(err, w->tol, q);
     if (err <= w->tol || hh <= h_min) {
       commit(w, t_end);
-      if (!limited || f < 1) w->h_next = hh * f > w->h_max ? w->h_max : hh * f;
+      double fn;
+      w->q_cur = choose_order(w, &fn);
+      if (!limited || fn < 1) w->h_next = hh * fn > w->h_max ? w->h_max : hh * fn;
       return MS_OK;
     }
     /* too large a coupling error: the interval again, smaller */
@@ -722,6 +766,8 @@ ms_status ms__swarm_load(ms__swarm *w, const unsigned char *b, char *msg) {
   }
   if (st == MS_OK) {
     own_copy(w, own, 1);
+    double f;
+    w->q_cur = choose_order(w, &f); /* as at the commit that saved it */
   } else {
     for (size_t c = 0; c < done; c++)
       ms_stepper_restore(w->cl[c].st, w->cl[c].save, w->cl[c].save_len);
