@@ -31,6 +31,7 @@
 #include "fcm_spectral.h"
 #include "lattice_sums.h"
 #include "options.h"
+#include "periodic_scenes.h"
 #include "threads.h"
 
 #include <stdio.h>
@@ -48,73 +49,9 @@ static int threads(void) {
 #endif
 }
 
-/* deterministic uniform in [0, 1) (64-bit LCG, top 53 bits) */
-static double urand(unsigned long long *s) {
-  *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-  return (double)(*s >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static ms_fluid_params params(ms_fcm_level level, const double box[3], double tol) {
-  ms_fluid_params p;
-  ms_fluid_params_default(&p);
-  p.backend = MS_FLUID_PERIODIC;
-  p.level = level;
-  p.stresslet_tol = 1e-6;
-  p.stresslet_iter_max = 1000;
-  for (int d = 0; d < 3; d++) p.box[d] = box[d];
-  p.grid_tol = tol;
-  return p;
-}
-
-/* A suspension: n particles of radius 1 at volume fraction phi, random
- * positions (overlaps allowed, as FCM allows them), forces and torques. */
-typedef struct susp {
-  size_t n;
-  double box[3];
-  double *rad, *Y, *F, *T, *V, *O, *S;
-} susp;
-
-static void susp_free(susp *u) {
-  free(u->rad);
-  free(u->Y);
-  free(u->F);
-  free(u->T);
-  free(u->V);
-  free(u->O);
-  free(u->S);
-}
-
-static int susp_make(susp *u, size_t n, double phi, unsigned long long seed) {
-  memset(u, 0, sizeof *u);
-  u->n = n;
-  double L = cbrt((double)n * 4 * M_PI / 3 / phi);
-  u->box[0] = u->box[1] = u->box[2] = L;
-  u->rad = malloc(n * sizeof(double));
-  u->Y = malloc(3 * n * sizeof(double));
-  u->F = malloc(3 * n * sizeof(double));
-  u->T = malloc(3 * n * sizeof(double));
-  u->V = malloc(3 * n * sizeof(double));
-  u->O = malloc(3 * n * sizeof(double));
-  u->S = calloc(9 * n, sizeof(double));
-  if (!u->rad || !u->Y || !u->F || !u->T || !u->V || !u->O || !u->S) {
-    susp_free(u);
-    return 0;
-  }
-  unsigned long long rs = seed;
-  for (size_t i = 0; i < n; i++) {
-    u->rad[i] = 1;
-    for (int k = 0; k < 3; k++) {
-      u->Y[3 * i + k] = L * urand(&rs);
-      u->F[3 * i + k] = urand(&rs) - 0.5;
-      u->T[3 * i + k] = urand(&rs) - 0.5;
-    }
-  }
-  return 1;
-}
-
 /* One solve of either method (the other NULL), from a cold stresslet
  * start; wall and CPU seconds added to w and c. */
-static int solve_once(ms__spectral *s, ms__ewald *e, susp *u, double *w, double *c) {
+static int solve_once(ms__spectral *s, ms__ewald *e, ex_susp *u, double *w, double *c) {
   char msg[MS_MSG_LEN];
   memset(u->S, 0, 9 * u->n * sizeof(double));
   double t0 = ex_now(), c0 = ex_cpu();
@@ -133,19 +70,19 @@ static double spectral_mb(const int g[3]) {
 /* ---- scale ---- */
 static void scale(size_t nmax, ms_fcm_level lev, double tol, size_t spec_max) {
   for (size_t n = 1000; n <= nmax; n *= 10) {
-    susp u;
-    if (!susp_make(&u, n, 0.1, 11 + n)) {
+    ex_susp u;
+    if (!ex_susp_make(&u, n, 0.1, 11 + n)) {
       printf("# scale: out of memory at n = %zu\n", n);
       return;
     }
-    ms_fluid_params p = params(lev, u.box, tol);
+    ms_fluid_params p = ex_periodic_params(lev, u.box, tol);
     ms__spectral *s = NULL;
     ms__ewald *e = NULL;
     char msg[MS_MSG_LEN];
     double tcs = 0, tce = ex_now();
     if (ms__ewald_create(&p, n, u.rad, NULL, &e, msg) != MS_OK) {
       printf("# scale: n = %zu: %s\n", n, msg);
-      susp_free(&u);
+      ex_susp_free(&u);
       return;
     }
     tce = ex_now() - tce;
@@ -204,7 +141,7 @@ static void scale(size_t nmax, ms_fcm_level lev, double tol, size_t spec_max) {
     fflush(stdout);
     ms__spectral_destroy(s);
     ms__ewald_destroy(e);
-    susp_free(&u);
+    ex_susp_free(&u);
   }
 }
 
@@ -212,9 +149,9 @@ static void scale(size_t nmax, ms_fcm_level lev, double tol, size_t spec_max) {
 static void dilute(size_t n, ms_fcm_level lev, double tol) {
   const double phis[3] = {0.1, 0.01, 0.001};
   for (int k = 0; k < 3; k++) {
-    susp u;
-    if (!susp_make(&u, n, phis[k], 5 + (unsigned long long)k)) exit(2);
-    ms_fluid_params p = params(lev, u.box, tol);
+    ex_susp u;
+    if (!ex_susp_make(&u, n, phis[k], 5 + (unsigned long long)k)) exit(2);
+    ms_fluid_params p = ex_periodic_params(lev, u.box, tol);
     ms__spectral_geom geo;
     char msg[MS_MSG_LEN];
     int have_geo = ms__spectral_choose(&p, n, u.rad, &geo, msg) == MS_OK;
@@ -251,33 +188,11 @@ static void dilute(size_t n, ms_fcm_level lev, double tol) {
               have_geo ? geo.ng[0] : 0, smb, ws, sp->ng[0], emb, we);
     fflush(stdout);
     ms__ewald_destroy(e);
-    susp_free(&u);
+    ex_susp_free(&u);
   }
 }
 
 /* ---- rule ---- */
-
-/* a random configuration of n particles in the box, none closer than
- * 0.6 (a_i + a_j) */
-static void random_config(unsigned long long *rs, size_t n, const double *rad, const double box[3],
-                          double *Y) {
-  for (size_t i = 0; i < n; i++) {
-    for (int tries = 0; tries < 1000; tries++) {
-      for (int d = 0; d < 3; d++) Y[3 * i + d] = box[d] * urand(rs);
-      int ok = 1;
-      for (size_t j = 0; j < i && ok; j++) {
-        double r2 = 0;
-        for (int d = 0; d < 3; d++) {
-          double x = Y[3 * i + d] - Y[3 * j + d];
-          x -= box[d] * round(x / box[d]);
-          r2 += x * x;
-        }
-        ok = r2 > pow(0.6 * (rad[i] + rad[j]), 2);
-      }
-      if (ok) break;
-    }
-  }
-}
 
 static void unit_source(size_t j, int c, double F[9], double T[9], double S[27]) {
   memset(F, 0, 9 * sizeof(double));
@@ -341,7 +256,7 @@ static void rule(int quick, size_t nsusp) {
     q[k].rad[1] = k % 3 == 2 ? 1.6 : 1.0;
     q[k].rad[2] = 0.85;
     unsigned long long rs = 3000 + (unsigned long long)k;
-    random_config(&rs, q[k].n, q[k].rad, box, q[k].Y);
+    ex_random_config(&rs, q[k].n, q[k].rad, box, q[k].Y);
     double F[9], T[9], S[27];
     for (size_t j = 0; j < q[k].n; j++)
       for (int c = 0; c < 11; c++) {
@@ -352,8 +267,8 @@ static void rule(int quick, size_t nsusp) {
           exit(2);
       }
   }
-  susp u;
-  if (!susp_make(&u, nsusp, 0.1, 7)) exit(2);
+  ex_susp u;
+  if (!ex_susp_make(&u, nsusp, 0.1, 7)) exit(2);
   static char erows[8192]; /* 18 rows of under 120 characters */
   erows[0] = 0;
   for (int lev = MS_FCM_FORCES; lev <= MS_FCM_TORQUES; lev++) {
@@ -361,7 +276,7 @@ static void rule(int quick, size_t nsusp) {
       double tol = pow(10.0, -e10), err[2] = {0, 0};
       char msg[MS_MSG_LEN];
       for (int k = 0; k < ncfg; k++) {
-        ms_fluid_params p = params((ms_fcm_level)lev, box, tol);
+        ms_fluid_params p = ex_periodic_params((ms_fcm_level)lev, box, tol);
         ms__spectral *s = NULL;
         ms__ewald *e = NULL;
         if (ms__spectral_create(&p, q[k].n, q[k].rad, &s, msg) != MS_OK ||
@@ -389,7 +304,7 @@ static void rule(int quick, size_t nsusp) {
         }
       }
       /* cost: the suspension's solve by each, alternated */
-      ms_fluid_params p = params((ms_fcm_level)lev, u.box, tol);
+      ms_fluid_params p = ex_periodic_params((ms_fcm_level)lev, u.box, tol);
       ms__spectral *s = NULL;
       ms__ewald *e = NULL;
       if (ms__spectral_create(&p, u.n, u.rad, &s, msg) != MS_OK ||
@@ -431,7 +346,7 @@ static void rule(int quick, size_t nsusp) {
     }
   }
   if (csv) fputs(erows, csv);
-  susp_free(&u);
+  ex_susp_free(&u);
 }
 
 int main(int argc, char **argv) {

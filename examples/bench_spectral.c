@@ -27,18 +27,13 @@
 #include "fcm_spectral.h"
 #include "lattice_sums.h"
 #include "options.h"
+#include "periodic_scenes.h"
 #include "threads.h"
 
 #include <fftw3.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* deterministic uniform in [0, 1) (64-bit LCG, top 53 bits) */
-static double urand(unsigned long long *s) {
-  *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-  return (double)(*s >> 11) * (1.0 / 9007199254740992.0);
-}
 
 /* ---- exact periodic FCM by lattice sums over k (no grid), eta = 1 ---- */
 static void lattice_apply1(size_t n, const double *rad, const double box[3], const double *Y,
@@ -96,41 +91,6 @@ static void grand_errors(ms__spectral *s, size_t n, const double *rad, const dou
     }
 }
 
-static ms_fluid_params params(ms_fcm_level level, const double box[3], double tol) {
-  ms_fluid_params p;
-  memset(&p, 0, sizeof p);
-  p.viscosity = 1;
-  p.backend = MS_FLUID_PERIODIC;
-  p.level = level;
-  p.stresslet_tol = 1e-6;
-  p.stresslet_iter_max = 1000;
-  p.dense_max = 512;
-  for (int d = 0; d < 3; d++) p.box[d] = box[d];
-  p.grid_tol = tol;
-  return p;
-}
-
-/* a random configuration of n particles in the box, none closer than 1.2 a */
-static void random_config(unsigned long long *rs, size_t n, const double *rad, const double box[3],
-                          double *Y) {
-  for (size_t i = 0; i < n; i++) {
-    for (int tries = 0; tries < 1000; tries++) {
-      for (int d = 0; d < 3; d++) Y[3 * i + d] = box[d] * urand(rs);
-      int ok = 1;
-      for (size_t j = 0; j < i && ok; j++) {
-        double r2 = 0;
-        for (int d = 0; d < 3; d++) {
-          double x = Y[3 * i + d] - Y[3 * j + d];
-          x -= box[d] * round(x / box[d]);
-          r2 += x * x;
-        }
-        ok = r2 > pow(0.6 * (rad[i] + rad[j]), 2);
-      }
-      if (ok) break;
-    }
-  }
-}
-
 static FILE *csv = NULL;
 
 /* ---- calib ---- */
@@ -150,9 +110,9 @@ static void calibrate(int quick) {
       double L = fmax(10.0, 2.1 * 7.6 * ms__sigma_delta(rad[1]));
       double box[3] = {L, 1.04 * L, 0.96 * L};
       unsigned long long rs = 1000 + (unsigned long long)c;
-      random_config(&rs, 2, rad, box, Y);
+      ex_random_config(&rs, 2, rad, box, Y);
       for (int lev = 0; lev < 2; lev++) {
-        ms_fluid_params p = params(lev ? MS_FCM_TORQUES : MS_FCM_FORCES, box, 0.1);
+        ms_fluid_params p = ex_periodic_params(lev ? MS_FCM_TORQUES : MS_FCM_FORCES, box, 0.1);
         int ng = (int)ceil(box[0] / (sx / rho));
         p.grid[0] = ng;
         p.grid[1] = (int)ceil(box[1] / (box[0] / ng));
@@ -194,8 +154,8 @@ static void calibrate(int quick) {
       double L = fmax(10.0, 2.1 * hw * ms__sigma_delta(rad[1]));
       double box[3] = {L, 1.04 * L, 0.96 * L};
       unsigned long long rs = 2000 + (unsigned long long)c;
-      random_config(&rs, 2, rad, box, Y);
-      ms_fluid_params p = params(MS_FCM_TORQUES, box, 0.1);
+      ex_random_config(&rs, 2, rad, box, Y);
+      ms_fluid_params p = ex_periodic_params(MS_FCM_TORQUES, box, 0.1);
       double h = sx / 2.2;
       for (int d = 0; d < 3; d++) p.grid[d] = (int)ceil(box[d] / h);
       double dxmax = fmax(box[0] / p.grid[0], fmax(box[1] / p.grid[1], box[2] / p.grid[2]));
@@ -219,51 +179,11 @@ static void calibrate(int quick) {
 }
 
 /* ---- one suspension: n particles of radius 1 at volume fraction phi ---- */
-typedef struct susp {
-  size_t n;
-  double box[3];
-  double *rad, *Y, *F, *T, *V, *O, *S;
-} susp;
-
-static int susp_make(susp *u, size_t n, double phi, unsigned long long seed) {
-  u->n = n;
-  double L = cbrt((double)n * 4 * M_PI / 3 / phi);
-  u->box[0] = u->box[1] = u->box[2] = L;
-  u->rad = malloc(n * sizeof(double));
-  u->Y = malloc(3 * n * sizeof(double));
-  u->F = malloc(3 * n * sizeof(double));
-  u->T = malloc(3 * n * sizeof(double));
-  u->V = malloc(3 * n * sizeof(double));
-  u->O = malloc(3 * n * sizeof(double));
-  u->S = calloc(9 * n, sizeof(double));
-  if (!u->rad || !u->Y || !u->F || !u->T || !u->V || !u->O || !u->S) return 0;
-  unsigned long long rs = seed;
-  for (size_t i = 0; i < n; i++) {
-    u->rad[i] = 1;
-    for (int k = 0; k < 3; k++) {
-      u->Y[3 * i + k] = L * urand(&rs);
-      u->F[3 * i + k] = urand(&rs) - 0.5;
-      u->T[3 * i + k] = urand(&rs) - 0.5;
-    }
-  }
-  return 1;
-}
-
-static void susp_free(susp *u) {
-  free(u->rad);
-  free(u->Y);
-  free(u->F);
-  free(u->T);
-  free(u->V);
-  free(u->O);
-  free(u->S);
-}
-
 /* Time per solve (after one warm-up solve): the fastest of reps (the
  * machine is shared; the minimum is the least disturbed), with the split of
  * that same solve (wall clock, the library's timers), and in t[4] the
  * fastest CPU time. */
-static int time_solves(ms__spectral *s, susp *u, int reps, double t[5], int *iters) {
+static int time_solves(ms__spectral *s, ex_susp *u, int reps, double t[5], int *iters) {
   char msg[MS_MSG_LEN];
   if (ms__spectral_solve(s, u->Y, u->F, u->T, u->V, u->O, u->S, msg) != MS_OK) {
     printf("# solve failed: %s\n", msg);
@@ -300,8 +220,8 @@ static void rule(int quick) {
   /* holds the radius-1.6 particle's support down to grid_tol 1e-10 */
   const double box[3] = {12.5, 12.5, 12.5};
   int ncfg = quick ? 2 : 6;
-  susp u;
-  if (!susp_make(&u, quick ? 200 : 1000, 0.1, 7)) exit(2);
+  ex_susp u;
+  if (!ex_susp_make(&u, quick ? 200 : 1000, 0.1, 7)) exit(2);
   for (int lev = MS_FCM_FORCES; lev <= MS_FCM_TORQUES; lev++) {
     for (int e10 = 2; e10 <= 10; e10 += quick ? 4 : 1) {
       double tol = pow(10.0, -e10);
@@ -310,8 +230,8 @@ static void rule(int quick) {
         size_t n = c % 2 ? 3 : 2;
         double rad[3] = {1.0, c % 3 == 2 ? 1.6 : 1.0, 0.85}, Y[9];
         unsigned long long rs = 3000 + (unsigned long long)c;
-        random_config(&rs, n, rad, box, Y);
-        ms_fluid_params p = params((ms_fcm_level)lev, box, tol);
+        ex_random_config(&rs, n, rad, box, Y);
+        ms_fluid_params p = ex_periodic_params((ms_fcm_level)lev, box, tol);
         ms__spectral *s = NULL;
         char msg[MS_MSG_LEN];
         if (ms__spectral_create(&p, n, rad, &s, msg) != MS_OK) {
@@ -324,7 +244,7 @@ static void rule(int quick) {
         ms__spectral_destroy(s);
       }
       /* cost: one solve of the suspension at this tolerance */
-      ms_fluid_params p = params((ms_fcm_level)lev, u.box, tol);
+      ms_fluid_params p = ex_periodic_params((ms_fcm_level)lev, u.box, tol);
       ms__spectral *s = NULL;
       char msg[MS_MSG_LEN];
       if (ms__spectral_create(&p, u.n, u.rad, &s, msg) != MS_OK) {
@@ -344,7 +264,7 @@ static void rule(int quick) {
       ms__spectral_destroy(s);
     }
   }
-  susp_free(&u);
+  ex_susp_free(&u);
 }
 
 /* ---- closed ---- */
@@ -358,7 +278,7 @@ static void closed_form(int quick) {
   double prev = 0;
   for (double L = 12; L <= (quick ? 24 : 96); L *= 2) {
     double box[3] = {L, L, L};
-    ms_fluid_params p = params(MS_FCM_FORCES, box, 1e-8);
+    ms_fluid_params p = ex_periodic_params(MS_FCM_FORCES, box, 1e-8);
     ms__spectral *sp = NULL;
     char msg[MS_MSG_LEN];
     if (ms__spectral_create(&p, 2, rad, &sp, msg) != MS_OK) {
@@ -389,12 +309,12 @@ static void scale(size_t nmax, unsigned flags) {
   for (size_t n = 100; n <= nmax; n *= 10) {
     for (int lev = MS_FCM_FORCES; lev <= MS_FCM_FULL; lev++) {
       if (lev == MS_FCM_FULL && n > 10000) continue; /* ~50 passes per solve */
-      susp u;
-      if (!susp_make(&u, n, 0.1, 11 + n)) {
+      ex_susp u;
+      if (!ex_susp_make(&u, n, 0.1, 11 + n)) {
         printf("# scale: out of memory at n = %zu\n", n);
         return;
       }
-      ms_fluid_params p = params((ms_fcm_level)lev, u.box, 1e-4);
+      ms_fluid_params p = ex_periodic_params((ms_fcm_level)lev, u.box, 1e-4);
       ms__spectral *s = NULL;
       ms__spectral_opts o;
       ms__spectral_opts_default(&o);
@@ -405,7 +325,7 @@ static void scale(size_t nmax, unsigned flags) {
       tc = ex_now() - tc;
       if (st != MS_OK) {
         printf("# scale: n = %zu: %s\n", n, msg);
-        susp_free(&u);
+        ex_susp_free(&u);
         return;
       }
       int g[3], sup, it = 0;
@@ -422,7 +342,7 @@ static void scale(size_t nmax, unsigned flags) {
                 t[1], t[2], t[3], it);
       fflush(stdout);
       ms__spectral_destroy(s);
-      susp_free(&u);
+      ex_susp_free(&u);
     }
   }
 }
@@ -431,8 +351,8 @@ static void scale(size_t nmax, unsigned flags) {
 static void cross(size_t nmax) {
   for (size_t n = 100; n <= nmax && n <= 8000; n *= 2) {
     for (int lev = MS_FCM_FORCES; lev <= MS_FCM_TORQUES; lev++) {
-      susp u;
-      if (!susp_make(&u, n, 0.1, 11 + n)) return;
+      ex_susp u;
+      if (!ex_susp_make(&u, n, 0.1, 11 + n)) return;
       double t[2] = {0, 0};
       for (int b = 0; b < 2; b++) {
         ms_fluid_params p;
@@ -445,7 +365,7 @@ static void cross(size_t nmax) {
         ms_fluid *f = NULL;
         if (ms_fluid_create(&p, n, u.rad, &f) != MS_OK) {
           printf("# cross: create failed at n = %zu\n", n);
-          susp_free(&u);
+          ex_susp_free(&u);
           return;
         }
         int reps = n <= 1000 ? 5 : 2;
@@ -461,7 +381,7 @@ static void cross(size_t nmax) {
       printf("cross.level = %d n = %zu t_unbounded = %.4g t_periodic = %.4g\n", lev, n, t[0], t[1]);
       if (csv) fprintf(csv, "cross,%d,%zu,%.5g,%.5g\n", lev, n, t[0], t[1]);
       fflush(stdout);
-      susp_free(&u);
+      ex_susp_free(&u);
     }
   }
 }

@@ -33,10 +33,10 @@ if get_option('examples')
                                    dependencies : magswim_static_dep, install : false)}
   endforeach
   if ms_have_spectral
-    ex_programs += {'bench_spectral' : executable('bench_spectral', 'bench_spectral.c',
+    ex_programs += {'bench_spectral' : executable('bench_spectral', ['bench_spectral.c', 'periodic_scenes.c'],
       link_with : ex_common, dependencies : [magswim_static_dep, ms_test_support_dep],
       install : false)}
-    ex_programs += {'bench_ewald' : executable('bench_ewald', 'bench_ewald.c',
+    ex_programs += {'bench_ewald' : executable('bench_ewald', ['bench_ewald.c', 'periodic_scenes.c'],
       link_with : ex_common, dependencies : [magswim_static_dep, ms_test_support_dep],
       install : false)}
   endif

@@ -14,6 +14,7 @@
 #include "ewald_real.h"
 #include "fcm_kernels.h"
 #include "spectral_grid.h"
+#include "stresslet_cg.h"
 #include "workspace.h"
 
 #include <fftw3.h>
@@ -389,91 +390,28 @@ static void pass(ms__ewald *e, const double *F, const double *T, const double *S
   e->t_real += now() - t0;
 }
 
-/* ---- full level: the stresslets of (16) by preconditioned CG ----
- * -E(S) is, on the orthonormal basis, the symmetric positive semi-definite
- * grand mobility block M_SS (grid part J^T L J plus the real part, both
- * symmetric); M x = E0 from the warm start, V and Omega accumulated with
- * the CG coefficients. On return va, oa hold V, Omega and cx the
+/* ---- full level: the stresslets of (16) by the shared preconditioned CG
+ * (stresslet_cg.h) ---- -E(S) is, on the orthonormal basis, the symmetric
+ * positive semi-definite grand mobility block M_SS (grid part J^T L J plus
+ * the real part, both symmetric). On return va, oa hold V, Omega and cx the
  * stresslet coordinates. */
-static double dot(const double *a, const double *b, size_t len) {
-  double acc = 0;
-  for (size_t k = 0; k < len; k++) acc += a[k] * b[k];
-  return acc;
+static void stresslet_mult(void *ctx, const double *x, double *vt, double *ot, double *q) {
+  pass(ctx, NULL, NULL, x, vt, ot, q); /* q = M x */
 }
 
 static ms_status stresslet_solve(ms__ewald *e, const double *F, const double *T, const double *Sin,
                                  char *msg) {
-  const size_t n = e->n, n5 = 5 * n, n3 = 3 * n;
-  double *x = e->cx, *r = e->cr, *z = e->cz, *p = e->cp, *q = e->cq;
-  pass(e, F, T, NULL, e->va, e->oa, q);
-  /* q = -E0: the strain from forces and torques; b = E0 */
-  for (size_t k = 0; k < n5; k++) r[k] = -q[k];
-  double bnorm = sqrt(dot(r, r, n5));
-  e->iters = 0;
-  e->resid = 0;
-  if (bnorm == 0) {
-    memset(x, 0, n5 * sizeof(double));
-    return MS_OK;
-  }
-  int warm = 0;
-  if (Sin) {
-    for (size_t i = 0; i < n; i++) ms__fcm_sym_to5(Sin + 9 * i, x + 5 * i);
-    for (size_t k = 0; k < n5; k++) warm |= x[k] != 0;
-  }
-  if (warm) {
-    pass(e, NULL, NULL, x, e->vt, e->ot, q); /* q = M x */
-    for (size_t k = 0; k < n5; k++) r[k] -= q[k];
-    for (size_t k = 0; k < n3; k++) {
-      e->va[k] += e->vt[k];
-      e->oa[k] += e->ot[k];
-    }
-  } else {
-    memset(x, 0, n5 * sizeof(double));
-  }
-  for (size_t i = 0; i < n; i++)
-    for (int a = 0; a < 5; a++) z[5 * i + a] = e->pre[i] * r[5 * i + a];
-  memcpy(p, z, n5 * sizeof(double));
-  double rz = dot(r, z, n5), rn = sqrt(dot(r, r, n5));
-  int it = 0;
-  while (rn > e->cg_tol * bnorm) {
-    if (it >= e->cg_max) {
-      e->iters = it;
-      e->resid = rn / bnorm;
-      return ms__fail(msg, MS_ERR_NOCONV,
-                      "ewald: stresslet CG stopped after %d iterations at relative residual %.3g "
-                      "> stresslet_tol %.3g",
-                      it, rn / bnorm, e->cg_tol);
-    }
-    pass(e, NULL, NULL, p, e->vt, e->ot, q); /* q = M p */
-    double pq = dot(p, q, n5);
-    if (!(pq > 0)) {
-      e->iters = it;
-      e->resid = rn / bnorm;
-      return ms__fail(msg, MS_ERR_NOCONV,
-                      "ewald: stresslet CG broke down (p.Mp = %.3g) after %d iterations at "
-                      "relative residual %.3g (coincident particles?)",
-                      pq, it, rn / bnorm);
-    }
-    double alpha = rz / pq;
-    for (size_t k = 0; k < n5; k++) {
-      x[k] += alpha * p[k];
-      r[k] -= alpha * q[k];
-    }
-    for (size_t k = 0; k < n3; k++) {
-      e->va[k] += alpha * e->vt[k];
-      e->oa[k] += alpha * e->ot[k];
-    }
-    for (size_t i = 0; i < n; i++)
-      for (int a = 0; a < 5; a++) z[5 * i + a] = e->pre[i] * r[5 * i + a];
-    double rzn = dot(r, z, n5), beta = rzn / rz;
-    rz = rzn;
-    for (size_t k = 0; k < n5; k++) p[k] = z[k] + beta * p[k];
-    rn = sqrt(dot(r, r, n5));
-    it++;
-  }
-  e->iters = it;
-  e->resid = rn / bnorm;
-  return MS_OK;
+  pass(e, F, T, NULL, e->va, e->oa, e->cq);
+  /* cq = -E0: the strain from forces and torques */
+  for (size_t k = 0; k < 5 * e->n; k++) e->cr[k] = -e->cq[k];
+  ms__stresslet_cg c = {.n = e->n, .tol = e->cg_tol, .max_iter = e->cg_max, .who = "ewald",
+                        .pre = e->pre, .x = e->cx, .r = e->cr, .z = e->cz, .p = e->cp,
+                        .q = e->cq, .va = e->va, .oa = e->oa, .vt = e->vt, .ot = e->ot,
+                        .mult = stresslet_mult, .ctx = e};
+  ms_status st = ms__stresslet_cg_solve(&c, Sin, msg);
+  e->iters = c.iters;
+  e->resid = c.resid;
+  return st;
 }
 
 static int all_finite(const double *v, size_t len) {

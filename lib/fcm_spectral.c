@@ -13,6 +13,7 @@
 
 #include "fcm_kernels.h"
 #include "spectral_spread.h"
+#include "stresslet_cg.h"
 #include "workspace.h"
 
 #include <fftw3.h>
@@ -321,91 +322,31 @@ static void from_coords(size_t n, const double *c, double *S) {
   for (size_t i = 0; i < n; i++) ms__fcm_5_to_sym(c + 5 * i, S + 9 * i);
 }
 
-/* Full level: the stresslets that make every particle's Xi-averaged strain
- * vanish (16). By linearity E = E0 + E(S), and -E(S) is, in the orthonormal
- * coordinates, the symmetric positive semi-definite operator M = J^T L J
- * (J the dipole spreading, L the Stokes solve), so M x = E0 is solved by CG,
- * preconditioned with the inverse self term 20 pi eta a^3 / 3, from the warm
- * start Sin. The velocities and rotations of each pass are accumulated with
- * the same coefficients, so no final pass is needed. On return va, oa hold
- * V and Omega and cx the stresslet coordinates. */
+/* Full level: the stresslets of (16) by the shared preconditioned CG
+ * (stresslet_cg.h): -E(S) on the orthonormal coordinates is the symmetric
+ * positive semi-definite M = J^T L J (J the dipole spreading, L the Stokes
+ * solve). On return va, oa hold V and Omega and cx the stresslet
+ * coordinates. */
+static void stresslet_mult(void *ctx, const double *x, double *vt, double *ot, double *q) {
+  ms__spectral *s = ctx;
+  from_coords(s->n, x, s->st);
+  apply(s, NULL, NULL, s->st, vt, ot, s->et);
+  to_coords(s->n, s->et, q);
+  for (size_t k = 0; k < 5 * s->n; k++) q[k] = -q[k]; /* q = M x */
+}
+
 static ms_status stresslet_solve(ms__spectral *s, const double *F, const double *T,
                                  const double *Sin, char *msg) {
-  size_t n = s->n, n5 = 5 * n, n3 = 3 * n;
-  double *x = s->cx, *r = s->cr, *z = s->cz, *p = s->cp, *q = s->cq;
   apply(s, F, T, NULL, s->va, s->oa, s->et);
-  to_coords(n, s->et, r); /* r = b = E0 */
-  double bnorm = sqrt(ms__dot(n5, r, r));
-  s->iters = 0;
-  s->resid = 0;
-  if (bnorm == 0) { /* nothing drives a strain: S = 0 exactly */
-    memset(x, 0, n5 * sizeof(double));
-    return MS_OK;
-  }
-  int warm = 0;
-  if (Sin) {
-    to_coords(n, Sin, x);
-    for (size_t k = 0; k < n5; k++) warm |= x[k] != 0;
-  }
-  if (warm) {
-    from_coords(n, x, s->st);
-    apply(s, NULL, NULL, s->st, s->vt, s->ot, s->et);
-    to_coords(n, s->et, q); /* E(x) = -M x */
-    for (size_t k = 0; k < n5; k++) r[k] += q[k];
-    for (size_t k = 0; k < n3; k++) {
-      s->va[k] += s->vt[k];
-      s->oa[k] += s->ot[k];
-    }
-  } else {
-    memset(x, 0, n5 * sizeof(double));
-  }
-  for (size_t i = 0; i < n; i++)
-    for (int a = 0; a < 5; a++) z[5 * i + a] = s->pre[i] * r[5 * i + a];
-  memcpy(p, z, n5 * sizeof(double));
-  double rz = ms__dot(n5, r, z), rn = sqrt(ms__dot(n5, r, r));
-  int it = 0;
-  while (rn > s->cg_tol * bnorm) {
-    if (it >= s->cg_max) {
-      s->iters = it;
-      s->resid = rn / bnorm;
-      return ms__fail(msg, MS_ERR_NOCONV,
-                      "spectral: stresslet CG stopped after %d iterations at relative residual "
-                      "%.3g > stresslet_tol %.3g",
-                      it, rn / bnorm, s->cg_tol);
-    }
-    from_coords(n, p, s->st);
-    apply(s, NULL, NULL, s->st, s->vt, s->ot, s->et);
-    to_coords(n, s->et, q);
-    for (size_t k = 0; k < n5; k++) q[k] = -q[k]; /* q = M p */
-    double pq = ms__dot(n5, p, q);
-    if (!(pq > 0)) {
-      s->iters = it;
-      s->resid = rn / bnorm;
-      return ms__fail(msg, MS_ERR_NOCONV,
-                      "spectral: stresslet CG broke down (p.Mp = %.3g) after %d iterations at "
-                      "relative residual %.3g (coincident particles?)",
-                      pq, it, rn / bnorm);
-    }
-    double alpha = rz / pq;
-    for (size_t k = 0; k < n5; k++) {
-      x[k] += alpha * p[k];
-      r[k] -= alpha * q[k];
-    }
-    for (size_t k = 0; k < n3; k++) {
-      s->va[k] += alpha * s->vt[k];
-      s->oa[k] += alpha * s->ot[k];
-    }
-    for (size_t i = 0; i < n; i++)
-      for (int a = 0; a < 5; a++) z[5 * i + a] = s->pre[i] * r[5 * i + a];
-    double rzn = ms__dot(n5, r, z), beta = rzn / rz;
-    rz = rzn;
-    for (size_t k = 0; k < n5; k++) p[k] = z[k] + beta * p[k];
-    rn = sqrt(ms__dot(n5, r, r));
-    it++;
-  }
-  s->iters = it;
-  s->resid = rn / bnorm;
-  return MS_OK;
+  to_coords(s->n, s->et, s->cr); /* E0 */
+  ms__stresslet_cg c = {.n = s->n, .tol = s->cg_tol, .max_iter = s->cg_max, .who = "spectral",
+                        .pre = s->pre, .x = s->cx, .r = s->cr, .z = s->cz, .p = s->cp,
+                        .q = s->cq, .va = s->va, .oa = s->oa, .vt = s->vt, .ot = s->ot,
+                        .mult = stresslet_mult, .ctx = s};
+  ms_status st = ms__stresslet_cg_solve(&c, Sin, msg);
+  s->iters = c.iters;
+  s->resid = c.resid;
+  return st;
 }
 
 static ms_status check_inputs(const ms__spectral *s, const double *pos, const double *force,

@@ -22,7 +22,8 @@ ms_c_args = ['-DMS_BUILDING_LIBRARY']
 # The periodic backend is built when FFTW is found (meson option periodic).
 if ms_have_spectral
   ms_sources += files('spectral_grid.c', 'spectral_spread.c', 'fcm_spectral.c',
-                      'ewald_kernel.c', 'ewald_real.c', 'ewald_grid.c', 'fcm_ewald.c')
+                      'ewald_kernel.c', 'ewald_real.c', 'ewald_grid.c', 'fcm_ewald.c',
+                      'stresslet_cg.c')
   ms_c_args += ['-DMS_HAVE_SPECTRAL']
 endif
 if ms_have_openmp

@@ -32,8 +32,9 @@ ms_status ms__spreader_create(size_t n, const double *radii, const ms__spectral_
   return ms__spreader_create_ex(n, radii, g, n > 0 ? radii[0] : 1, out);
 }
 
-ms_status ms__spreader_create_ex(size_t n, const double *radii, const ms__spectral_geom *g,
-                                 double a_block, ms__spreader **out) {
+/* Either radii (the FCM envelopes) or the widths sdv, sxv themselves. */
+static ms_status make(size_t n, const double *radii, const double *sdv, const double *sxv,
+                      const ms__spectral_geom *g, double sd_block, ms__spreader **out) {
   *out = NULL;
   ms__spreader *s = calloc(1, sizeof *s);
   if (!s) return MS_ERR_NOMEM;
@@ -50,17 +51,19 @@ ms_status ms__spreader_create_ex(size_t n, const double *radii, const ms__spectr
   /* the support of each particle along each axis: as many points as the
    * half-width hw sigma_Delta covers on both sides, at least 2 */
   size_t nw = 0;
-  for (size_t i = 0; i < n; i++)
+  for (size_t i = 0; i < n; i++) {
+    double w = radii ? ms__sigma_delta(radii[i]) : sdv[i];
     for (int d = 0; d < 3; d++) {
-      int P = (int)ceil(2 * g->hw * ms__sigma_delta(radii[i]) / g->dx[d] - 1e-9);
+      int P = (int)ceil(2 * g->hw * w / g->dx[d] - 1e-9);
       nw += (size_t)(P < 2 ? 2 : P);
     }
-  /* Blocks of about one support width (of radius a_block): the particles
-   * of a block touch a few hundred kB of grid, which stays in cache while
-   * they are done. */
+  }
+  /* Blocks of about one support width (of sd_block): the particles of a
+   * block touch a few hundred kB of grid, which stays in cache while they
+   * are done. */
   s->nblock = 1;
   for (int d = 0; d < 3; d++) {
-    int P = (int)ceil(2 * g->hw * ms__sigma_delta(a_block) / g->dx[d] - 1e-9);
+    int P = (int)ceil(2 * g->hw * sd_block / g->dx[d] - 1e-9);
     int b = P < 4 ? 4 : P;
     if (b > g->ng[d]) b = g->ng[d];
     s->bsz[d] = b;
@@ -78,8 +81,8 @@ ms_status ms__spreader_create_ex(size_t n, const double *radii, const ms__spectr
   }
   nw = 0;
   for (size_t i = 0; i < n; i++) {
-    s->sd[i] = ms__sigma_delta(radii[i]);
-    s->sx[i] = ms__sigma_xi(radii[i]);
+    s->sd[i] = radii ? ms__sigma_delta(radii[i]) : sdv[i];
+    s->sx[i] = radii ? ms__sigma_xi(radii[i]) : sxv[i];
     for (int d = 0; d < 3; d++) {
       int P = (int)ceil(2 * g->hw * s->sd[i] / g->dx[d] - 1e-9);
       if (P < 2) P = 2;
@@ -91,6 +94,21 @@ ms_status ms__spreader_create_ex(size_t n, const double *radii, const ms__spectr
   *out = s;
   return MS_OK;
 }
+
+ms_status ms__spreader_create_ex(size_t n, const double *radii, const ms__spectral_geom *g,
+                                 double a_block, ms__spreader **out) {
+  return make(n, radii, NULL, NULL, g, ms__sigma_delta(a_block), out);
+}
+
+ms_status ms__spreader_create_widths(size_t n, const double *sd, const double *sx,
+                                     const ms__spectral_geom *g, double sd_block,
+                                     ms__spreader **out) {
+  return make(n, NULL, sd, sx, g, sd_block, out);
+}
+
+int ms__spreader_support(const ms__spreader *s, size_t i, int d) { return s->np[3 * i + d]; }
+
+size_t ms__spreader_bytes(const ms__spreader *s) { return s ? s->wk.bytes : 0; }
 
 void ms__spreader_destroy(ms__spreader *s) {
   if (!s) return;

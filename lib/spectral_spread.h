@@ -20,7 +20,20 @@ ms_status ms__spreader_create(size_t n, const double *radii, const ms__spectral_
  * its particles to each point in the scene's order (lib/mpi_fluid.c). */
 ms_status ms__spreader_create_ex(size_t n, const double *radii, const ms__spectral_geom *g,
                                  double a_block, ms__spreader **out);
+/* The same for Gaussians of given standard deviations instead of the FCM
+ * envelopes of radii: sd (n, the one spread with forces, which also sets
+ * the stencil: g->hw sd on either side) and sx (n, the one whose gradient
+ * carries the dipoles), copied; the cache blocks sized for sd_block. The
+ * Ewald split's grid (ewald_grid.c) spreads with these: the envelopes
+ * widened by its screen. MS_ERR_NOMEM. */
+ms_status ms__spreader_create_widths(size_t n, const double *sd, const double *sx,
+                                     const ms__spectral_geom *g, double sd_block,
+                                     ms__spreader **out);
 void ms__spreader_destroy(ms__spreader *s);
+
+/* Stencil points of particle i along axis d; bytes held. */
+int ms__spreader_support(const ms__spreader *s, size_t i, int d);
+size_t ms__spreader_bytes(const ms__spreader *s);
 
 /* The 1D weights of every particle at centres pos (3n, anywhere: wrapped
  * into the box), and the particles sorted by grid block for locality.
