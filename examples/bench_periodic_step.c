@@ -19,8 +19,100 @@ static ms_status timed_period(ex_sim *s, double *U, double *cpu) {
   return st;
 }
 
+/* ---- a few swimmers: the Ewald box against the spectral one ----
+ * K swimmers of N beads (sphere radius 6 N / 15), straight and side by side (their spheres 0.6 L
+ * apart along z, across the beat's plane) in a box of `box` filament
+ * lengths; each fluid runs `periods` periods from the same start, and each
+ * swimmer's U of the last period is compared between them, relative to
+ * the isolated swimmer's unbounded U. */
+typedef struct few {
+  ex_config c;
+  int K;
+  double L, T;
+  ms_swimmer_params sp;
+  ms_field_params fp;
+} few;
+
+static ms_status few_run(const few *w, ms_fluid_backend b, double box_side, double grid_tol,
+                         int periods, double *U, double *cpu) {
+  ms_swimmer *sw[8] = {0};
+  ms_field *field = NULL;
+  ms_fluid *fluid = NULL;
+  ms_stepper *st = NULL;
+  ms_status e = ms_field_create(&w->fp, &field);
+  const double id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  for (int k = 0; k < w->K && e == MS_OK; k++) {
+    const double centre[3] = {0, 0, 0.6 * w->L * k};
+    e = ms_swimmer_create(&w->sp, &sw[k]);
+    if (e == MS_OK) e = ms_swimmer_place(sw[k], centre, id);
+  }
+  ms_fluid_params qp;
+  ms_fluid_params_default(&qp);
+  qp.level = w->c.level;
+  qp.backend = b;
+  if (b != MS_FLUID_UNBOUNDED) {
+    qp.box[0] = qp.box[1] = qp.box[2] = box_side;
+    qp.grid_tol = grid_tol;
+  }
+  if (e == MS_OK) e = ms_fluid_create_for_swimmers(&qp, sw, (size_t)w->K, &fluid);
+  ms_stepper_params tp;
+  ms_stepper_params_default(&tp);
+  tp.tol = w->c.tol;
+  if (e == MS_OK) e = ms_stepper_create(&tp, sw, (size_t)w->K, field, fluid, &st);
+  double c0 = ex_cpu(), x0[8][3];
+  for (int p = 0; p < periods && e == MS_OK; p++) {
+    for (int k = 0; k < w->K; k++) ms_swimmer_sphere_centre(sw[k], x0[k]);
+    e = ms_stepper_advance(st, (p + 1) * w->T);
+    for (int k = 0; k < w->K && e == MS_OK; k++) {
+      double x1[3];
+      ms_swimmer_sphere_centre(sw[k], x1);
+      U[k] = -(x1[0] - x0[k][0]) / (w->T * w->L * w->fp.omega);
+    }
+  }
+  *cpu = (ex_cpu() - c0) / periods;
+  if (e != MS_OK && st) fprintf(stderr, "bench_periodic_step: %s\n", ms_stepper_last_error(st));
+  ms_stepper_destroy(st);
+  ms_fluid_destroy(fluid);
+  ms_field_destroy(field);
+  for (int k = 0; k < w->K; k++) ms_swimmer_destroy(sw[k]);
+  return e;
+}
+
+static int few_swimmers(int K, int N, double box, double grid_tol, double tol, int periods,
+                        int level) {
+  few w = {0};
+  ex_config_default(&w.c);
+  w.c.level = (ms_fcm_level)level;
+  w.c.tol = tol;
+  w.c.N = N;
+  w.c.R = 6.0 * N / 15; /* the paper's sphere, scaled with the chain */
+  w.K = K;
+  if (ex_config_params(&w.c, &w.sp, &w.fp, &w.L) != MS_OK) return 1;
+  w.T = 2 * M_PI / w.fp.omega;
+  double Ui[8], Ue[8], Us[8], ci, ce, cs;
+  w.K = 1;
+  if (few_run(&w, MS_FLUID_UNBOUNDED, 0, 0, periods, Ui, &ci) != MS_OK) return 1;
+  w.K = K;
+  if (few_run(&w, MS_FLUID_PERIODIC_EWALD, box * w.L, grid_tol, periods, Ue, &ce) != MS_OK ||
+      few_run(&w, MS_FLUID_PERIODIC, box * w.L, grid_tol, periods, Us, &cs) != MS_OK)
+    return 1;
+  printf("few: %d swimmers of %d beads, box = %g L = %g a, grid_tol = %g, tol = %g, %d periods\n",
+         K, N, box, box * w.L, grid_tol, tol, periods);
+  printf("few_U_isolated = %.7f (unbounded, %.3f s a period)\n", Ui[0], ci);
+  double worst = 0;
+  for (int k = 0; k < K; k++) {
+    double d = fabs(Ue[k] - Us[k]) / fabs(Ui[0]);
+    if (d > worst) worst = d;
+    printf("few swimmer %d: U ewald %.7f, spectral %.7f, |difference| / U_isolated %.2e\n", k,
+           Ue[k], Us[k], d);
+  }
+  printf("few_worst_difference = %.2e U_isolated\n", worst);
+  printf("few_cpu_per_period = %.3f s ewald, %.3f s spectral\n", ce, cs);
+  return 0;
+}
+
 int main(int argc, char **argv) {
-  int periods = 3, level = MS_FCM_TORQUES;
+  int periods = 3, level = MS_FCM_TORQUES, swimmers = 0, beads = 6;
   double box = 2, grid_tol = 1e-3, tol = 3e-5;
   const ex_opt opts[] = {
       {"periods", EX_INT, &periods, .help = "periods timed in each fluid, alternated", .min = 1,
@@ -32,6 +124,12 @@ int main(int argc, char **argv) {
       {"tol", EX_DOUBLE, &tol, .help = "adaptive step tolerance", .min = 1e-8, .max = 1e-2,
        .bounds = EX_GE_MIN | EX_LE_MAX},
       {"level", EX_CHOICE, &level, .choices = ex_level_choices, .help = "FCM level"},
+      {"swimmers", EX_INT, &swimmers,
+       .help = "instead: this many swimmers (of --beads) in the Ewald box against the spectral "
+               "one over --periods",
+       .min = 0, .max = 8, .bounds = EX_GE_MIN | EX_LE_MAX},
+      {"beads", EX_INT, &beads, .help = "beads of each swimmer with --swimmers", .min = 3,
+       .max = 15, .bounds = EX_GE_MIN | EX_LE_MAX},
       EX_OPT_END};
   const ex_cli cli = {"bench_periodic_step",
                       "CPU time per period of one swimmer in a periodic box (Ewald split)\n"
@@ -39,6 +137,7 @@ int main(int argc, char **argv) {
                       opts, NULL};
   int r = ex_cli_parse(&cli, argc, argv);
   if (r != EX_CLI_RUN) return ex_cli_exit(r);
+  if (swimmers > 0) return few_swimmers(swimmers, beads, box, grid_tol, tol, periods, level);
   ex_config c;
   ex_config_default(&c);
   c.level = (ms_fcm_level)level;

@@ -28,7 +28,10 @@ const ex_choice ex_field_choices[] = {
 const ex_choice ex_level_choices[] = {
     {"forces", MS_FCM_FORCES}, {"torques", MS_FCM_TORQUES}, {"full", MS_FCM_FULL}, {NULL, 0}};
 const ex_choice ex_backend_choices[] = {
-    {"unbounded", MS_FLUID_UNBOUNDED}, {"periodic", MS_FLUID_PERIODIC}, {NULL, 0}};
+    {"unbounded", MS_FLUID_UNBOUNDED},
+    {"periodic", MS_FLUID_PERIODIC},
+    {"ewald", MS_FLUID_PERIODIC_EWALD},
+    {NULL, 0}};
 const ex_choice ex_method_choices[] = {
     {"implicit", MS_METHOD_IMPLICIT}, {"explicit", MS_METHOD_EXPLICIT}, {NULL, 0}};
 
@@ -50,7 +53,7 @@ static ms_status make_dynamics(const ex_config *c, ex_sim *s, double t0) {
   ms_fluid_params_default(&qp);
   qp.level = c->level;
   qp.backend = c->backend;
-  if (c->backend == MS_FLUID_PERIODIC || c->backend == MS_FLUID_PERIODIC_EWALD) {
+  if (ex_backend_periodic(c->backend)) {
     double side = c->box > 0 ? c->box : 8 * s->L;
     qp.box[0] = qp.box[1] = qp.box[2] = side;
     qp.grid_tol = c->grid_tol;

@@ -89,8 +89,14 @@ unsigned ex_output_formats(const char *file);
  * the names they print as. */
 extern const ex_choice ex_field_choices[];   /* planar, rotating */
 extern const ex_choice ex_level_choices[];   /* forces, torques, full */
-extern const ex_choice ex_backend_choices[]; /* unbounded, periodic */
+extern const ex_choice ex_backend_choices[]; /* unbounded, periodic, ewald */
 extern const ex_choice ex_method_choices[];  /* implicit, explicit */
 const char *ex_level_name(ms_fcm_level level);
+
+/* Either periodic box: the spectral grid or the Ewald split (the faster
+ * one for stepping, docs/fcm_periodic.md section 9). */
+static inline int ex_backend_periodic(ms_fluid_backend b) {
+  return b == MS_FLUID_PERIODIC || b == MS_FLUID_PERIODIC_EWALD;
+}
 
 #endif

@@ -35,7 +35,10 @@ int main(int argc, char **argv) {
   printf("units = lengths in bead radii a, times in 1/omega; speeds in L omega\n");
   printf("field = %s\nlevel = %s\nbackend = %s\nswimmers = %zu\ndensity = %g\nregion = %s\n",
          o.c.field == MS_FIELD_ROTATING ? "rotating" : "planar", ex_level_name(o.c.level),
-         o.c.backend == MS_FLUID_PERIODIC ? "periodic" : "unbounded", o.layout.n,
+         o.c.backend == MS_FLUID_PERIODIC         ? "periodic"
+         : o.c.backend == MS_FLUID_PERIODIC_EWALD ? "ewald"
+                                                  : "unbounded",
+         o.layout.n,
          o.layout.density, region[o.layout.region]);
   printf("periods = %d\nU_isolated = %.7f\nU_mean = %.7f\nU_std = %.7f\n", s.periods, s.U_iso,
          s.U_mean, s.U_std);

@@ -106,10 +106,10 @@ int susp_parse(int argc, char **argv, susp_options *o) {
   o->layout.n = (size_t)swimmers;
   o->layout.seed = (uint64_t)seed;
   o->layout.spread = spread_deg * M_PI / 180;
-  o->layout.periodic = c->backend == MS_FLUID_PERIODIC;
+  o->layout.periodic = ex_backend_periodic(c->backend);
   o->plot = !no_plot;
   if (o->resume) o->checkpoint = 1;
   if (o->layout.periodic && o->layout.region != SUSP_BOX)
-    return ex_cli_error(&cli, "--backend=periodic needs --region=box (the periodic box)");
+    return ex_cli_error(&cli, "--backend=periodic or ewald needs --region=box (the periodic box)");
   return EX_CLI_RUN;
 }

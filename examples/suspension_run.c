@@ -151,7 +151,7 @@ static int scene_create(const susp_options *o, scene *s) {
   st = ms_fluid_create_for_swimmers(&qp, &s->sw[s->ns], 1, &s->iso_fluid);
   if (st != MS_OK) return fail("isolated swimmer's fluid", st, "");
   qp.backend = c->backend;
-  if (c->backend == MS_FLUID_PERIODIC) {
+  if (ex_backend_periodic(c->backend)) {
     s->box = susp_region_size(&o->layout) * s->L;
     qp.box[0] = qp.box[1] = qp.box[2] = s->box;
     qp.grid_tol = c->grid_tol;

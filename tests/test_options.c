@@ -273,6 +273,9 @@ static void test_swim_line(void **state) {
   assert_int_equal(o.c.field, MS_FIELD_ROTATING);
   assert_int_equal(o.c.level, MS_FCM_TORQUES);
   assert_int_equal(o.c.backend, MS_FLUID_PERIODIC);
+  c = SWIM(o, "--backend=ewald");
+  assert_int_equal(c.rc, EX_CLI_RUN);
+  assert_int_equal(o.c.backend, MS_FLUID_PERIODIC_EWALD);
   /* the refusals: the bad option named, not the program */
   c = SWIM(o, "-xyz");
   assert_refused(&c, "'-xyz'", NULL);

@@ -13,32 +13,40 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A short swimmer (6 beads, sphere of radius 2) past the straight start's
- * initial layer in the unbounded fluid: its positions and axes, for the
- * periodic runs to start from. */
+/* Short swimmers (6 beads, sphere of radius 2; one, or two side by side
+ * half a filament length apart across the beat's plane) past the straight
+ * start's initial layer in the unbounded fluid: their positions and axes,
+ * for the periodic runs to start from. */
 typedef struct start {
   tf_scene s;
+  size_t ns, np; /* swimmers; particles in all */
   double *pos, *axes;
   double t0;
 } start;
 
-static void start_make(start *a, ms_fcm_level level) {
+static void start_make(start *a, ms_fcm_level level, size_t ns) {
   tf_spec sp;
   tf_spec_default(&sp);
   sp.d.n_beads = 6;
   sp.fluid.level = level;
-  tf_scene tmp; /* for the period */
+  tf_scene tmp; /* for the period and the length */
   char msg[256];
   assert_status(tf_scene_make(&sp, &tmp, msg, sizeof msg), MS_OK);
-  double T = tmp.T;
+  double T = tmp.T, L = tmp.L;
   tf_scene_free(&tmp);
+  sp.n_swimmers = ns;
   sp.t_pre = 0.25 * T;
+  if (ns == 2) sp.centre[1][2] = 0.5 * L;
   assert_status(tf_scene_make(&sp, &a->s, msg, sizeof msg), MS_OK);
-  const size_t np = a->s.np;
-  a->pos = malloc(3 * np * sizeof(double));
-  a->axes = malloc(9 * np * sizeof(double));
-  assert_status(ms_swimmer_get_positions(a->s.sw[0], a->pos, 3 * np), MS_OK);
-  assert_status(ms_swimmer_get_axes(a->s.sw[0], a->axes, 9 * np), MS_OK);
+  a->ns = ns;
+  a->np = ns * a->s.np;
+  a->pos = malloc(3 * a->np * sizeof(double));
+  a->axes = malloc(9 * a->np * sizeof(double));
+  for (size_t k = 0; k < ns; k++) {
+    const size_t m = a->s.np;
+    assert_status(ms_swimmer_get_positions(a->s.sw[k], a->pos + 3 * m * k, 3 * m), MS_OK);
+    assert_status(ms_swimmer_get_axes(a->s.sw[k], a->axes + 9 * m * k, 9 * m), MS_OK);
+  }
   a->t0 = ms_stepper_time(a->s.st);
 }
 
@@ -61,8 +69,7 @@ static ms_fluid *make_fluid(const start *a, ms_fluid_backend b, ms_fcm_level lev
     p.grid_tol = grid_tol;
   }
   ms_fluid *f = NULL;
-  ms_swimmer *const sw[1] = {a->s.sw[0]};
-  assert_status(ms_fluid_create_for_swimmers(&p, sw, 1, &f), MS_OK);
+  assert_status(ms_fluid_create_for_swimmers(&p, a->s.sw, a->ns, &f), MS_OK);
   return f;
 }
 
@@ -92,7 +99,7 @@ static double worst_rel(size_t n, const double *radii, const double *A, const do
 static void test_image_matrix(void **state) {
   (void)state;
   start a;
-  start_make(&a, MS_FCM_TORQUES);
+  start_make(&a, MS_FCM_TORQUES, 1);
   const size_t n = a.s.np, lu = 6 * n;
   const double gt = 1e-3;
   ms_fluid *f = make_fluid(&a, MS_FLUID_PERIODIC_EWALD, MS_FCM_TORQUES, 2 * a.s.L, gt);
@@ -173,7 +180,7 @@ static void test_image_matrix(void **state) {
 static void test_spectral_newton_matrix(void **state) {
   (void)state;
   start a;
-  start_make(&a, MS_FCM_TORQUES);
+  start_make(&a, MS_FCM_TORQUES, 1);
   const size_t n = a.s.np, lu = 6 * n;
   const double gt = 1e-2;
   ms_fluid *f = make_fluid(&a, MS_FLUID_PERIODIC, MS_FCM_TORQUES, 2 * a.s.L, gt);
@@ -208,9 +215,11 @@ static void test_spectral_newton_matrix(void **state) {
  * writes the final positions (3 np) and the last step's velocities. */
 static void run_from(start *a, ms_fluid *f, double dt_run, double dt_fixed, double *pos,
                      double *vel) {
-  const size_t np = a->s.np;
-  assert_status(ms_swimmer_set_positions(a->s.sw[0], a->pos, 3 * np), MS_OK);
-  assert_status(ms_swimmer_set_axes(a->s.sw[0], a->axes, 9 * np), MS_OK);
+  const size_t m = a->s.np;
+  for (size_t k = 0; k < a->ns; k++) {
+    assert_status(ms_swimmer_set_positions(a->s.sw[k], a->pos + 3 * m * k, 3 * m), MS_OK);
+    assert_status(ms_swimmer_set_axes(a->s.sw[k], a->axes + 9 * m * k, 9 * m), MS_OK);
+  }
   ms_stepper_params tp;
   ms_stepper_params_default(&tp);
   tp.t0 = a->t0;
@@ -220,13 +229,14 @@ static void run_from(start *a, ms_fluid *f, double dt_run, double dt_fixed, doub
   }
   ms_stepper *st = NULL;
   char msg[256];
-  ms_swimmer *const sw[1] = {a->s.sw[0]};
-  assert_status(ms_stepper_create_ex(&tp, sw, 1, a->s.field, f, &st, msg, sizeof msg), MS_OK);
+  assert_status(ms_stepper_create_ex(&tp, a->s.sw, a->ns, a->s.field, f, &st, msg, sizeof msg),
+                MS_OK);
   ms_status e = ms_stepper_advance(st, a->t0 + dt_run);
   if (e != MS_OK) test_note("%s\n", ms_stepper_last_error(st));
   assert_status(e, MS_OK);
-  assert_status(ms_swimmer_get_positions(a->s.sw[0], pos, 3 * np), MS_OK);
-  if (vel) assert_status(ms_stepper_last_velocities(st, vel, NULL, 3 * np), MS_OK);
+  for (size_t k = 0; k < a->ns; k++)
+    assert_status(ms_swimmer_get_positions(a->s.sw[k], pos + 3 * m * k, 3 * m), MS_OK);
+  if (vel) assert_status(ms_stepper_last_velocities(st, vel, NULL, 3 * a->np), MS_OK);
   ms_stepper_destroy(st);
   ms_fluid_destroy(f);
 }
@@ -247,14 +257,14 @@ static double max_dist(size_t np, const double *x, const double *y) {
  * of its self term; the images' correction of the nearest pairs is about
  * 2.84 a / box = 0.1 of the self term here, so each carries the images'
  * effect to about 1 %: the two runs must agree to 5 % of that effect (the
- * distance between the spectral and the unbounded runs), which must itself
- * be real (above 1 % of the distance moved), so a stepper that dropped the
- * images or stopped its Newton iteration early would fail. */
-static void test_step_ewald_vs_spectral(void **state) {
-  (void)state;
+ * distance between the spectral and the unbounded runs, swimmer by
+ * swimmer), which must itself be real (above 1 % of the distance moved),
+ * so a stepper that dropped the images or stopped its Newton iteration
+ * early would fail. */
+static void compare_stepping(size_t ns) {
   start a;
-  start_make(&a, MS_FCM_TORQUES);
-  const size_t np = a.s.np;
+  start_make(&a, MS_FCM_TORQUES, ns);
+  const size_t np = a.np, m = a.s.np;
   const double gt = 1e-3, box = 2 * a.s.L, t = 0.05 * a.s.T;
   double *xe = malloc(3 * np * sizeof(double)), *xs = malloc(3 * np * sizeof(double));
   double *xu = malloc(3 * np * sizeof(double));
@@ -262,14 +272,30 @@ static void test_step_ewald_vs_spectral(void **state) {
   run_from(&a, make_fluid(&a, MS_FLUID_PERIODIC_EWALD, MS_FCM_TORQUES, box, gt), t, 0, xe, NULL);
   run_from(&a, make_fluid(&a, MS_FLUID_PERIODIC, MS_FCM_TORQUES, box, gt), t, 0, xs, NULL);
   run_from(&a, u, t, 0, xu, NULL);
-  double d_es = max_dist(np, xe, xs), d_su = max_dist(np, xs, xu), d_0 = max_dist(np, xs, a.pos);
-  test_note("ewald-spectral %.3g, spectral-unbounded %.3g, moved %.3g\n", d_es, d_su, d_0);
-  assert_true(d_su > 0.01 * d_0);
-  assert_true(d_es < 0.05 * d_su);
+  for (size_t k = 0; k < ns; k++) {
+    const size_t o = 3 * m * k;
+    double d_es = max_dist(m, xe + o, xs + o), d_su = max_dist(m, xs + o, xu + o);
+    double d_0 = max_dist(m, xs + o, a.pos + o);
+    test_note("swimmer %zu of %zu: ewald-spectral %.3g, spectral-unbounded %.3g, moved %.3g\n",
+              k, ns, d_es, d_su, d_0);
+    assert_true(d_su > 0.01 * d_0);
+    assert_true(d_es < 0.05 * d_su);
+  }
   free(xe);
   free(xs);
   free(xu);
   start_free(&a);
+}
+
+static void test_step_ewald_vs_spectral(void **state) {
+  (void)state;
+  compare_stepping(1);
+}
+
+/* Two swimmers: their interaction through the box and its images. */
+static void test_two_swimmers(void **state) {
+  (void)state;
+  compare_stepping(2);
 }
 
 /* The images' effect on a force-free swimmer's velocity falls like L^-3
@@ -284,7 +310,7 @@ static void test_step_ewald_vs_spectral(void **state) {
 static void test_box_convergence(void **state) {
   (void)state;
   start a;
-  start_make(&a, MS_FCM_TORQUES);
+  start_make(&a, MS_FCM_TORQUES, 1);
   const size_t np = a.s.np;
   const double dt = 1e-4 * a.s.T;
   double *x = malloc(3 * np * sizeof(double)), *vu = malloc(3 * np * sizeof(double));
@@ -323,6 +349,7 @@ int main(void) {
       cmocka_unit_test(test_image_matrix),
       cmocka_unit_test(test_spectral_newton_matrix),
       cmocka_unit_test(test_step_ewald_vs_spectral),
+      cmocka_unit_test(test_two_swimmers),
       cmocka_unit_test(test_box_convergence),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
