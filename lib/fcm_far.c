@@ -14,6 +14,10 @@
  * terms of the master function are below 1e-15 of the point forms. */
 #define FAR_WIDTHS 8.0
 
+/* A packed source: position, force, torque (zero at the forces level),
+ * monopole variance sigma_Delta^2. */
+#define SRC 10
+
 /* Derivatives of order <= MS__HARM_PMAX + MS__HARM_DMAX = 15. */
 #define MAX_T 816
 _Static_assert(MAX_T == (MS__HARM_PMAX + MS__HARM_DMAX + 1) * (MS__HARM_PMAX + MS__HARM_DMAX + 2) *
@@ -36,6 +40,7 @@ struct ms__fcm_far {
   double *mom;           /* 2 ngmax nodes x 4 potentials x nm */
   ms__harm_plan plan;
   ms__fcm_far_stats stats;
+  double *src;        /* n x SRC: the sources in tree order (pack_sources) */
   int cheaper;        /* ms__fcm_far_set_cheaper */
   double pairs_per_m; /* a multipole evaluation's cost in direct pairs */
 };
@@ -57,6 +62,7 @@ void ms__fcm_far_destroy(ms__fcm_far *f) {
   free(f->w);
   free(f->radius);
   free(f->mom);
+  free(f->src);
   free(f);
 }
 
@@ -90,7 +96,8 @@ ms_status ms__fcm_far_create(size_t n, const double *radii, size_t ngmax, ms_fcm
   f->w = malloc(n * sizeof *f->w);
   f->radius = malloc(n * sizeof *f->radius);
   f->mom = malloc(2 * ngmax * 4 * f->plan.nm * sizeof *f->mom);
-  if (!f->w || !f->radius || !f->mom) {
+  f->src = malloc(SRC * n * sizeof *f->src);
+  if (!f->w || !f->radius || !f->mom || !f->src) {
     ms__fcm_far_destroy(f);
     return ms__fail(msg, MS_ERR_NOMEM, "far field: out of memory for %zu particles", n);
   }
@@ -217,17 +224,25 @@ static inline void add_point_forms(const double R[3], double r2, double s2, cons
   const double ir2 = 1.0 / r2, ir = sqrt(ir2), ir3 = ir * ir2, ir5 = ir3 * ir2;
   const double FR = F[0] * R[0] + F[1] * R[1] + F[2] * R[2];
   const double a = c8 * (ir + s2 * ir3), b = c8 * (FR * ir3 - 3.0 * s2 * FR * ir5), c = c8 * ir3;
-  for (int k = 0; k < 3; k++) out[k] += a * F[k] + b * R[k];
-  out[3] += c * (F[1] * R[2] - F[2] * R[1]);
-  out[4] += c * (F[2] * R[0] - F[0] * R[2]);
-  out[5] += c * (F[0] * R[1] - F[1] * R[0]);
-  if (!T) return;
-  const double TR = T[0] * R[0] + T[1] * R[1] + T[2] * R[2];
-  out[0] += c * (T[1] * R[2] - T[2] * R[1]);
-  out[1] += c * (T[2] * R[0] - T[0] * R[2]);
-  out[2] += c * (T[0] * R[1] - T[1] * R[0]);
-  const double d = 1.5 * c8 * TR * ir5, e = 0.5 * c;
-  for (int k = 0; k < 3; k++) out[3 + k] += d * R[k] - e * T[k];
+  double u0 = a * F[0] + b * R[0], u1 = a * F[1] + b * R[1], u2 = a * F[2] + b * R[2];
+  double w0 = c * (F[1] * R[2] - F[2] * R[1]), w1 = c * (F[2] * R[0] - F[0] * R[2]),
+         w2 = c * (F[0] * R[1] - F[1] * R[0]);
+  if (T) {
+    const double TR = T[0] * R[0] + T[1] * R[1] + T[2] * R[2];
+    const double d = 1.5 * c8 * TR * ir5, e = 0.5 * c;
+    u0 += c * (T[1] * R[2] - T[2] * R[1]);
+    u1 += c * (T[2] * R[0] - T[0] * R[2]);
+    u2 += c * (T[0] * R[1] - T[1] * R[0]);
+    w0 += d * R[0] - e * T[0];
+    w1 += d * R[1] - e * T[1];
+    w2 += d * R[2] - e * T[2];
+  }
+  out[0] += u0;
+  out[1] += u1;
+  out[2] += u2;
+  out[3] += w0;
+  out[4] += w1;
+  out[5] += w2;
 }
 
 /* out (11: V, Omega, -E) += the couplings of particles perm[q0, q1) on
@@ -238,16 +253,18 @@ static void add_pairs(const ms__fcm_far *f, size_t i, size_t q0, size_t q1, cons
   const ms__gtree *t = f->tree;
   const double *T = f->level != MS_FCM_FORCES ? torque : NULL;
   const double sdi = f->w[i].d * f->w[i].d, c8 = 1.0 / (8.0 * M_PI * f->eta);
-  double B[MS__FCM_NC * MS__FCM_NC];
+  const double xi[3] = {pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]};
+  const double w2 = FAR_WIDTHS * FAR_WIDTHS;
+  double B[MS__FCM_NC * MS__FCM_NC], acc6[6] = {0, 0, 0, 0, 0, 0};
   for (size_t q = q0; q < q1; q++) {
-    const size_t j = t->perm[q];
-    const double x[3] = {pos[3 * i] - pos[3 * j], pos[3 * i + 1] - pos[3 * j + 1],
-                         pos[3 * i + 2] - pos[3 * j + 2]};
-    const double r2 = ms__dot3(x, x), s2 = sdi + f->w[j].d * f->w[j].d;
-    if (f->level != MS_FCM_FULL && r2 >= FAR_WIDTHS * FAR_WIDTHS * s2) {
-      add_point_forms(x, r2, s2, force + 3 * j, T ? T + 3 * j : NULL, c8, out);
+    const double *sq = f->src + SRC * q;
+    const double x[3] = {xi[0] - sq[0], xi[1] - sq[1], xi[2] - sq[2]};
+    const double r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2], s2 = sdi + sq[9];
+    if (f->level != MS_FCM_FULL && r2 >= w2 * s2) {
+      add_point_forms(x, r2, s2, sq + 3, T ? sq + 6 : NULL, c8, acc6);
       continue;
     }
+    const size_t j = t->perm[q];
     ms__fcm_pair_block(x, &f->w[i], &f->w[j], f->mask, f->eta, B);
     double src[11] = {0};
     for (int k = 0; k < 3; k++) src[k] = force[3 * j + k];
@@ -260,6 +277,24 @@ static void add_pairs(const ms__fcm_far *f, size_t i, size_t q0, size_t q1, cons
       for (int c = 0; c < 11; c++) acc += B[MS__FCM_NC * r + c] * src[c];
       out[r] += acc;
     }
+  }
+  for (int k = 0; k < 6; k++) out[k] += acc6[k];
+}
+
+/* The sources in tree order, so that the pair sums read them in a row. */
+static void pack_sources(ms__fcm_far *f, const double *pos, const double *force,
+                         const double *torque) {
+  const ms__gtree *t = f->tree;
+  const int tq = f->level != MS_FCM_FORCES && torque;
+  for (size_t q = 0; q < f->n; q++) {
+    const size_t j = t->perm[q];
+    double *sq = f->src + SRC * q;
+    for (int k = 0; k < 3; k++) {
+      sq[k] = pos[3 * j + k];
+      sq[3 + k] = force[3 * j + k];
+      sq[6 + k] = tq ? torque[3 * j + k] : 0.0;
+    }
+    sq[9] = f->w[j].d * f->w[j].d;
   }
 }
 
@@ -286,11 +321,15 @@ ms_status ms__fcm_far_eval(ms__fcm_far *f, const ms__gtree *t, const double *pos
     return ms__fail(msg, MS_ERR_SIZE, "far field: a tree of %zu particles in %zu groups, not %zu in <= %zu",
                     t->n, t->ng, f->n, f->ngmax);
   f->tree = t;
+  pack_sources(f, pos, force, torque);
   const size_t nm = f->plan.nm, nn = t->nnodes, n = f->n;
   /* each node's moments are its own: any thread split gives the same bits */
   MS__OMP(parallel for schedule(dynamic, 4) if(nn >= 64))
   for (size_t k = 0; k < nn; k++)
-    if (f->theta > 0 && !(f->cheaper && (double)(t->node[k].p1 - t->node[k].p0) <= f->pairs_per_m))
+    /* not for a node cheaper by pairs, nor the root of several groups (it
+     * holds every target): never used */
+    if (f->theta > 0 && !(f->cheaper && (double)(t->node[k].p1 - t->node[k].p0) <= f->pairs_per_m) &&
+        !(k == 0 && t->ng > 1))
       node_moments(f, k, pos, force, torque, s5, f->mom + 4 * nm * k);
   size_t nmul = 0, npair = 0;
   const double th = f->theta, c8 = 1.0 / (8.0 * M_PI * f->eta);

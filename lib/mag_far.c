@@ -14,6 +14,8 @@ struct ms__mag_far {
   int order;
   double theta;
   double *mom; /* 2 ngmax nodes x nm */
+  double *src; /* the magnetic particles in tree order: position, moment (6 each) */
+  size_t *gm;  /* ngmax + 1: group place k's magnetic particles are src[gm[k] .. gm[k+1]) */
   ms__harm_plan plan;
   size_t nmul, npair;
   int cheaper;        /* ms__mag_far_set_cheaper */
@@ -34,6 +36,8 @@ void ms__mag_far_set_cheaper(ms__mag_far *m, int on) { m->cheaper = on != 0; }
 void ms__mag_far_destroy(ms__mag_far *m) {
   if (!m) return;
   free(m->mom);
+  free(m->src);
+  free(m->gm);
   free(m);
 }
 
@@ -57,7 +61,9 @@ ms_status ms__mag_far_create(size_t n, size_t ngmax, int order, double theta, ms
   ms__harm_plan_init(&m->plan, order, 2);
   m->pairs_per_m = multipole_cost(&m->plan);
   m->mom = malloc(2 * ngmax * m->plan.nm * sizeof *m->mom);
-  if (!m->mom) {
+  m->src = malloc(6 * n * sizeof *m->src);
+  m->gm = malloc((ngmax + 1) * sizeof *m->gm);
+  if (!m->mom || !m->src || !m->gm) {
     ms__mag_far_destroy(m);
     return ms__fail(msg, MS_ERR_NOMEM, "magnetic far field: out of memory for %zu particles", n);
   }
@@ -70,19 +76,40 @@ void ms__mag_far_last_counts(const ms__mag_far *m, size_t *multipoles, size_t *p
   if (pairs) *pairs = m->npair;
 }
 
-/* H and d_c H_b of the dipole at y on a point x (closed form of eq. 4's
- * T_ij m_j and its gradient), added to h and g. */
-static void add_dipole(const double x[3], const double y[3], const double mj[3], double h[3],
-                       double g[9]) {
-  const double r[3] = {x[0] - y[0], x[1] - y[1], x[2] - y[2]};
-  const double r2 = ms__dot3(r, r), ir2 = 1.0 / r2, ir3 = ir2 * sqrt(ir2) / (4.0 * M_PI);
-  const double ir5 = ir3 * ir2, mr = ms__dot3(mj, r);
-  for (int b = 0; b < 3; b++) {
-    h[b] += 3.0 * mr * r[b] * ir5 - mj[b] * ir3;
-    for (int c = 0; c < 3; c++)
-      g[3 * c + b] += 3.0 * ir5 * (mj[c] * r[b] + mj[b] * r[c] + (b == c ? mr : 0.0)) -
-                      15.0 * mr * r[b] * r[c] * ir5 * ir2;
+/* H and d_c H_b of the dipoles src[q0 .. q1) (position, moment) on a point
+ * x (closed form of eq. 4's T_ij m_j and its gradient), added to h and g. */
+static void add_dipoles(const double x[3], const double *src, size_t q0, size_t q1, double h[3],
+                        double g[9]) {
+  double h0 = 0, h1 = 0, h2 = 0, g00 = 0, g01 = 0, g02 = 0, g11 = 0, g12 = 0, g22 = 0;
+  const double c4 = 1.0 / (4.0 * M_PI);
+  for (size_t q = q0; q < q1; q++) {
+    const double *y = src + 6 * q, *mj = y + 3;
+    const double r0 = x[0] - y[0], r1 = x[1] - y[1], r2 = x[2] - y[2];
+    const double rr = r0 * r0 + r1 * r1 + r2 * r2, ir2 = 1.0 / rr, ir3 = ir2 * sqrt(ir2) * c4;
+    const double mr = mj[0] * r0 + mj[1] * r1 + mj[2] * r2, a = 3.0 * ir3 * ir2, b = 5.0 * mr * ir2;
+    h0 += a * mr * r0 - mj[0] * ir3;
+    h1 += a * mr * r1 - mj[1] * ir3;
+    h2 += a * mr * r2 - mj[2] * ir3;
+    /* d_c H_b = 3/r^5 (m_c r_b + m_b r_c + delta_bc m.r - 5 m.r r_b r_c / r^2): symmetric */
+    g00 += a * (2.0 * mj[0] * r0 + mr - b * r0 * r0);
+    g11 += a * (2.0 * mj[1] * r1 + mr - b * r1 * r1);
+    g22 += a * (2.0 * mj[2] * r2 + mr - b * r2 * r2);
+    g01 += a * (mj[0] * r1 + mj[1] * r0 - b * r0 * r1);
+    g02 += a * (mj[0] * r2 + mj[2] * r0 - b * r0 * r2);
+    g12 += a * (mj[1] * r2 + mj[2] * r1 - b * r1 * r2);
   }
+  h[0] += h0;
+  h[1] += h1;
+  h[2] += h2;
+  g[0] += g00;
+  g[4] += g11;
+  g[8] += g22;
+  g[1] += g01;
+  g[3] += g01;
+  g[2] += g02;
+  g[6] += g02;
+  g[5] += g12;
+  g[7] += g12;
 }
 
 ms_status ms__mag_far_eval(ms__mag_far *m, const ms__gtree *t, const double *pos,
@@ -101,7 +128,10 @@ ms_status ms__mag_far_eval(ms__mag_far *m, const ms__gtree *t, const double *pos
     for (size_t k = 0; k < nn; k++) {
       const ms__gtree_node *nd = &t->node[k];
       double *M = m->mom + nm * k;
-      if (m->cheaper && (double)(nd->p1 - nd->p0) <= m->pairs_per_m) continue; /* never used */
+      /* never used: a node cheaper by pairs, or the root of several groups
+       * (it holds every target) */
+      if ((m->cheaper && (double)(nd->p1 - nd->p0) <= m->pairs_per_m) || (k == 0 && t->ng > 1))
+        continue;
       memset(M, 0, nm * sizeof(double));
       for (size_t q = nd->p0; q < nd->p1; q++) {
         const size_t i = t->perm[q];
@@ -114,6 +144,23 @@ ms_status ms__mag_far_eval(ms__mag_far *m, const ms__gtree *t, const double *pos
       }
     }
   }
+  /* the magnetic particles in tree order, so that the pair sums read
+   * them in a row and skip the others */
+  size_t ns = 0;
+  for (size_t k = 0; k < t->ng; k++) {
+    m->gm[k] = ns;
+    for (size_t q = t->gstart[k]; q < t->gstart[k + 1]; q++) {
+      const size_t j = t->perm[q];
+      const double *mj = moment + 3 * j;
+      if (mj[0] == 0.0 && mj[1] == 0.0 && mj[2] == 0.0) continue;
+      for (int e = 0; e < 3; e++) {
+        m->src[6 * ns + e] = pos[3 * j + e];
+        m->src[6 * ns + 3 + e] = mj[e];
+      }
+      ns++;
+    }
+  }
+  m->gm[t->ng] = ns;
   size_t nmul = 0, npair = 0;
   const double th = m->theta;
   MS__OMP(parallel for schedule(dynamic, 16) reduction(+ : nmul, npair) if(n >= 256))
@@ -145,13 +192,8 @@ ms_status ms__mag_far_eval(ms__mag_far *m, const ms__gtree *t, const double *pos
       if (direct || nd->nchild == 0) {
         for (size_t k = nd->g0; k < nd->g1; k++) {
           if (t->order[k] == gi) continue;
-          for (size_t q = t->gstart[k]; q < t->gstart[k + 1]; q++) {
-            const size_t j = t->perm[q];
-            const double *mj = moment + 3 * j;
-            if (mj[0] == 0.0 && mj[1] == 0.0 && mj[2] == 0.0) continue;
-            add_dipole(x, pos + 3 * j, mj, h, g);
-            npair++;
-          }
+          add_dipoles(x, m->src, m->gm[k], m->gm[k + 1], h, g);
+          npair += m->gm[k + 1] - m->gm[k];
         }
         continue;
       }
