@@ -165,34 +165,14 @@ static void test_convergence(void **state) {
     assert_true(e < prev);
     prev = e;
   }
-  free(mom);
-  free(H0);
-  free(G0);
-  free(H);
-  free(G);
-  scene_free(&s);
-}
-
-/* The cheaper rule: a node of fewer particles than a multipole costs in
- * dipole pairs (about 120 at order 8, 25 at order 3) is summed pair by
- * pair. In 27 swimmers 66a apart no node of more than 8 swimmers (128
- * particles) is ever accepted, so at order 8 every sum is exact (the pair
- * sums to round-off, 1e-13 of the largest value, no multipole); at order 3
- * the nodes of two or more swimmers keep their moments: fewer multipoles
- * than the pure sums and the same bound as theirs (test_convergence). */
-static void test_cheaper_rule(void **state) {
-  (void)state;
-  scene s;
-  scene_make(&s, 3, 66.0, 8.0, 19);
-  double *mom = malloc(3 * s.n * sizeof(double));
-  for (size_t k = 0; k < 3 * s.n; k++) mom[k] = s.rad[k / 3] == 1.0 ? s.F[k] : 0.0;
-  double *H0 = malloc(3 * s.n * sizeof(double)), *G0 = malloc(9 * s.n * sizeof(double));
-  double *H = malloc(3 * s.n * sizeof(double)), *G = malloc(9 * s.n * sizeof(double));
-  far_field(&s, s.group, s.ng, 0, 0.0, mom, H0, G0, NULL);
-  double hs = 0, gs = 0;
-  for (size_t k = 0; k < 3 * s.n; k++) hs = fmax(hs, fabs(H0[k]));
-  for (size_t k = 0; k < 9 * s.n; k++) gs = fmax(gs, fabs(G0[k]));
-  const double theta = 0.5;
+  /* The cheaper rule, same scene and exact sums: a node of fewer particles
+   * than a multipole costs in dipole pairs (about 120 at order 8, 25 at
+   * order 3) is summed pair by pair. In 27 swimmers 66a apart no node of
+   * more than 8 swimmers (128 particles) is ever accepted, so at order 8
+   * every sum is exact (the pair sums to round-off, 1e-13 of the largest
+   * value, no multipole); at order 3 the nodes of two or more swimmers keep
+   * their moments: fewer multipoles than the pure sums and the same bound
+   * as theirs (above). */
   const int orders[2] = {8, 3};
   for (int o = 0; o < 2; o++) {
     const int order = orders[o];
@@ -226,7 +206,6 @@ int main(void) {
       cmocka_unit_test(test_matches_global_solve),
       cmocka_unit_test(test_gradient),
       cmocka_unit_test(test_convergence),
-      cmocka_unit_test(test_cheaper_rule),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
