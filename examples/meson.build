@@ -14,7 +14,7 @@ if get_option('examples')
   ex_support = static_library('ex_support',
     ['support.c', 'swim_options.c', 'sweep.c', 'dipole.c', 'pair_isolated.c', 'pair_track.c',
      'pair_run.c', 'pair_sweep.c', 'pair_fig.c', 'suspension_analysis.c', 'suspension_scene.c',
-     'suspension_run.c', 'suspension_options.c', 'suspension_paths.c'],
+     'suspension_run.c', 'suspension_options.c', 'suspension_paths.c', 'swarm_compare.c'],
     link_with : ex_common, dependencies : ex_headers_dep)
   ex_support_dep = declare_dependency(link_with : [ex_support, ex_common],
                                       include_directories : include_directories('.'))
@@ -24,7 +24,8 @@ if get_option('examples')
                'bench_stepper', 'bench_units', 'stability_map', 'accuracy_chart', 'fig2_side_planar',
                'fig3_side_rotating_snapshots', 'fig4_side_rotating', 'fig6_consecutive_snapshots',
                'fig7_consecutive', 'fig8_no_magnetic', 'fig1_wall', 'bench_wall',
-               'bench_trajectory', 'suspension', 'bench_swarm', 'bench_periodic_step']
+               'bench_trajectory', 'suspension', 'bench_swarm', 'bench_periodic_step',
+               'swarm_accuracy', 'swarm_pairs']
     ex_programs += {e : executable(e, e + '.c', dependencies : [ex_support_dep, magswim_dep],
                                    install : false)}
   endforeach

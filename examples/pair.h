@@ -35,6 +35,8 @@ typedef struct pair_config {
   int iso_min_periods, iso_max_periods; /* isolated run to convergence [4, 12] */
   double iso_converge;                  /* relative change of U per period that ends it [1e-4] */
   int iso_samples;                      /* equally spaced states for the period mean of G^T [200] */
+  ms_stepper_path path;                 /* the pairs' stepping path, default parameters otherwise
+                                           [MS_PATH_AUTO: dense for two swimmers] */
 } pair_config;
 
 void pair_config_default(pair_config *c);

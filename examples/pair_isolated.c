@@ -7,7 +7,8 @@
 
 void pair_config_default(pair_config *c) {
   *c = (pair_config){
-      .iso_min_periods = 4, .iso_max_periods = 12, .iso_converge = 1e-4, .iso_samples = 200};
+      .iso_min_periods = 4, .iso_max_periods = 12, .iso_converge = 1e-4, .iso_samples = 200,
+      .path = MS_PATH_AUTO};
   ex_config_default(&c->swimmer);
   c->swimmer.tol = 3e-5;
 }

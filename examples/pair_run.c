@@ -92,9 +92,11 @@ static ms_status scene_make(const pair_config *c, const pair_isolated *iso, cons
   tp.tol = c->swimmer.tol;
   tp.t0 = p->straight ? 0.0 : iso->t;
   tp.magnetic_cross_coupling = p->coupling;
-  st = ms_stepper_create(&tp, ps->sw, 2, ps->field, ps->fluid, &ps->st);
+  ms_path_params pp;
+  ms_path_params_default(&pp);
+  pp.path = c->path;
+  st = ms_stepper_create_path(&tp, &pp, ps->sw, 2, ps->field, ps->fluid, &ps->st, msg, sizeof msg);
   if (st != MS_OK) {
-    ms_stepper_params_check(&tp, msg, sizeof msg);
     fprintf(stderr, "pair: %s: stepper: %s%s%s\n", what, ms_strerror(st), msg[0] ? ": " : "", msg);
     return st;
   }

@@ -203,11 +203,14 @@ ms_status ms_stepper_advance(ms_stepper *s, double t_end) {
                     t_end, s->st.t);
   s->msg[0] = '\0';
   /* intervals as ms__swarm_next gives them; a remainder below twice the
-   * interval is split in two, below 1e-9 of it is round-off */
+   * interval is split in two, below 1e-9 of it is round-off. Only a
+   * remainder within the interval is given as the limit: an interval stops
+   * at its limit only when it reaches it (ms__swarm_step), so a remainder a
+   * rounding above the interval would end an ulp short of t_end */
   while (1) {
     const double h = ms__swarm_next(s->swarm), rem = t_end - s->st.t;
     if (!(rem > 1e-9 * h)) break;
-    const double lim = rem <= h * (1 + 1e-9) ? t_end : rem < 2 * h ? s->st.t + 0.5 * rem : INFINITY;
+    const double lim = rem <= h ? t_end : rem < 2 * h ? s->st.t + 0.5 * rem : INFINITY;
     ms_status st = swarm_step(s, lim);
     if (st != MS_OK) return st;
     if (s->progress) {

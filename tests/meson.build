@@ -44,11 +44,17 @@ test('threads', exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout
 # The examples' support library: its sweeps and option parser, linked, and
 # the programs' command lines run for real.
 if get_option('examples')
-  foreach t : ['sweep', 'options', 'suspension']
+  foreach t : ['sweep', 'options', 'suspension', 'swarm_accuracy']
     exe = executable('test_' + t, 'test_' + t + '.c',
                      dependencies : [ex_support_dep] + test_deps)
     test(t, exe, suite : ['unit'], protocol : 'tap', env : test_env, timeout : 300)
   endforeach
+  # the clustered path against the dense one on random scenes: reduced
+  # (default) and eight swimmers over a period (slow)
+  exe = executable('test_swarm_accuracy_slow', 'test_swarm_accuracy.c',
+                   c_args : ['-DMS_SWARM_SLOW'], dependencies : [ex_support_dep] + test_deps)
+  test('swarm_accuracy_slow', exe, suite : ['slow'], protocol : 'tap', env : test_env,
+       timeout : 3600)
   python = find_program('python3')
   progs = []
   foreach name, exe : ex_programs
