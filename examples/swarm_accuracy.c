@@ -28,7 +28,7 @@
 #define REDRAWS 8
 
 static const char header[] =
-    "swimmers,field,level,seed,periods,tol,varied,order,theta,coupling_tol,cluster_reach,"
+    "swimmers,field,level,seed,spacing,gap,spread,periods,tol,varied,order,theta,coupling_tol,cluster_reach,"
     "clusters,min_gap_a,U_inf,dv_over_U_inf,dx_over_a,cpu_dense_s,cpu_clusters_s,"
     "cpu_isolated_s,status";
 
@@ -45,9 +45,9 @@ static void row(FILE *csv, const sc_scene *s, const sc_run *r, const char *varie
          clusters, U, dv, dx, cd, cc, st == MS_OK ? "ok" : ms_status_name(st));
   fflush(stdout);
   if (!csv) return;
-  fprintf(csv, "%d,%s,%s,%llu,%g,%g,%s,%d,%g,%g,%g,%zu,%.4g,%.10g,%.6g,%.6g,%.3f,%.3f,%.3f,%s\n",
+  fprintf(csv, "%d,%s,%s,%llu,%g,%g,%g,%g,%g,%s,%d,%g,%g,%g,%zu,%.4g,%.10g,%.6g,%.6g,%.3f,%.3f,%.3f,%s\n",
           s->swimmers, s->field == MS_FIELD_ROTATING ? "rotating" : "planar",
-          ex_level_name(s->level), s->seed, r->periods, r->tol, varied, r->pp.order, r->pp.theta,
+          ex_level_name(s->level), s->seed, s->spacing, s->gap, s->spread, r->periods, r->tol, varied, r->pp.order, r->pp.theta,
           r->pp.coupling_tol, r->pp.cluster_reach, clusters, gap, U, dv, dx, cd, cc, ci,
           st == MS_OK ? "ok" : ms_status_name(st));
   fflush(csv);

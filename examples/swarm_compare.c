@@ -17,8 +17,8 @@ void sc_scene_default(sc_scene *s) {
                   .field = MS_FIELD_PLANAR,
                   .level = MS_FCM_TORQUES,
                   .seed = 1,
-                  .spacing = 1.2,
-                  .gap = 2.0,
+                  .spacing = 1.5,
+                  .gap = 4.0,
                   .spread = 0.3};
 }
 

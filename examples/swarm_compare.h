@@ -21,8 +21,8 @@ typedef struct sc_scene {
   ms_field_kind field;
   ms_fcm_level level;
   unsigned long long seed;
-  double spacing; /* filament lengths [1.2] */
-  double gap;     /* bead radii [2] */
+  double spacing; /* filament lengths [1.5] */
+  double gap;     /* bead radii [4] */
   double spread;  /* radians [0.3] */
 } sc_scene;
 
