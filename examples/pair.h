@@ -121,6 +121,7 @@ typedef struct pair_result {
   double min_gap;    /* smallest surface gap between particles of different
                         swimmers over all accepted states, in bead radii */
   double max_length_error;
+  size_t clusters; /* of the stepper (ms_stepper_n_clusters) */
   uint64_t steps, rejected;
   double wall_s;
 } pair_result;

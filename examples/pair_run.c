@@ -378,6 +378,7 @@ ms_status pair_run(const pair_config *c, const pair_isolated *iso, const pair_po
     r->steps = ms_stepper_steps(ps.st);
     r->rejected = ms_stepper_rejected_steps(ps.st);
     r->min_gap = ps.k.min_gap;
+    r->clusters = ms_stepper_n_clusters(ps.st);
   }
   scene_free(&ps);
   r->wall_s = ex_now() - w0;

@@ -32,7 +32,7 @@ static const pair_set sets[] = {{0, PAIR_SIDE, MS_FIELD_PLANAR, 1},
 #define NSETS (sizeof sets / sizeof sets[0])
 
 static const char header[] = "fig,layout,field,coupling,level,tol,pre_periods,window,sep0,sep_mid,"
-                             "quantity,dense,clusters,rel_dev,cpu_dense_s,cpu_clusters_s,status";
+                             "clusters,quantity,dense,clustered,rel_dev,cpu_dense_s,cpu_clusters_s,status";
 
 typedef struct totals {
   double worst;
@@ -50,20 +50,21 @@ static ms_status run_on(pair_config *c, ms_stepper_path path, const pair_isolate
 }
 
 static void emit(FILE *csv, const pair_set *s, const pair_config *c, const pair_point *p,
-                 double sep_mid, const char *q, double d, double k, double cd, double ck,
+                 double sep_mid, size_t ncl, const char *q, double d, double k, double cd, double ck,
                  ms_status st, totals *t) {
   const double rel = fabs(k - d) / fabs(d);
   if (st == MS_OK) t->worst = fmax(t->worst, rel);
-  printf("%-5s %-12s %-9s %-4s %7.2f  %-10s %12.5e %12.5e %9.2e %8.1f %8.1f  %s\n", figs[s->fig].name,
-         pair_layout_name(s->layout), pair_field_name(s->field), s->coupling ? "on" : "off",
-         p->sep0, q, d, k, rel, cd, ck, st == MS_OK ? "ok" : ms_status_name(st));
+  printf("%-5s %-12s %-9s %-4s %7.2f %3zu  %-7s %12.5e %12.5e %9.2e %8.1f %8.1f  %s\n",
+         figs[s->fig].name, pair_layout_name(s->layout), pair_field_name(s->field),
+         s->coupling ? "on" : "off", p->sep0, ncl, q, d, k, rel, cd, ck, st == MS_OK ? "ok" : ms_status_name(st));
   fflush(stdout);
   if (csv)
-    fprintf(csv, "%s,%s,%s,%s,%s,%g,%d,%d,%g,%.6g,%s,%.8g,%.8g,%.4g,%.2f,%.2f,%s\n",
+    fprintf(csv, "%s,%s,%s,%s,%s,%g,%d,%d,%g,%.6g,%zu,%s,%.8g,%.8g,%.4g,%.2f,%.2f,%s\n",
             figs[s->fig].name,
             pair_layout_name(s->layout), pair_field_name(s->field), s->coupling ? "on" : "off",
             ex_level_name(c->swimmer.level), c->swimmer.tol, p->pre_periods, p->window, p->sep0,
-            sep_mid, q, d, k, rel, cd, ck, st == MS_OK ? "ok" : ms_status_name(st));
+            sep_mid, ncl, q, d, k, rel, cd, ck, st == MS_OK ? "ok" : ms_status_name(st));
+  if (csv) fflush(csv);
 }
 
 static void point(FILE *csv, const pair_set *s, pair_config *c, const pair_isolated *iso,
@@ -75,16 +76,17 @@ static void point(FILE *csv, const pair_set *s, pair_config *c, const pair_isola
   t->points++;
   if (st != MS_OK) {
     t->failed++;
-    emit(csv, s, c, p, NAN, "none", NAN, NAN, cd, ck, st, t);
+    emit(csv, s, c, p, NAN, 0, "none", NAN, NAN, cd, ck, st, t);
     return;
   }
   if (s->layout == PAIR_SIDE) {
-    emit(csv, s, c, p, d.sep_mid, "U_par", d.U_par, k.U_par, cd, ck, st, t);
+    emit(csv, s, c, p, d.sep_mid, k.clusters, "U_par", d.U_par, k.U_par, cd, ck, st, t);
     if (s->field == MS_FIELD_ROTATING)
-      emit(csv, s, c, p, d.sep_mid, "U_perp", d.U_perp, k.U_perp, cd, ck, st, t);
+      emit(csv, s, c, p, d.sep_mid, k.clusters, "U_perp", d.U_perp, k.U_perp, cd, ck, st, t);
   } else {
     /* swimmer 0 is the front one */
-    emit(csv, s, c, p, d.sep_mid, "U_diff", d.U[1] - d.U[0], k.U[1] - k.U[0], cd, ck, st, t);
+    emit(csv, s, c, p, d.sep_mid, k.clusters, "U_diff", d.U[1] - d.U[0], k.U[1] - k.U[0], cd, ck,
+         st, t);
   }
 }
 
@@ -137,7 +139,7 @@ int main(int argc, char **argv) {
   pair_isolated iso[2];
   int have[2] = {0, 0};
   totals t = {0, 0, 0};
-  printf("# fig  layout       field     mag  sep0     quantity         dense     clusters  "
+  printf("# fig  layout       field     mag  sep0 clusters quantity    dense    clustered  "
          "rel_dev cpu_d_s cpu_c_s status\n");
   for (size_t i = 0; i < NSETS; i++) {
     const pair_set *s = &sets[i];
