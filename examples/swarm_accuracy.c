@@ -30,7 +30,7 @@
 static const char header[] =
     "swimmers,field,level,seed,spacing,gap,spread,periods,tol,varied,order,theta,coupling_tol,cluster_reach,"
     "clusters,min_gap_a,U_inf,dv_over_U_inf,dx_over_a,cpu_dense_s,cpu_clusters_s,"
-    "cpu_isolated_s,status";
+    "cpu_isolated_s,status,reference";
 
 typedef struct totals {
   double dv, dx;
@@ -39,24 +39,36 @@ typedef struct totals {
 
 static void row(FILE *csv, const sc_scene *s, const sc_run *r, const char *varied, size_t clusters,
                 double gap, double U, double dv, double dx, double cd, double cc, double ci,
-                ms_status st) {
+                ms_status st, int tight) {
   printf("%-3d %-8s %-7s %-13s %6zu %9.3g %10.3g %10.3g %9.2f %9.2f  %s\n", s->swimmers,
          s->field == MS_FIELD_ROTATING ? "rotating" : "planar", ex_level_name(s->level), varied,
          clusters, U, dv, dx, cd, cc, st == MS_OK ? "ok" : ms_status_name(st));
   fflush(stdout);
   if (!csv) return;
-  fprintf(csv, "%d,%s,%s,%llu,%g,%g,%g,%g,%g,%s,%d,%g,%g,%g,%zu,%.4g,%.10g,%.6g,%.6g,%.3f,%.3f,%.3f,%s\n",
+  fprintf(csv,
+          "%d,%s,%s,%llu,%g,%g,%g,%g,%g,%s,%d,%g,%g,%g,%zu,%.4g,%.10g,%.6g,%.6g,%.3f,%.3f,%.3f,%s,%s\n",
           s->swimmers, s->field == MS_FIELD_ROTATING ? "rotating" : "planar",
-          ex_level_name(s->level), s->seed, s->spacing, s->gap, s->spread, r->periods, r->tol, varied, r->pp.order, r->pp.theta,
-          r->pp.coupling_tol, r->pp.cluster_reach, clusters, gap, U, dv, dx, cd, cc, ci,
-          st == MS_OK ? "ok" : ms_status_name(st));
+          ex_level_name(s->level), s->seed, s->spacing, s->gap, s->spread, r->periods, r->tol,
+          varied, r->pp.order, r->pp.theta, r->pp.coupling_tol, r->pp.cluster_reach, clusters, gap,
+          U, dv, dx, cd, cc, ci, st == MS_OK ? "ok" : ms_status_name(st), tight ? "tight" : "dense");
   fflush(csv);
 }
 
-/* One scene: the isolated speed, the dense run (kept in *dense when set,
- * reused when it holds a run), the clustered run; a row. */
+/* The reference of --reference=tight: the clustered path itself at order
+ * 12, theta 0.3 and a tenth of the coupling tolerance (where the dense path
+ * is out of reach: 100 swimmers need 4 GB and hours a period). */
+static sc_run tight_of(const sc_run *r) {
+  sc_run q = *r;
+  q.pp.order = 12;
+  q.pp.theta = 0.3;
+  q.pp.coupling_tol = 0.1 * (r->pp.coupling_tol > 0 ? r->pp.coupling_tol : r->tol);
+  return q;
+}
+
+/* One scene: the isolated speed, the reference run (dense, or tight; kept
+ * in *dense when set, reused when it holds a run), the clustered run; a row. */
 static void scene(FILE *csv, sc_scene *s, const sc_run *r, const char *varied, double *U,
-                  double *ci, sc_out *dense, totals *t) {
+                  double *ci, sc_out *dense, int tight, totals *t) {
   ms_status st = MS_OK;
   if (!(*U > 0)) st = sc_isolated_speed(s, r, U, ci);
   sc_out d = {0}, c = {0};
@@ -65,7 +77,8 @@ static void scene(FILE *csv, sc_scene *s, const sc_run *r, const char *varied, d
     /* a scene whose swimmers come into contact within the run is drawn
      * again from the next seed (the seed is in the row) */
     for (int k = 0; k < REDRAWS; k++) {
-      st = sc_run_path(s, r, MS_PATH_DENSE, &d);
+      const sc_run q = tight_of(r);
+      st = tight ? sc_run_path(s, &q, MS_PATH_CLUSTERS, &d) : sc_run_path(s, r, MS_PATH_DENSE, &d);
       if (st != MS_ERR_OVERLAP) break;
       sc_out_free(&d);
       fprintf(stderr, "swarm_accuracy: seed %llu: contact; the next seed\n", s->seed);
@@ -83,7 +96,7 @@ static void scene(FILE *csv, sc_scene *s, const sc_run *r, const char *varied, d
     t->failed++;
   }
   t->rows++;
-  row(csv, s, r, varied, c.clusters, d.min_gap, *U, dv, dx, d.cpu_s, c.cpu_s, *ci, st);
+  row(csv, s, r, varied, c.clusters, d.min_gap, *U, dv, dx, d.cpu_s, c.cpu_s, *ci, st, tight);
   sc_out_free(&c);
   if (dense && !reuse && st == MS_OK)
     *dense = d;
@@ -93,11 +106,11 @@ static void scene(FILE *csv, sc_scene *s, const sc_run *r, const char *varied, d
 
 /* The chart: each listed value of each parameter, one at a time. */
 static void chart(FILE *csv, sc_scene *s, const sc_run *r0, const double lists[4][MAXL],
-                  const size_t n[4], totals *t) {
+                  const size_t n[4], int tight, totals *t) {
   static const char *names[4] = {"order", "theta", "coupling_tol", "cluster_reach"};
   double U = 0, ci = 0;
   sc_out dense = {0};
-  scene(csv, s, r0, "none", &U, &ci, &dense, t);
+  scene(csv, s, r0, "none", &U, &ci, &dense, tight, t);
   for (int p = 0; p < 4; p++)
     for (size_t i = 0; i < n[p] && dense.x1; i++) {
       sc_run r = *r0;
@@ -112,7 +125,7 @@ static void chart(FILE *csv, sc_scene *s, const sc_run *r0, const double lists[4
         t->failed++;
         continue;
       }
-      scene(csv, s, &r, names[p], &U, &ci, &dense, t);
+      scene(csv, s, &r, names[p], &U, &ci, &dense, tight, t);
     }
   sc_out_free(&dense);
 }
@@ -126,8 +139,9 @@ int main(int argc, char **argv) {
   sc_scene_default(&s);
   sc_run r;
   sc_run_default(&r);
-  int seed = 1;
+  int seed = 1, tight = 0;
   const char *csv_path = NULL;
+  static const ex_choice refs[] = {{"dense", 0}, {"tight", 1}, {NULL, 0}};
   const ex_opt opts[] = {
       {"swimmers", EX_DOUBLES, swimmers, .count = &n_sw, .max_count = MAXL, .distinct = 1,
        .help = "swimmers per scene, one scene each", .min = 2, .max = 1000,
@@ -162,6 +176,9 @@ int main(int argc, char **argv) {
        .help = "chart: coupling tolerances", EX_POSITIVE},
       {"reaches", EX_DOUBLES, lists[3], .count = &n[3], .max_count = MAXL, .deflt = "",
        .help = "chart: cluster reaches", .min = 1, .bounds = EX_GE_MIN},
+      {"reference", EX_CHOICE, &tight, .choices = refs, .deflt = "dense",
+       .help = "what the clustered runs are compared with: the dense path, or the clustered path "
+               "at order 12, theta 0.3, coupling_tol / 10"},
       {"csv", EX_STRING, &csv_path, .arg = "FILE", .help = "rows to FILE (appended)",
        .deflt = "none"},
       EX_OPT_END};
@@ -202,11 +219,11 @@ int main(int argc, char **argv) {
       for (size_t i = 0; i < n_sw; i++) {
         s.swimmers = (int)swimmers[i];
         if (charting) {
-          chart(csv, &s, &r, (const double(*)[MAXL])lists, n, &t);
+          chart(csv, &s, &r, (const double(*)[MAXL])lists, n, tight, &t);
           goto done;
         }
         s.seed = (unsigned long long)seed;
-        scene(csv, &s, &r, "none", &U, &ci, NULL, &t);
+        scene(csv, &s, &r, "none", &U, &ci, NULL, tight, &t);
       }
     }
 done:

@@ -23,12 +23,17 @@
 
 #include "ms_test.h"
 
+/* The slow runs are the page's eight-swimmer rows (their seeds: the first
+ * draws touch within the period); the reduced ones a seed whose scenes do
+ * not touch in either field. */
 #ifdef MS_SWARM_SLOW
 #define SWIMMERS 8
 #define PERIODS 1.0
+#define SEED(field) ((field) == MS_FIELD_PLANAR ? 3u : 1u)
 #else
 #define SWIMMERS 3
 #define PERIODS 0.1
+#define SEED(field) 7u
 #endif
 
 static void agree(ms_field_kind field) {
@@ -37,7 +42,7 @@ static void agree(ms_field_kind field) {
   s.swimmers = SWIMMERS;
   s.field = field;
   s.level = MS_FCM_TORQUES;
-  s.seed = 7;
+  s.seed = SEED(field);
   sc_run r;
   sc_run_default(&r);
   r.periods = PERIODS;
