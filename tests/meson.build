@@ -114,6 +114,9 @@ test('docs_links', find_program('python3'),
 # docs/suspension.md's numbers from long runs against the CSV files they wrote.
 test('suspension_page', find_program('python3'),
      args : [files('suspension_page.py'), meson.project_source_root()], suite : ['docs'])
+# docs/swarm_accuracy.md's tables from long runs against the CSV files they wrote.
+test('swarm_accuracy_page', find_program('python3'),
+     args : [files('swarm_accuracy_page.py'), meson.project_source_root()], suite : ['docs'])
 subdir('python')
 
 # Not a test: prints the trajectories of a set of scenes in hexadecimal, so
