@@ -7,10 +7,13 @@
  * configuration has moved far enough for C to drift by the budget. C
  * depends on the relative positions only (the box is translation
  * invariant) and varies on the scale of the distance to the nearest
- * images. Its rate of change is measured between refreshes: the largest
- * change of an entry, relative to the self term of its block, per unit of
- * the largest relative displacement; the next refresh comes when that rate
- * times the displacement since the last reaches half the budget (the factor
+ * images. Between refreshes C is extrapolated along the secant through the
+ * last two (the configuration's projection on the step between them), so
+ * its error is of second order in the displacement. The error is measured
+ * at each refresh (the largest entry of the new C minus the extrapolated
+ * one, relative to the self term of its block, per squared largest
+ * relative displacement; per displacement before there is a secant); the
+ * next refresh comes when that rate predicts half the budget (the factor
  * covers a rate that grows between refreshes).
  *
  * It serves as the Newton matrix of the matrix-free periodic mobility
@@ -35,12 +38,15 @@ typedef struct image {
   double *C;       /* 6n x 6n: the image correction at ref */
   double *Mp;      /* 6n x 6n: scratch (the periodic matrix at a refresh) */
   double *ref;     /* 3n: the configuration of the last refresh */
+  double *Cp, *refp; /* the refresh before: C and its configuration */
+  int have_prev;
   double *scale;   /* 6n: per row or column, the self term's radius power */
   double budget;   /* per entry, relative to its block's self term */
   double rate;     /* drift of C per unit of displacement; < 0: not yet measured */
   double first;    /* the displacement that makes the second refresh */
   ms__image_stats stats;
   int have_C;
+  int order; /* of the rate: drift per dx (1) or per dx^2 (2, the secant's) */
   ms__wksp wk;
 } image;
 
@@ -71,6 +77,28 @@ static double displacement(const image *g, const double *pos) {
   return sqrt(dmax);
 }
 
+/* The secant coefficient of pos along the last step between refreshes:
+ * s = <d, D> / <D, D>, d = pos - ref and D = ref - refp, mean translations
+ * taken out; 0 without two refreshes. */
+static double secant(const image *g, const double *pos) {
+  if (!g->have_prev) return 0;
+  const size_t n = g->base.n;
+  double md[3] = {0, 0, 0}, mD[3] = {0, 0, 0}, dD = 0, DD = 0;
+  for (size_t i = 0; i < n; i++)
+    for (int d = 0; d < 3; d++) {
+      md[d] += (pos[3 * i + d] - g->ref[3 * i + d]) / (double)n;
+      mD[d] += (g->ref[3 * i + d] - g->refp[3 * i + d]) / (double)n;
+    }
+  for (size_t i = 0; i < n; i++)
+    for (int d = 0; d < 3; d++) {
+      double a = pos[3 * i + d] - g->ref[3 * i + d] - md[d];
+      double b = g->ref[3 * i + d] - g->refp[3 * i + d] - mD[d];
+      dD += a * b;
+      DD += b * b;
+    }
+  return DD > 0 ? dD / DD : 0;
+}
+
 /* C = M_periodic(pos) - M_unbounded(pos), M_unbounded in g->M; returns the
  * largest change of C's entries relative to their self terms. */
 static ms_status refresh(image *g, const double *pos, double *drift) {
@@ -78,16 +106,20 @@ static ms_status refresh(image *g, const double *pos, double *drift) {
   ms_status st = ms__fluid_mobility_matrix(g->f, pos, g->Mp);
   if (st != MS_OK)
     return ms__fail(g->base.msg, st, "periodic matrix: %s", ms_fluid_last_error(g->f));
-  double worst = 0;
+  double worst = 0, sc = secant(g, pos);
   for (size_t c = 0; c < lu; c++)
     for (size_t r = 0; r < lu; r++) {
       size_t k = r + lu * c;
-      double cn = g->Mp[k] - g->M[k], rel = fabs(cn - g->C[k]) * g->scale[r] * g->scale[c];
+      double cn = g->Mp[k] - g->M[k], est = g->C[k] + sc * (g->C[k] - g->Cp[k]);
+      double rel = fabs(cn - est) * g->scale[r] * g->scale[c];
       if (rel > worst) worst = rel;
+      g->Cp[k] = g->C[k];
       g->C[k] = cn;
     }
   *drift = worst;
+  memcpy(g->refp, g->ref, 3 * g->base.n * sizeof(double));
   memcpy(g->ref, pos, 3 * g->base.n * sizeof(double));
+  g->have_prev = g->stats.refreshes > 0;
   g->stats.refreshes++;
   return MS_OK;
 }
@@ -99,7 +131,9 @@ static ms_status image_freeze(ms__mobility *m, const double *pos) {
   if (st != MS_OK)
     return ms__fail(m->msg, st, "unbounded matrix: %s", ms_fluid_last_error(g->aux));
   double dx = g->have_C ? displacement(g, pos) : 0;
-  int due = !g->have_C || (g->rate < 0 ? dx >= g->first : g->rate * dx >= 0.5 * g->budget);
+  int due = !g->have_C || (g->rate < 0 ? dx >= g->first
+                                        : g->rate * (g->order == 2 ? dx * dx : dx) >=
+                                              0.5 * g->budget);
   if (due) {
     double drift = 0;
     g->have_C = 0;
@@ -110,14 +144,19 @@ static ms_status image_freeze(ms__mobility *m, const double *pos) {
       return st;
     }
     /* the first refresh measures nothing (C was zero); later ones the
-     * rate over the displacement since the last */
+     * rate over the displacement since the last: first order (the second
+     * refresh) or second order (the secant's error) */
     if (g->stats.refreshes > 1 && dx > 0) {
-      g->rate = drift / dx;
+      g->rate = g->stats.refreshes > 2 ? drift / (dx * dx) : drift / dx;
+      g->order = g->stats.refreshes > 2 ? 2 : 1;
       if (drift > g->stats.worst_drift) g->stats.worst_drift = drift;
     }
     g->have_C = 1;
+    for (size_t k = 0; k < lu * lu; k++) g->M[k] += g->C[k];
+  } else {
+    double sc = secant(g, pos);
+    for (size_t k = 0; k < lu * lu; k++) g->M[k] += g->C[k] + sc * (g->C[k] - g->Cp[k]);
   }
-  for (size_t k = 0; k < lu * lu; k++) g->M[k] += g->C[k];
   g->stats.freezes++;
   return MS_OK;
 }
@@ -167,7 +206,8 @@ ms_status ms__mobility_image_create(ms_fluid *f, int own_f, ms_fluid *aux, doubl
   g->rate = -1;
   const ms__wksp_item items[] = {MS__WK(g->M, lu * lu),  MS__WK(g->Mf, lu * lu),
                                  MS__WK(g->C, lu * lu),  MS__WK(g->Mp, lu * lu),
-                                 MS__WK(g->ref, 3 * n), MS__WK(g->scale, lu)};
+                                 MS__WK(g->ref, 3 * n), MS__WK(g->scale, lu),
+                                 MS__WK(g->Cp, lu * lu), MS__WK(g->refp, 3 * n)};
   if (ms__wksp_reserve(&g->wk, items, sizeof items / sizeof items[0]) != MS_OK) {
     image_destroy(&g->base);
     return MS_ERR_NOMEM;

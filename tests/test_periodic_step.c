@@ -155,6 +155,32 @@ static void test_image_matrix(void **state) {
   ms__mobility_image_stats(mob, &stats);
   assert_int_equal(stats.refreshes, 2);
   assert_int_equal(stats.freezes, 4);
+  /* half as far again along the same line: not refreshed; the secant
+   * through the two refreshes carries C to second order in the step, the
+   * last C alone to first order only: the secant's matrix must be at least
+   * twice as close to the periodic one (measured: nine times) */
+  x[1] += 0.15;
+  assert_status(ms__mobility_freeze(mob, x), MS_OK);
+  ms__mobility_image_stats(mob, &stats);
+  assert_int_equal(stats.refreshes, 2);
+  assert_status(ms__mobility_matrix_double(mob, &M), MS_OK);
+  assert_status(ms__fluid_mobility_matrix(f, x, Mp), MS_OK);
+  double e_sec = worst_rel(n, radii, M, Mp);
+  ms_fluid *u2 = make_fluid(&a, MS_FLUID_UNBOUNDED, MS_FCM_TORQUES, 0, 0);
+  double *Ma = malloc(lu * lu * sizeof(double)), *Mb = malloc(lu * lu * sizeof(double));
+  assert_status(ms__fluid_mobility_matrix(u2, x, Ma), MS_OK);
+  x[1] -= 0.15;
+  assert_status(ms__fluid_mobility_matrix(u2, x, Mb), MS_OK);
+  for (size_t k = 0; k < lu * lu; k++) Ma[k] -= Mb[k];
+  assert_status(ms__fluid_mobility_matrix(f, x, Mb), MS_OK);
+  for (size_t k = 0; k < lu * lu; k++) Ma[k] += Mb[k]; /* M_unb(x) + C(last refresh) */
+  x[1] += 0.15;
+  double e_lag = worst_rel(n, radii, Ma, Mp);
+  test_note("secant %.3g, lagged %.3g\n", e_sec, e_lag);
+  assert_true(e_sec < e_lag / 2);
+  free(Ma);
+  free(Mb);
+  ms_fluid_destroy(u2);
   /* apply is the matrix */
   double *g = malloc(lu * sizeof(double)), *y = malloc(lu * sizeof(double));
   for (size_t k = 0; k < lu; k++) g[k] = k % 7 == 0 ? 1.0 : 0.0;
