@@ -8,6 +8,7 @@
 #include "fluid_internal.h"
 #include "lapack.h"
 #include "group_tree.h"
+#include "harmonic.h"
 #include "mag_far.h"
 #include "near_pairs.h"
 #include "stepper_internal.h"
@@ -414,9 +415,12 @@ static double fluid_bytes(const ms_fluid_params *fp, double n) {
 }
 
 /* The path's own arrays per particle: the samples and their history
- * (4 x 18), the scene arrays (about 40), the clusters' copies (24), the
- * tree, far fields and near pairs (bounded by 100): 250 doubles. */
+ * (4 x 18 + 6), the scene arrays (about 40), the clusters' copies (24),
+ * the tree, the far fields' packed sources and the near pairs (bounded by
+ * 100): 250 doubles; and the far fields' moments, 2 nodes a cluster, 5
+ * potentials (4 of the flow, 1 magnetic) of ms__harm_count(order) each. */
 #define MS_SWARM_DOUBLES_PER_PARTICLE 250.0
+#define MS_SWARM_MOMENTS_PER_CLUSTER 10.0
 
 ms_status ms__swarm_plan(const ms_stepper_params *sp, const ms_path_params *wp,
                          const ms_fluid_params *fp, ms_swimmer *const *swimmers, size_t nswim,
@@ -440,7 +444,9 @@ ms_status ms__swarm_plan(const ms_stepper_params *sp, const ms_path_params *wp,
   }
   if (st == MS_OK) {
     const double n = (double)first[nswim];
-    *bytes = MS_SWARM_DOUBLES_PER_PARTICLE * sizeof(double) * n;
+    *bytes = (MS_SWARM_DOUBLES_PER_PARTICLE * n +
+              MS_SWARM_MOMENTS_PER_CLUSTER * (double)*ncl * (double)ms__harm_count(wp->order)) *
+             sizeof(double);
     /* the shell: the whole scene's state and right-hand side */
     ms_stepper_params shell = *sp;
     shell.method = MS_METHOD_EXPLICIT;
