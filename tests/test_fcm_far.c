@@ -261,11 +261,13 @@ static void test_order_convergence(void **state) {
   scene s;
   scene_make(&s, 3, 66.0, 8.0, 11);
   const double theta = 0.5;
+  double *ex = malloc(11 * s.n * sizeof(double));
   for (int lv = 1; lv <= 3; lv++) {
     double prev = INFINITY;
+    exact_sums(&s, (ms_fcm_level)lv, ex);
     for (int order = 1; order <= 7; order += 2) {
       ms__fcm_far_stats st;
-      double e = far_error(&s, (ms_fcm_level)lv, order, theta, &st);
+      double e = far_error_rule(&s, (ms_fcm_level)lv, order, theta, 0, ex, &st);
       test_note("level %d theta %.2f order %d: error %.3g (%zu multipoles, %zu pairs)\n", lv, theta,
                 order, e, st.multipoles, st.pairs);
       assert_true(st.multipoles > 0);
@@ -274,6 +276,7 @@ static void test_order_convergence(void **state) {
       prev = e;
     }
   }
+  free(ex);
   scene_free(&s);
 }
 
@@ -346,19 +349,17 @@ static void test_cheaper_rule(void **state) {
   const double theta = 0.5;
   ms__fcm_far_stats st, pure;
   double *ex = malloc(11 * s.n * sizeof(double));
-  exact_sums(&s, MS_FCM_TORQUES, ex);
-  double e = far_error_rule(&s, MS_FCM_TORQUES, 8, theta, 1, ex, &st);
-  test_note("cheaper, torques, order 8: error %.3g, %zu multipoles\n", e, st.multipoles);
-  assert_true(e < 1e-13);
-  assert_int_equal(st.multipoles, 0);
-  exact_sums(&s, MS_FCM_FORCES, ex);
-  e = far_error_rule(&s, MS_FCM_FORCES, 12, theta, 1, ex, &st);
-  test_note("cheaper, forces, order 12: error %.3g, %zu multipoles\n", e, st.multipoles);
-  assert_true(e < 1e-13);
-  assert_int_equal(st.multipoles, 0);
   for (int lv = 1; lv <= 3; lv++) {
     exact_sums(&s, (ms_fcm_level)lv, ex);
-    e = far_error_rule(&s, (ms_fcm_level)lv, 4, theta, 1, ex, &st);
+    if (lv < 3) { /* forces at order 12, torques at order 8: no node worth its moments */
+      const int order = lv == 1 ? 12 : 8;
+      double e8 = far_error_rule(&s, (ms_fcm_level)lv, order, theta, 1, ex, &st);
+      test_note("cheaper, level %d, order %d: error %.3g, %zu multipoles\n", lv, order, e8,
+                st.multipoles);
+      assert_true(e8 < 1e-13);
+      assert_int_equal(st.multipoles, 0);
+    }
+    double e = far_error_rule(&s, (ms_fcm_level)lv, 4, theta, 1, ex, &st);
     double ep = far_error_rule(&s, (ms_fcm_level)lv, 4, theta, 0, ex, &pure);
     test_note("level %d order 4: cheaper %.3g (%zu multipoles, %zu pairs), pure %.3g (%zu, %zu)\n",
               lv, e, st.multipoles, st.pairs, ep, pure.multipoles, pure.pairs);
