@@ -6,12 +6,11 @@
  *   mpiexec -n 1 build/examples/bench_mpi_stepper --swimmers=16 --periods=0.0625
  *   mpiexec -n 2 build/examples/bench_mpi_stepper --swimmers=16 --periods=0.0625
  *
- * Rank 0 prints `key = value` lines: the wall time of the advance (after a
- * barrier, until the slowest rank is done), the CPU seconds of each rank's
- * process (largest and sum), where the slowest rank's time went (its
- * clusters' advance, their evaluation, the far fields, the exchanges
- * including the waits for the other ranks) and the bytes a rank sent per
- * coupling interval. One thread per rank. */
+ * After --warmup periods untimed, rank 0 prints `key = value` lines: the wall time of the advance
+ * (after a barrier, until the slowest rank is done), the CPU seconds of each rank's process
+ * (largest and sum), where the slowest rank's time went (its clusters' advance, their evaluation,
+ * the far fields, the exchanges including the waits for the other ranks), the bytes a rank put
+ * into each exchange and the largest peak memory of a rank. One thread per rank. */
 #include "clock.h"
 #include "mpi_internal.h" /* the exchange's counters (the static libraries) */
 #include "options.h"
@@ -22,6 +21,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/resource.h>
 
 static double uniform(unsigned long long *s) {
   *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -34,10 +34,14 @@ int main(int argc, char **argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   int S = 16, seed = 1;
-  double periods = 1.0 / 16, spacing = 1.5;
+  double periods = 1.0 / 16, warmup = 1.0 / 16, spacing = 1.5;
   const ex_opt opts[] = {
       {"swimmers", EX_INT, &S, .help = "swimmers S", .min = 2, .bounds = EX_GE_MIN},
-      {"periods", EX_DOUBLE, &periods, .help = "field periods to run", EX_POSITIVE},
+      {"periods", EX_DOUBLE, &periods, .help = "field periods timed", EX_POSITIVE},
+      {"warmup", EX_DOUBLE, &warmup,
+       .help = "field periods run first, untimed (the straight "
+               "start's short intervals)",
+       .min = 0, .bounds = EX_GE_MIN},
       {"spacing", EX_DOUBLE, &spacing, .help = "lattice spacing in filament lengths", EX_POSITIVE},
       {"seed", EX_INT, &seed, .help = "seed of the jitter", .min = 1, .bounds = EX_GE_MIN},
       EX_OPT_END};
@@ -97,9 +101,12 @@ int main(int argc, char **argv) {
     return 1;
   }
   const double T = ms_field_period(field);
+  st = warmup > 0 ? ms_mpi_stepper_advance(m, warmup * T) : MS_OK;
+  ms__mpi_stepper_stats before;
+  ms__mpi_stepper_get_stats(m, &before);
   MPI_Barrier(MPI_COMM_WORLD);
   double w0 = MPI_Wtime(), c0 = ex_cpu();
-  st = ms_mpi_stepper_advance(m, periods * T);
+  if (st == MS_OK) st = ms_mpi_stepper_advance(m, (warmup + periods) * T);
   double cpu = ex_cpu() - c0;
   MPI_Barrier(MPI_COMM_WORLD);
   double wall = MPI_Wtime() - w0;
@@ -111,8 +118,13 @@ int main(int argc, char **argv) {
   ms__mpi_stepper_stats stats;
   ms__mpi_stepper_get_stats(m, &stats);
   /* the phases of the rank whose advance took the most CPU time */
-  double mine[7] = {cpu,           stats.clusters_s, stats.sample_s,      stats.far_s,
-                    stats.share_s, stats.bytes_sent, (double)stats.shares};
+  double mine[7] = {cpu,
+                    stats.clusters_s - before.clusters_s,
+                    stats.sample_s - before.sample_s,
+                    stats.far_s - before.far_s,
+                    stats.share_s - before.share_s,
+                    stats.bytes_sent - before.bytes_sent,
+                    (double)(stats.shares - before.shares)};
   struct {
     double v;
     int r;
@@ -122,17 +134,22 @@ int main(int argc, char **argv) {
   for (int k = 0; k < 7; k++) slow[k] = mine[k];
   MPI_Bcast(slow, 7, MPI_DOUBLE, top.r, MPI_COMM_WORLD);
   MPI_Reduce(&cpu, &cpu_sum, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+  struct rusage ru;
+  double mb = getrusage(RUSAGE_SELF, &ru) == 0 ? (double)ru.ru_maxrss / 1024.0 : NAN, mb_max = mb;
+  MPI_Reduce(&mb, &mb_max, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
   size_t c_first, c_count, c_part;
   ms_mpi_stepper_clusters(m, &c_first, &c_count, &c_part);
   if (rank == 0) {
     printf("ranks = %d\nswimmers = %d\nparticles = %zu\nclusters = %zu\n", size, S,
            ms_mpi_stepper_n_particles(m), ms_mpi_stepper_n_clusters(m));
-    printf("rank0_clusters = %zu\nrank0_particles = %zu\nperiods = %g\n", c_count, c_part, periods);
+    printf("rank0_clusters = %zu\nrank0_particles = %zu\nwarmup = %g\nperiods = %g\n", c_count,
+           c_part, warmup, periods);
     printf("wall_s = %.3f\ncpu_s_max = %.3f\ncpu_s_sum = %.3f\n", wall, top.v, cpu_sum);
     printf(
         "slowest_clusters_s = %.3f\nslowest_sample_s = %.3f\nslowest_far_s = %.3f\n"
         "slowest_exchange_s = %.3f\n",
         slow[1], slow[2], slow[3], slow[4]);
+    printf("peak_mb_max = %.1f\n", mb_max);
     printf("exchanges = %.0f\nbytes_sent_per_exchange = %.0f\n", slow[6],
            slow[6] > 0 ? slow[5] / slow[6] : 0.0);
   }
