@@ -238,8 +238,18 @@ static ms_status same_state(ms_mpi_stepper *m, char *msg) {
   return MS_OK;
 }
 
-/* The ranks' clusters: contiguous ranges, about equal particle counts (a
- * cluster goes to the rank its middle particle falls in). */
+/* Clusters from c on, as many as fit under cap particles: one rank's
+ * range, the index after it. */
+static size_t fill(const size_t *cp_first, size_t ncl, size_t c, size_t cap) {
+  const size_t start = cp_first[c];
+  while (c < ncl && cp_first[c + 1] - start <= cap) c++;
+  return c;
+}
+
+/* The ranks' clusters: contiguous ranges in the clusters' order, the
+ * largest range's particle count as small as it can be (the least cap
+ * under which the ranks, filled in turn, take every cluster: a bisection
+ * on the count); ranks left over get none. */
 static ms_status partition(ms_mpi_stepper *m, char *msg) {
   const int *label = ms__swarm_labels(m->w);
   const size_t ncl = m->ncl, sz = (size_t)m->size;
@@ -255,25 +265,43 @@ static ms_status partition(ms_mpi_stepper *m, char *msg) {
       !m->sbuf || !m->rbuf)
     return ms__fail(msg, MS_ERR_NOMEM, "out of memory for the scene's tables");
   m->dsp = m->cnt + sz;
-  size_t js = 0, jp = 0;
-  for (size_t c = 0; c < ncl; c++) {
-    m->cs_first[c] = js;
-    m->cp_first[c] = jp;
-    for (size_t s = 0; s < m->nswim; s++)
-      if ((size_t)label[s] == c) {
-        m->sorder[js++] = s;
-        for (size_t i = m->sfirst[s]; i < m->sfirst[s + 1]; i++) m->porder[jp++] = i;
-      }
+  /* the swimmers and particles in cluster order (a counting sort by label:
+   * within a cluster, the scene's order) */
+  for (size_t s = 0; s < m->nswim; s++) {
+    m->cs_first[label[s] + 1]++;
+    m->cp_first[label[s] + 1] += m->sfirst[s + 1] - m->sfirst[s];
   }
-  m->cs_first[ncl] = js;
-  m->cp_first[ncl] = jp;
+  for (size_t c = 0; c < ncl; c++) {
+    m->cs_first[c + 1] += m->cs_first[c];
+    m->cp_first[c + 1] += m->cp_first[c];
+  }
+  size_t *sfill = malloc(2 * (ncl + 1) * sizeof(size_t));
+  if (!sfill) return ms__fail(msg, MS_ERR_NOMEM, "out of memory for the scene's tables");
+  size_t *pfill = sfill + ncl + 1;
+  memcpy(sfill, m->cs_first, (ncl + 1) * sizeof(size_t));
+  memcpy(pfill, m->cp_first, (ncl + 1) * sizeof(size_t));
+  for (size_t s = 0; s < m->nswim; s++) {
+    const size_t c = (size_t)label[s];
+    m->sorder[sfill[c]++] = s;
+    for (size_t i = m->sfirst[s]; i < m->sfirst[s + 1]; i++) m->porder[pfill[c]++] = i;
+  }
+  free(sfill);
+  size_t lo = 0, hi = m->np;
+  for (size_t c = 0; c < ncl; c++)
+    if (m->cp_first[c + 1] - m->cp_first[c] > lo) lo = m->cp_first[c + 1] - m->cp_first[c];
+  while (lo < hi) { /* the least cap with which sz ranks take every cluster */
+    const size_t cap = lo + (hi - lo) / 2;
+    size_t c = 0, r = 0;
+    while (c < ncl && r < sz) c = fill(m->cp_first, ncl, c, cap), r++;
+    if (c == ncl)
+      hi = cap;
+    else
+      lo = cap + 1;
+  }
   size_t c = 0;
   for (size_t r = 0; r < sz; r++) {
     m->rank_c0[r] = c;
-    /* the clusters whose middle particle is below rank r's end */
-    while (c < ncl && (double)(m->cp_first[c] + m->cp_first[c + 1]) * 0.5 * (double)sz <
-                          (double)(r + 1) * (double)m->np)
-      c++;
+    if (c < ncl) c = fill(m->cp_first, ncl, c, lo);
   }
   m->rank_c0[sz] = ncl;
   m->c0 = m->rank_c0[m->rank];
