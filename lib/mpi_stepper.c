@@ -238,18 +238,18 @@ static ms_status same_state(ms_mpi_stepper *m, char *msg) {
   return MS_OK;
 }
 
-/* Clusters from c on, as many as fit under cap particles: one rank's
- * range, the index after it. */
-static size_t fill(const size_t *cp_first, size_t ncl, size_t c, size_t cap) {
+/* Clusters from c on, as many as fit under cap particles and leave at
+ * least `keep` for the ranks after: one rank's range, the index after it. */
+static size_t fill(const size_t *cp_first, size_t ncl, size_t c, size_t cap, size_t keep) {
   const size_t start = cp_first[c];
-  while (c < ncl && cp_first[c + 1] - start <= cap) c++;
+  while (c < ncl && cp_first[c + 1] - start <= cap && ncl - c > keep) c++;
   return c;
 }
 
 /* The ranks' clusters: contiguous ranges in the clusters' order, the
  * largest range's particle count as small as it can be (the least cap
  * under which the ranks, filled in turn, take every cluster: a bisection
- * on the count); ranks left over get none. */
+ * on the count), and every rank a cluster while there are enough. */
 static ms_status partition(ms_mpi_stepper *m, char *msg) {
   const int *label = ms__swarm_labels(m->w);
   const size_t ncl = m->ncl, sz = (size_t)m->size;
@@ -292,7 +292,7 @@ static ms_status partition(ms_mpi_stepper *m, char *msg) {
   while (lo < hi) { /* the least cap with which sz ranks take every cluster */
     const size_t cap = lo + (hi - lo) / 2;
     size_t c = 0, r = 0;
-    while (c < ncl && r < sz) c = fill(m->cp_first, ncl, c, cap), r++;
+    while (c < ncl && r < sz) c = fill(m->cp_first, ncl, c, cap, 0), r++;
     if (c == ncl)
       hi = cap;
     else
@@ -301,7 +301,8 @@ static ms_status partition(ms_mpi_stepper *m, char *msg) {
   size_t c = 0;
   for (size_t r = 0; r < sz; r++) {
     m->rank_c0[r] = c;
-    if (c < ncl) c = fill(m->cp_first, ncl, c, lo);
+    /* every rank a cluster while there are enough: the same largest range */
+    if (c < ncl) c = fill(m->cp_first, ncl, c, lo, sz - r - 1);
   }
   m->rank_c0[sz] = ncl;
   m->c0 = m->rank_c0[m->rank];

@@ -105,6 +105,11 @@ if ms_have_mpi
            args : ['--oversubscribe', '-n', np.to_string(), exe_st],
            suite : ['unit', 'mpi'], env : mpi_env, timeout : 180, is_parallel : false)
     endforeach
+    foreach np : [4, 5]
+      test('mpi_stepper_np@0@'.format(np), mpiexec,
+           args : ['--oversubscribe', '-n', np.to_string(), exe_st],
+           suite : ['slow', 'mpi'], env : mpi_env, timeout : 300, is_parallel : false)
+    endforeach
   endif
 endif
 

@@ -196,9 +196,12 @@ int main(int argc, char **argv) {
     size_t c0, nc, npart;
     ms_mpi_stepper_clusters(m, &c0, &nc, &npart);
     CHECK(ms_mpi_stepper_n_clusters(m) == S && npart == nc * NP, "clusters");
-    /* balanced by particles: 8 equal clusters over the ranks differ by one at most */
-    CHECK(nc >= (size_t)(S / nranks) && nc <= (size_t)((S + nranks - 1) / nranks),
-          "%zu clusters on this rank", nc);
+    /* balanced by particles: of 8 equal clusters the busiest rank holds
+     * ceil(8 / P), the least contiguous ranges allow */
+    unsigned long long mine = npart, most = 0;
+    MPI_Allreduce(&mine, &most, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, MPI_COMM_WORLD);
+    CHECK(most == (unsigned long long)(NP * ((S + nranks - 1) / nranks)),
+          "the busiest rank holds %llu particles", most);
     ms_status st = ms_mpi_stepper_advance(m, t1);
     CHECK(st == MS_OK, "advance: %s", ms_mpi_stepper_last_error(m));
     CHECK(ms_mpi_stepper_time(m) == t1, "time %.17g, want %.17g", ms_mpi_stepper_time(m), t1);
