@@ -387,7 +387,7 @@ typedef struct ms_path_params {
   int extrapolation;        /**< clusters: the highest order in time of the extrapolation
                                  of the samples over an interval, in [0, 3]; each interval
                                  takes the order up to it that the last samples allow the
-                                 longest interval (docs/swarm.md#stepping). Default 2. */
+                                 longest interval (docs/swarm.md, its section Stepping). Default 2. */
   int order;                /**< clusters: the multipole order of the far fields, in
                                  [0, 12]. Default 8 (docs/swarm.md: at order 4 the
                                  multipoles of swimmers side by side 1.5 L apart err by
