@@ -391,7 +391,9 @@ typedef struct ms_path_params {
   int order;                /**< clusters: the multipole order of the far fields, in
                                  [0, 12]. Default 8 (docs/swarm.md: at order 4 the
                                  multipoles of swimmers side by side 1.5 L apart err by
-                                 1 % of their flow, at 8 by 0.05 %). */
+                                 1 % of their flow, at 8 by 0.05 %). A group of particles
+                                 cheaper to sum pair by pair than by its moments (a single
+                                 swimmer always) is summed exactly. */
   double theta;             /**< clusters: the opening angle of the multipoles, in [0, 1):
                                  a group of radius rho at distance D is summed by its
                                  multipoles when rho < theta D, else pair by pair (0: every
