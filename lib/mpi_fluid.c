@@ -28,6 +28,31 @@ ms_status ms__mpi_agree(MPI_Comm comm, ms_status st, char *msg) {
   return (ms_status)code;
 }
 
+/* mpi_internal.h; the stepper's creation starts with it too */
+void *ms__mpi_handle(MPI_Comm comm, size_t bytes, ms_status *st, char *msg) {
+  int inited = 0, finalized = 0;
+  MPI_Initialized(&inited);
+  MPI_Finalized(&finalized);
+  *st = MS_OK;
+  if (!inited || finalized) {
+    *st = ms__fail(msg, MS_ERR_STATE, "MPI is not initialised (or already finalised)");
+    return NULL;
+  }
+  if (comm == MPI_COMM_NULL) {
+    *st = ms__fail(msg, MS_ERR_STATE, "comm is MPI_COMM_NULL");
+    return NULL;
+  }
+  void *h = calloc(1, bytes);
+  int ok = h != NULL, okall = 0;
+  MPI_Allreduce(&ok, &okall, 1, MPI_INT, MPI_MIN, comm);
+  if (!okall || !h) {
+    free(h);
+    *st = ms__fail(msg, MS_ERR_NOMEM, "out of memory on some rank");
+    return NULL;
+  }
+  return h;
+}
+
 /* Rank 0's parameters against this rank's, field by field (a struct with
  * padding is not compared as bytes). */
 static ms_status same_params(MPI_Comm comm, const ms_fluid_params *p, char *msg) {
@@ -148,25 +173,16 @@ ms_status ms_mpi_fluid_create(MPI_Comm comm, const ms_fluid_params *p, size_t n_
 static ms_status create(MPI_Comm comm, const ms_fluid_params *p, size_t n_local,
                         const double *radii, ms_mpi_fluid **out, char *msg) {
   if (out) *out = NULL;
-  int inited = 0, finalized = 0;
-  MPI_Initialized(&inited);
-  MPI_Finalized(&finalized);
-  if (!inited || finalized)
-    return ms__fail(msg, MS_ERR_STATE, "MPI is not initialised (or already finalised)");
-  if (comm == MPI_COMM_NULL) return ms__fail(msg, MS_ERR_STATE, "comm is MPI_COMM_NULL");
-  ms_mpi_fluid *f = calloc(1, sizeof *f);
-  int ok = f != NULL, okall = 0;
-  MPI_Allreduce(&ok, &okall, 1, MPI_INT, MPI_MIN, comm);
-  if (!okall || !f) {
-    free(f);
-    return ms__fail(msg, MS_ERR_NOMEM, "out of memory on some rank");
-  }
+  ms_status st;
+  ms_mpi_fluid *f = ms__mpi_handle(comm, sizeof *f, &st, msg);
+  if (!f) return st;
+  int ok, okall = 0;
   MPI_Comm_dup(comm, &f->comm);
   MPI_Comm_rank(f->comm, &f->rank);
   MPI_Comm_size(f->comm, &f->size);
   f->plane_t = MPI_DATATYPE_NULL;
 
-  ms_status st = check_local(p, n_local, radii, out, msg);
+  st = check_local(p, n_local, radii, out, msg);
   if ((st = ms__mpi_agree(f->comm, st, msg)) != MS_OK || !out || !p) goto fail;
   st = same_params(f->comm, p, msg);
   if ((st = ms__mpi_agree(f->comm, st, msg)) != MS_OK) goto fail;

@@ -65,6 +65,11 @@ void ms__mpi_fluid_timings(const ms_mpi_fluid *f, double t[MS__MPI_PHASES]);
  * when none failed. */
 ms_status ms__mpi_agree(MPI_Comm comm, ms_status st, char *msg);
 
+/* The start of a collective create: MPI initialised and comm not NULL
+ * (else MS_ERR_STATE, this rank only), then a zeroed handle of `bytes` on
+ * every rank (NULL and MS_ERR_NOMEM on every rank if one failed). */
+void *ms__mpi_handle(MPI_Comm comm, size_t bytes, ms_status *st, char *msg);
+
 /* A distributed stepper's counters on this rank since create (for the
  * benchmark): the path's profile (its clusters' advance, their evaluation,
  * the far fields), the seconds in the exchanges (the agreements, the waits

@@ -327,19 +327,9 @@ static ms_status create(MPI_Comm comm, const ms_stepper_params *p, const ms_path
                         ms_swimmer *const *swimmers, size_t nswim, const ms_field *field,
                         ms_fluid *fluid, ms_mpi_stepper **out, char *msg) {
   if (out) *out = NULL;
-  int inited = 0, finalized = 0;
-  MPI_Initialized(&inited);
-  MPI_Finalized(&finalized);
-  if (!inited || finalized)
-    return ms__fail(msg, MS_ERR_STATE, "MPI is not initialised (or already finalised)");
-  if (comm == MPI_COMM_NULL) return ms__fail(msg, MS_ERR_STATE, "comm is MPI_COMM_NULL");
-  ms_mpi_stepper *m = calloc(1, sizeof *m);
-  int ok = m != NULL, okall = 0;
-  MPI_Allreduce(&ok, &okall, 1, MPI_INT, MPI_MIN, comm);
-  if (!okall || !m) {
-    free(m);
-    return ms__fail(msg, MS_ERR_NOMEM, "out of memory on some rank");
-  }
+  ms_status st;
+  ms_mpi_stepper *m = ms__mpi_handle(comm, sizeof *m, &st, msg);
+  if (!m) return st;
   MPI_Comm_dup(comm, &m->comm);
   MPI_Comm_rank(m->comm, &m->rank);
   MPI_Comm_size(m->comm, &m->size);
@@ -348,7 +338,7 @@ static ms_status create(MPI_Comm comm, const ms_stepper_params *p, const ms_path
   if (pp) path = *pp;
   path.path = MS_PATH_CLUSTERS;
 
-  ms_status st = check_local(p, swimmers, nswim, field, fluid, out, msg);
+  st = check_local(p, swimmers, nswim, field, fluid, out, msg);
   if (st == MS_OK) {
     m->nswim = nswim;
     m->sw = malloc(nswim * sizeof(ms_swimmer *));

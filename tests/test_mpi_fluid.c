@@ -22,17 +22,7 @@
 #include <string.h>
 #include <unistd.h>
 
-static int rank, nranks, failures;
-
-#define CHECK(cond, ...)                                             \
-  do {                                                               \
-    if (!(cond)) {                                                   \
-      failures++;                                                    \
-      fprintf(stderr, "rank %d: %s:%d: ", rank, __FILE__, __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                                  \
-      fputc('\n', stderr);                                           \
-    }                                                                \
-  } while (0)
+#include "mpi_check.h"
 
 static double uniform(unsigned long long *s) {
   *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;

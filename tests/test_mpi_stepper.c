@@ -31,17 +31,7 @@
 
 enum { S = 8, NP = 16 }; /* swimmers, particles each (paper swimmer) */
 
-static int rank, nranks, failures;
-
-#define CHECK(cond, ...)                                             \
-  do {                                                               \
-    if (!(cond)) {                                                   \
-      failures++;                                                    \
-      fprintf(stderr, "rank %d: %s:%d: ", rank, __FILE__, __LINE__); \
-      fprintf(stderr, __VA_ARGS__);                                  \
-      fputc('\n', stderr);                                           \
-    }                                                                \
-  } while (0)
+#include "mpi_check.h"
 
 /* The planar field of ms_dimensionless_default (H0 = 1, h0 = 1, omega =
  * 1), refusing past *limit: the failure put into one rank's clusters. */
