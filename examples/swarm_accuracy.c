@@ -196,17 +196,7 @@ int main(int argc, char **argv) {
       return ex_cli_exit(ex_cli_error(&cli, "--orders: %g is not a whole number", lists[0][i]));
   s.seed = (unsigned long long)seed;
   FILE *csv = NULL;
-  if (csv_path) {
-    FILE *probe = fopen(csv_path, "r");
-    int fresh = !probe || fgetc(probe) == EOF;
-    if (probe) fclose(probe);
-    csv = fopen(csv_path, "a");
-    if (!csv) {
-      perror(csv_path);
-      return 1;
-    }
-    if (fresh) fprintf(csv, "%s\n", header);
-  }
+  if (csv_path && !(csv = sc_csv_append(csv_path, header))) return 1;
   printf("# S  field    level   varied        clusters   U_inf   dv/U_inf   dx/a    "
          "cpu_dense cpu_clust status\n");
   totals t = {0, 0, 0, 0};

@@ -233,3 +233,16 @@ void sc_deviation(const sc_out *a, const sc_out *b, int swimmers, double U, doub
   *dv = v / (a->t_end * U);
   *dx = x;
 }
+
+FILE *sc_csv_append(const char *path, const char *header) {
+  FILE *probe = fopen(path, "r");
+  const int fresh = !probe || fgetc(probe) == EOF;
+  if (probe) fclose(probe);
+  FILE *f = fopen(path, "a");
+  if (!f) {
+    perror(path);
+    return NULL;
+  }
+  if (fresh) fprintf(f, "%s\n", header);
+  return f;
+}

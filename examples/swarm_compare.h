@@ -9,6 +9,7 @@
 #include <magswim/magswim.h>
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* A random scene: the spheres' centres uniform in a cube of volume
  * swimmers (spacing L)^3, each swimmer's axis tilted from the x axis by up
@@ -70,5 +71,9 @@ void sc_deviation(const sc_out *a, const sc_out *b, int swimmers, double U, doub
                   double *dx);
 
 void sc_out_free(sc_out *o);
+
+/* path opened for appending rows, header first when the file is new or
+ * empty; NULL (and a message) if it cannot be opened. */
+FILE *sc_csv_append(const char *path, const char *header);
 
 #endif

@@ -9,6 +9,7 @@
  * deviation of the clustered one. Rows to --csv; key = value lines. */
 #include "pair.h"
 #include "pair_sweep.h"
+#include "swarm_compare.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -126,16 +127,7 @@ int main(int argc, char **argv) {
   if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
   c.swimmer.level = (ms_fcm_level)level;
   FILE *csv = NULL;
-  if (csv_path) {
-    FILE *probe = fopen(csv_path, "r");
-    const int fresh = !probe || fgetc(probe) == EOF;
-    if (probe) fclose(probe);
-    if (!(csv = fopen(csv_path, "a"))) {
-      perror(csv_path);
-      return 1;
-    }
-    if (fresh) fprintf(csv, "%s\n", header);
-  }
+  if (csv_path && !(csv = sc_csv_append(csv_path, header))) return 1;
   pair_isolated iso[2];
   int have[2] = {0, 0};
   totals t = {0, 0, 0};
