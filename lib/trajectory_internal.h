@@ -69,6 +69,10 @@ void ms__traj_put(ms_trajectory *w, const char *s, size_t n);
 void ms__traj_g17(ms_trajectory *w, char lead, double x);
 void ms__traj_int(ms_trajectory *w, char lead, int64_t v);
 
+/* Writes len bytes of buf to descriptor fd from offset off (pwrite, again
+ * until all are written); returns 0 or the errno of the failure. */
+int ms__traj_pwrite(const char *buf, size_t len, int fd, long off);
+
 /* Writes w->text to f at offset off with one call and empties it; on
  * failure cuts f back to off and fails with MS_ERR_IO naming the file. */
 ms_status ms__traj_put_text(ms_trajectory *w, FILE *f, long off, const char *name);

@@ -79,9 +79,23 @@ void ms__traj_int(ms_trajectory *w, char lead, int64_t v) {
   w->text_len = (size_t)(out - w->text);
 }
 
+int ms__traj_pwrite(const char *buf, size_t len, int fd, long off) {
+  size_t done = 0;
+  while (done < len) {
+    const ssize_t r = pwrite(fd, buf + done, len - done, (off_t)off + (off_t)done);
+    if (r > 0)
+      done += (size_t)r;
+    else if (r == 0)
+      return EIO;
+    else if (errno != EINTR)
+      return errno;
+  }
+  return 0;
+}
+
 ms_status ms__traj_put_text(ms_trajectory *w, FILE *f, long off, const char *name) {
-  size_t len = w->text_len, done = 0;
-  int over = w->text_over, err = 0;
+  const size_t len = w->text_len;
+  const int over = w->text_over;
   w->text_len = 0;
   w->text_over = 0;
   if (over)
@@ -89,15 +103,7 @@ ms_status ms__traj_put_text(ms_trajectory *w, FILE *f, long off, const char *nam
   /* pwrite on the unbuffered stream's descriptor: one system call where
    * fseek + fwrite made two; stdio's own position is never used */
   const int fd = fileno(f);
-  while (done < len && !err) {
-    const ssize_t r = pwrite(fd, w->text + done, len - done, (off_t)off + (off_t)done);
-    if (r > 0)
-      done += (size_t)r;
-    else if (r < 0 && errno != EINTR)
-      err = errno;
-    else if (r == 0)
-      err = EIO;
-  }
+  const int err = ms__traj_pwrite(w->text, len, fd, off);
   if (!err) return MS_OK;
   const int cut = ftruncate(fd, off); /* the message names the write's error */
   (void)cut;

@@ -210,17 +210,7 @@ static ms_status put_new_file(ms_trajectory *w, const char *name) {
   int fd = open(name, flags, 0666);
   if (fd < 0 && errno == EEXIST && unlink(name) == 0) fd = open(name, flags, 0666);
   if (fd < 0) return ms__fail(w->msg, MS_ERR_IO, "cannot create %s: %s", name, strerror(errno));
-  size_t done = 0;
-  int err = 0;
-  while (done < len && !err) {
-    const ssize_t r = write(fd, w->text + done, len - done);
-    if (r > 0)
-      done += (size_t)r;
-    else if (r < 0 && errno != EINTR)
-      err = errno;
-    else if (r == 0)
-      err = EIO;
-  }
+  int err = ms__traj_pwrite(w->text, len, fd, 0);
   if (close(fd) != 0 && !err) err = errno;
   if (!err) return MS_OK;
   unlink(name);
