@@ -412,11 +412,15 @@ MS_API ms_status ms_path_params_check(const ms_path_params *p, char *msg, size_t
  * @brief ms_stepper_create_ex() with a chosen path and memory limit.
  *
  * With MS_PATH_AUTO the scene takes the clustered path when it can and it
- * pays: the implicit method, the unbounded fluid, and at least
- * eight clusters (below that the dense path was measured faster) of which
- * the largest holds at most half the particles;
- * the dense path otherwise (one swimmer, packed swimmers, the wall or
- * periodic fluid, the explicit method). ms_stepper_create() and
+ * pays: the implicit method, the unbounded fluid below the full level,
+ * and at least eight clusters (below that the dense path was measured
+ * faster) of which the largest holds at most half the particles;
+ * the dense path otherwise (one swimmer, packed swimmers, the full level,
+ * the wall or periodic fluid, the explicit method). At the full level the
+ * clusters' stresslet coupling is not yet within the dense path's accuracy
+ * (docs/swarm_accuracy.md: 0.2 a after a period for close swimmers), so a
+ * large scene there takes the dense path, whose memory grows as n^2 (see
+ * ms_stepper_memory_estimate()); MS_FCM_TORQUES takes the fast path. ms_stepper_create() and
  * ms_stepper_create_ex() are this function with the default path parameters.
  * MS_PATH_CLUSTERS refuses (MS_ERR_INVALID, message) a scene it cannot take.
  *
