@@ -2,13 +2,14 @@
  * (OPENBLAS_NUM_THREADS, OMP_NUM_THREADS). OpenBLAS's threads spin on every
  * call: on a busy machine two of them were slower than one at every scene
  * size measured, 1.9 to 4.5 times from 16 to 128 particles and 1.2 times at
- * 256 (docs/performance.md, "OpenBLAS threads"); the gap closes as the dense
- * factorisations grow. So a second BLAS thread goes only to scenes of 256
- * particles (16 swimmers) and more, and only when the 1-minute load leaves a
- * core idle. The library's OpenMP kernels gain on idle cores (1.5x for a
- * periodic solve on two) but their waiting threads spin too, a busy core
- * stalls every barrier, and a sweep's worker processes would each start a
- * team on every core: one OpenMP thread. */
+ * 256; on two idle cores two were slower up to 64 particles (1.1 to 1.4
+ * times) and faster from 128 (1.17 times at 128, 1.35 at 256)
+ * (docs/performance.md, "OpenBLAS threads"). So a second BLAS thread goes
+ * only to scenes of 128 particles (8 swimmers) and more, and only when the
+ * 1-minute load leaves a core idle. The library's OpenMP kernels gain on
+ * idle cores (1.5x for a periodic solve on two) but their waiting threads
+ * spin too, a busy core stalls every barrier, and a sweep's worker
+ * processes would each start a team on every core: one OpenMP thread. */
 #ifndef EXAMPLES_THREADS_H
 #define EXAMPLES_THREADS_H
 
@@ -25,7 +26,7 @@ void openblas_set_num_threads(int num_threads);
 
 /* Scenes of at least this many particles get two BLAS threads on a machine
  * with a core to spare. */
-#define EX_BLAS_TWO_THREADS_PARTICLES 256
+#define EX_BLAS_TWO_THREADS_PARTICLES 128
 
 /* 1 when the 1-minute load leaves a core idle (Linux /proc/loadavg; 0 when
  * it cannot be read). */
