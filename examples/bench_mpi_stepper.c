@@ -12,6 +12,7 @@
  * the far fields, the exchanges including the waits for the other ranks), the bytes a rank put
  * into each exchange and the largest peak memory of a rank. One thread per rank. */
 #include "clock.h"
+#include "lattice.h"
 #include "mpi_internal.h" /* the exchange's counters (the static libraries) */
 #include "options.h"
 
@@ -22,11 +23,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <sys/resource.h>
-
-static double uniform(unsigned long long *s) {
-  *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-  return (double)(*s >> 11) / 9007199254740992.0;
-}
 
 int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
@@ -66,19 +62,10 @@ int main(int argc, char **argv) {
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
   ms_swimmer **sw = calloc((size_t)S, sizeof(ms_swimmer *));
-  int side = 1;
-  while (side * side * side < S) side++;
-  unsigned long long rng = (unsigned long long)seed;
-  for (int k = 0; k < S; k++) {
-    double c[3] = {(k % side) * spacing * L, (k / side % side) * spacing * L,
-                   (double)(k / (side * side)) * spacing * L};
-    for (int e = 0; e < 3; e++) c[e] += (uniform(&rng) - 0.5) * 0.2 * L;
-    double a = (uniform(&rng) - 0.5) * 0.4;
-    double frame[9] = {cos(a), sin(a), 0, -sin(a), cos(a), 0, 0, 0, 1};
-    if (ms_swimmer_create(&sp, &sw[k]) != MS_OK || ms_swimmer_place(sw[k], c, frame) != MS_OK) {
-      fprintf(stderr, "bench_mpi_stepper: swimmer %d refused\n", k);
-      MPI_Abort(MPI_COMM_WORLD, 1);
-    }
+  const int bad = ex_lattice_swimmers(&sp, S, spacing, L, (unsigned long long)seed, sw);
+  if (bad >= 0) {
+    fprintf(stderr, "bench_mpi_stepper: swimmer %d refused\n", bad);
+    MPI_Abort(MPI_COMM_WORLD, 1);
   }
   ms_fluid_params qp;
   ms_fluid_params_default(&qp);

@@ -7,6 +7,7 @@
  * One scene and one path per process, so that the peak memory is the
  * scene's own. Times are CPU seconds of the process (one thread). */
 #include "clock.h"
+#include "lattice.h"
 #include "options.h"
 
 #include <magswim/magswim.h>
@@ -15,11 +16,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <sys/resource.h>
-
-static double uniform(unsigned long long *s) {
-  *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
-  return (double)(*s >> 11) / 9007199254740992.0;
-}
 
 /* Peak resident memory of the process in MB. */
 static double peak_mb(void) {
@@ -32,10 +28,10 @@ int main(int argc, char **argv) {
   int S = 8, path = MS_PATH_AUTO, level = MS_FCM_TORQUES, seed = 1, extrap = -1, order = -1;
   double ctol = -1.0;
   double periods = 1.0, spacing = 1.5, warmup = 0.0;
-  static const ex_choice paths[] = {{"auto", MS_PATH_AUTO}, {"dense", MS_PATH_DENSE},
-                                    {"clusters", MS_PATH_CLUSTERS}, {NULL, 0}};
-  static const ex_choice levels[] = {{"forces", MS_FCM_FORCES}, {"torques", MS_FCM_TORQUES},
-                                     {"full", MS_FCM_FULL}, {NULL, 0}};
+  static const ex_choice paths[] = {
+      {"auto", MS_PATH_AUTO}, {"dense", MS_PATH_DENSE}, {"clusters", MS_PATH_CLUSTERS}, {NULL, 0}};
+  static const ex_choice levels[] = {
+      {"forces", MS_FCM_FORCES}, {"torques", MS_FCM_TORQUES}, {"full", MS_FCM_FULL}, {NULL, 0}};
   const ex_opt opts[] = {
       {"swimmers", EX_INT, &S, .help = "swimmers S", .min = 1, .bounds = EX_GE_MIN},
       {"path", EX_CHOICE, &path, .help = "stepping path", .choices = paths, .deflt = "auto"},
@@ -49,12 +45,12 @@ int main(int argc, char **argv) {
        .min = -1, .bounds = EX_GE_MIN},
       {"order", EX_INT, &order, .help = "clusters: multipole order (-1: default)", .min = -1,
        .bounds = EX_GE_MIN},
-      {"coupling-tol", EX_DOUBLE, &ctol, .help = "clusters: coupling_tol (-1: default)",
-       .min = -1, .bounds = EX_GE_MIN},
+      {"coupling-tol", EX_DOUBLE, &ctol, .help = "clusters: coupling_tol (-1: default)", .min = -1,
+       .bounds = EX_GE_MIN},
       {"seed", EX_INT, &seed, .help = "seed of the jitter", .min = 1, .bounds = EX_GE_MIN},
       EX_OPT_END};
-  const ex_cli cli = {"bench_swarm", "Time per period and memory of the many-swimmer paths.",
-                      opts, NULL};
+  const ex_cli cli = {"bench_swarm", "Time per period and memory of the many-swimmer paths.", opts,
+                      NULL};
   int pr = ex_cli_parse(&cli, argc, argv);
   if (pr != EX_CLI_RUN) return ex_cli_exit(pr);
 
@@ -71,19 +67,10 @@ int main(int argc, char **argv) {
     return 1;
   }
   ms_swimmer **sw = calloc((size_t)S, sizeof(ms_swimmer *));
-  int side = 1;
-  while (side * side * side < S) side++;
-  unsigned long long rng = (unsigned long long)seed;
-  for (int k = 0; k < S; k++) {
-    double c[3] = {(k % side) * spacing * L, (k / side % side) * spacing * L,
-                   (double)(k / (side * side)) * spacing * L};
-    for (int e = 0; e < 3; e++) c[e] += (uniform(&rng) - 0.5) * 0.2 * L;
-    double a = (uniform(&rng) - 0.5) * 0.4;
-    double frame[9] = {cos(a), sin(a), 0, -sin(a), cos(a), 0, 0, 0, 1};
-    if (ms_swimmer_create(&sp, &sw[k]) != MS_OK || ms_swimmer_place(sw[k], c, frame) != MS_OK) {
-      fprintf(stderr, "bench_swarm: swimmer %d refused\n", k);
-      return 1;
-    }
+  const int bad = ex_lattice_swimmers(&sp, S, spacing, L, (unsigned long long)seed, sw);
+  if (bad >= 0) {
+    fprintf(stderr, "bench_swarm: swimmer %d refused\n", bad);
+    return 1;
   }
   ms_fluid_params qp;
   ms_fluid_params_default(&qp);
@@ -135,26 +122,28 @@ int main(int argc, char **argv) {
   printf("periods = %g\ncreate_cpu_s = %.3f\ncpu_s_per_period = %.3f\n", periods, create_s,
          run / periods);
   printf("cpu_s_per_swimmer_period = %.4f\n", run / periods / S);
-  printf("peak_mb = %.1f\nestimate_mb = %.1f\n", peak_mb(), ms_stepper_memory_estimate(s) / 1048576.0);
+  printf("peak_mb = %.1f\nestimate_mb = %.1f\n", peak_mb(),
+         ms_stepper_memory_estimate(s) / 1048576.0);
   printf("steps = %llu\nrhs_evals = %llu\nrejected = %llu\n",
          (unsigned long long)(ms_stepper_steps(s) - steps0),
          (unsigned long long)(ms_stepper_rhs_evals(s) - rhs0),
          (unsigned long long)(ms_stepper_rejected_steps(s) - rej0));
   ms_profile prof;
   ms_stepper_get_profile(s, &prof);
-  printf("profile_magnetics_s = %.3f\nprofile_links_s = %.3f\nprofile_mobility_s = %.3f\n"
-         "profile_jacobian_s = %.3f\nprofile_linear_algebra_s = %.3f\nprofile_checks_s = %.3f\n"
-         "profile_total_s = %.3f\n",
-         prof.magnetics - cprof0.magnetics, prof.links - cprof0.links,
-         prof.mobility - cprof0.mobility, prof.jacobian - cprof0.jacobian,
-         prof.linear_algebra - cprof0.linear_algebra, prof.checks - cprof0.checks,
-         prof.total - cprof0.total);
+  printf(
+      "profile_magnetics_s = %.3f\nprofile_links_s = %.3f\nprofile_mobility_s = %.3f\n"
+      "profile_jacobian_s = %.3f\nprofile_linear_algebra_s = %.3f\nprofile_checks_s = %.3f\n"
+      "profile_total_s = %.3f\n",
+      prof.magnetics - cprof0.magnetics, prof.links - cprof0.links, prof.mobility - cprof0.mobility,
+      prof.jacobian - cprof0.jacobian, prof.linear_algebra - cprof0.linear_algebra,
+      prof.checks - cprof0.checks, prof.total - cprof0.total);
   ms_path_profile pprof;
   if (ms_stepper_get_path_profile(s, &pprof) == MS_OK)
-    printf("path_clusters_s = %.3f\npath_sample_s = %.3f\npath_far_s = %.3f\npath_other_s = %.3f\n"
-           "couplings = %llu\n",
-           pprof.clusters - prof0.clusters, pprof.sample - prof0.sample, pprof.far - prof0.far,
-           pprof.other - prof0.other, (unsigned long long)(pprof.couplings - prof0.couplings));
+    printf(
+        "path_clusters_s = %.3f\npath_sample_s = %.3f\npath_far_s = %.3f\npath_other_s = %.3f\n"
+        "couplings = %llu\n",
+        pprof.clusters - prof0.clusters, pprof.sample - prof0.sample, pprof.far - prof0.far,
+        pprof.other - prof0.other, (unsigned long long)(pprof.couplings - prof0.couplings));
   ms_stepper_destroy(s);
   ms_fluid_destroy(fluid);
   for (int k = 0; k < S; k++) ms_swimmer_destroy(sw[k]);

@@ -9,7 +9,7 @@
 if get_option('examples')
   ex_headers_dep = magswim_dep.partial_dependency(compile_args : true, includes : true,
                                                   sources : true)
-  ex_common = static_library('ex_common', ['options.c', 'plot.c', 'clock.c'],
+  ex_common = static_library('ex_common', ['options.c', 'plot.c', 'clock.c', 'lattice.c'],
                               dependencies : ex_headers_dep)
   ex_support = static_library('ex_support',
     ['support.c', 'swim_options.c', 'sweep.c', 'dipole.c', 'pair_isolated.c', 'pair_track.c',

@@ -33,9 +33,9 @@ struct ms__ewald {
   ms__ewald_grid *grid;
   ms__ewald_real *real; /* NULL when c = 0 */
   /* workspace */
-  double *vg, *og, *eg;   /* grid part: 3n 3n 9n */
-  double *vr, *orr, *er;  /* real part: 3n 3n 5n (minus the strain) */
-  double *va, *oa, *vt, *ot, *s9, *t5; /* 3n 3n 3n 3n 9n 5n */
+  double *vg, *og, *eg;                 /* grid part: 3n 3n 9n */
+  double *vr, *orr, *er;                /* real part: 3n 3n 5n (minus the strain) */
+  double *va, *oa, *vt, *ot, *s9, *t5;  /* 3n 3n 3n 3n 9n 5n */
   double *cx, *cr, *cz, *cp, *cq, *pre; /* 5n each, pre: n */
   double *vd, *vx;                      /* n each: the grid's spreading variances */
   ms__wksp wk;
@@ -79,8 +79,6 @@ void ms__ewald_opts_default(ms__ewald_opts *o) {
 #define E_RES 2.0
 #define E_TRUNC 2.0
 
-
-
 static double solve_erfc(double q) { /* C erfc(h / sqrt2) = q */
   double lo = 0, hi = 40;
   for (int it = 0; it < 200; it++) {
@@ -91,17 +89,6 @@ static double solve_erfc(double q) { /* C erfc(h / sqrt2) = q */
       hi = mid;
   }
   return hi;
-}
-
-static long smooth_up(long m) { /* smallest 2^a 3^b 5^c 7^d >= m */
-  if (m < 1) m = 1;
-  for (long k = m;; k++) {
-    long r = k;
-    const long p[4] = {2, 3, 5, 7};
-    for (int i = 0; i < 4; i++)
-      while (r % p[i] == 0) r /= p[i];
-    if (r == 1) return k;
-  }
 }
 
 /* Cost model, rough seconds per operation on one core of the development
@@ -199,7 +186,7 @@ ms_status ms__ewald_choose(const ms_fluid_params *p, size_t n, const double *rad
         for (int d = 0; d < 3; d++) {
           double want = ceil(p->box[d] / h * (1 - 1e-12));
           if (!(want <= 4096)) fits = 0;
-          ng[d] = fits ? (int)smooth_up(want < 8 ? 8 : (long)want) : 8;
+          ng[d] = fits ? (int)ms__smooth_up(want < 8 ? 8 : (long)want) : 8;
           dxmax = fmax(dxmax, p->box[d] / ng[d]);
         }
         if (!fits) continue;
@@ -229,7 +216,8 @@ ms_status ms__ewald_choose(const ms_fluid_params *p, size_t n, const double *rad
         for (int d = 0; d < 3; d++) q *= ceil(2 * hw * sqrt(vdi) / (p->box[d] / ng[d]) - 1e-9);
         pts += q;
       }
-      double pairs = c > 0 ? (double)n * (1 + (double)(n - 1) / vol * 4 * M_PI / 3 * rc * rc * rc) : 0;
+      double pairs =
+          c > 0 ? (double)n * (1 + (double)(n - 1) / vol * 4 * M_PI / 3 * rc * rc * rc) : 0;
       double cost = COST_PAIR[lev - 1] * pairs + COST_POINT[lev - 1] * pts +
                     COST_FFT * M * log2(M > 2 ? M : 2);
       if (cost < best.cost) {
@@ -254,9 +242,10 @@ ms_status ms__ewald_choose(const ms_fluid_params *p, size_t n, const double *rad
                       "ewald: grid %d x %d x %d (dx = %.3g) is too coarse for grid_tol %g at any "
                       "splitting width",
                       p->grid[0], p->grid[1], p->grid[2], udx, tol);
-    return ms__fail(msg, MS_ERR_NOMEM,
-                    "ewald: box %g x %g x %g needs more than 4096 grid points a side at grid_tol %g",
-                    p->box[0], p->box[1], p->box[2], tol);
+    return ms__fail(
+        msg, MS_ERR_NOMEM,
+        "ewald: box %g x %g x %g needs more than 4096 grid points a side at grid_tol %g", p->box[0],
+        p->box[1], p->box[2], tol);
   }
   *out = best;
   return MS_OK;
@@ -291,13 +280,13 @@ ms_status ms__ewald_create(const ms_fluid_params *p, size_t n, const double *rad
   e->cg_tol = p->stresslet_tol;
   e->cg_max = p->stresslet_iter_max;
   e->sp = sp;
-  const ms__wksp_item items[] = {
-      MS__WK(e->radius, n), MS__WK(e->vg, 3 * n),  MS__WK(e->og, 3 * n),  MS__WK(e->eg, 9 * n),
-      MS__WK(e->vr, 3 * n), MS__WK(e->orr, 3 * n), MS__WK(e->er, 5 * n),  MS__WK(e->va, 3 * n),
-      MS__WK(e->oa, 3 * n), MS__WK(e->vt, 3 * n),  MS__WK(e->ot, 3 * n),  MS__WK(e->s9, 9 * n),
-      MS__WK(e->t5, 5 * n), MS__WK(e->cx, 5 * n),  MS__WK(e->cr, 5 * n),  MS__WK(e->cz, 5 * n),
-      MS__WK(e->cp, 5 * n), MS__WK(e->cq, 5 * n),  MS__WK(e->pre, n),     MS__WK(e->vd, n),
-      MS__WK(e->vx, n)};
+  const ms__wksp_item items[] = {MS__WK(e->radius, n), MS__WK(e->vg, 3 * n), MS__WK(e->og, 3 * n),
+                                 MS__WK(e->eg, 9 * n), MS__WK(e->vr, 3 * n), MS__WK(e->orr, 3 * n),
+                                 MS__WK(e->er, 5 * n), MS__WK(e->va, 3 * n), MS__WK(e->oa, 3 * n),
+                                 MS__WK(e->vt, 3 * n), MS__WK(e->ot, 3 * n), MS__WK(e->s9, 9 * n),
+                                 MS__WK(e->t5, 5 * n), MS__WK(e->cx, 5 * n), MS__WK(e->cr, 5 * n),
+                                 MS__WK(e->cz, 5 * n), MS__WK(e->cp, 5 * n), MS__WK(e->cq, 5 * n),
+                                 MS__WK(e->pre, n),    MS__WK(e->vd, n),     MS__WK(e->vx, n)};
   if (ms__wksp_reserve(&e->wk, items, sizeof items / sizeof items[0]) != MS_OK) {
     free(e);
     return ms__fail(msg, MS_ERR_NOMEM, "ewald: out of memory for %zu particles", n);
@@ -314,9 +303,9 @@ ms_status ms__ewald_create(const ms_fluid_params *p, size_t n, const double *rad
   st = ms__ewald_grid_create(n, vd, vx, sp.ng, p->box, sp.hw, sp.c, sp.tau, e->eta, opt.fftw_flags,
                              &e->grid);
   if (st == MS_OK && sp.c > 0)
-    st = ms__ewald_real_create(n, radii, p->box, sp.c, sp.rc, (int)p->level, e->eta,
-                               fmax((opt.tol_real > 0 ? opt.tol_real : p->grid_tol / 3) / 10, 1e-14),
-                               &e->real);
+    st = ms__ewald_real_create(
+        n, radii, p->box, sp.c, sp.rc, (int)p->level, e->eta,
+        fmax((opt.tol_real > 0 ? opt.tol_real : p->grid_tol / 3) / 10, 1e-14), &e->real);
   if (st != MS_OK) {
     ms__ewald_destroy(e);
     if (st == MS_ERR_INVALID) /* the kernel tables: within reach of every grid_tol admitted */
@@ -328,7 +317,9 @@ ms_status ms__ewald_create(const ms_fluid_params *p, size_t n, const double *rad
   return MS_OK;
 }
 
-const ms__ewald_split *ms__ewald_get_split(const ms__ewald *e) { return e ? &e->sp : NULL; }
+const ms__ewald_split *ms__ewald_get_split(const ms__ewald *e) {
+  return e ? &e->sp : NULL;
+}
 
 void ms__ewald_timings(const ms__ewald *e, double *real, double *spread, double *fft,
                        double *interp) {
@@ -337,7 +328,9 @@ void ms__ewald_timings(const ms__ewald *e, double *real, double *spread, double 
   ms__ewald_grid_timings(e->grid, spread, fft, interp);
 }
 
-size_t ms__ewald_pairs(const ms__ewald *e) { return e ? ms__ewald_real_pairs(e->real) : 0; }
+size_t ms__ewald_pairs(const ms__ewald *e) {
+  return e ? ms__ewald_real_pairs(e->real) : 0;
+}
 
 size_t ms__ewald_bytes(const ms__ewald *e) {
   if (!e) return 0;
@@ -404,10 +397,22 @@ static ms_status stresslet_solve(ms__ewald *e, const double *F, const double *T,
   pass(e, F, T, NULL, e->va, e->oa, e->cq);
   /* cq = -E0: the strain from forces and torques */
   for (size_t k = 0; k < 5 * e->n; k++) e->cr[k] = -e->cq[k];
-  ms__stresslet_cg c = {.n = e->n, .tol = e->cg_tol, .max_iter = e->cg_max, .who = "ewald",
-                        .pre = e->pre, .x = e->cx, .r = e->cr, .z = e->cz, .p = e->cp,
-                        .q = e->cq, .va = e->va, .oa = e->oa, .vt = e->vt, .ot = e->ot,
-                        .mult = stresslet_mult, .ctx = e};
+  ms__stresslet_cg c = {.n = e->n,
+                        .tol = e->cg_tol,
+                        .max_iter = e->cg_max,
+                        .who = "ewald",
+                        .pre = e->pre,
+                        .x = e->cx,
+                        .r = e->cr,
+                        .z = e->cz,
+                        .p = e->cp,
+                        .q = e->cq,
+                        .va = e->va,
+                        .oa = e->oa,
+                        .vt = e->vt,
+                        .ot = e->ot,
+                        .mult = stresslet_mult,
+                        .ctx = e};
   ms_status st = ms__stresslet_cg_solve(&c, Sin, msg);
   e->iters = c.iters;
   e->resid = c.resid;
@@ -421,7 +426,8 @@ static int all_finite(const double *v, size_t len) {
 }
 
 static ms_status check(const double *v, size_t len, const char *what, char *msg) {
-  if (v && !all_finite(v, len)) return ms__fail(msg, MS_ERR_NONFINITE, "ewald: non-finite %s", what);
+  if (v && !all_finite(v, len))
+    return ms__fail(msg, MS_ERR_NONFINITE, "ewald: non-finite %s", what);
   return MS_OK;
 }
 
@@ -430,7 +436,10 @@ ms_status ms__ewald_solve(ms__ewald *e, const double *pos, const double *force,
   if (!e) return ms__fail(msg, MS_ERR_NULL, "ewald: solver is NULL");
   if (!pos || !force || !vel || !rot)
     return ms__fail(msg, MS_ERR_NULL, "ewald: %s is NULL",
-                    !pos ? "pos" : !force ? "force" : !vel ? "vel" : "rot");
+                    !pos     ? "pos"
+                    : !force ? "force"
+                    : !vel   ? "vel"
+                             : "rot");
   const size_t n = e->n;
   const int full = e->level == MS_FCM_FULL;
   ms_status st = check(pos, 3 * n, "position", msg);
@@ -454,8 +463,7 @@ ms_status ms__ewald_solve(ms__ewald *e, const double *pos, const double *force,
     st = stresslet_solve(e, force, torque, S, msg);
     if (st != MS_OK) return st;
   }
-  if (!all_finite(e->va, 3 * n) || !all_finite(e->oa, 3 * n) ||
-      (full && !all_finite(e->cx, 5 * n)))
+  if (!all_finite(e->va, 3 * n) || !all_finite(e->oa, 3 * n) || (full && !all_finite(e->cx, 5 * n)))
     return ms__fail(msg, MS_ERR_NONFINITE, "ewald: non-finite result (inputs too large?)");
   memcpy(vel, e->va, 3 * n * sizeof(double));
   memcpy(rot, e->oa, 3 * n * sizeof(double));
@@ -491,8 +499,7 @@ ms_status ms__ewald_apply(ms__ewald *e, const double *pos, const double *force,
   pass(e, force, e->level >= MS_FCM_TORQUES ? torque : NULL, s5, e->vt, e->ot,
        E && full ? e->cq : NULL);
   if (E && !full) memset(e->cq, 0, 5 * n * sizeof(double));
-  if (!all_finite(e->vt, 3 * n) || !all_finite(e->ot, 3 * n) ||
-      (E && !all_finite(e->cq, 5 * n)))
+  if (!all_finite(e->vt, 3 * n) || !all_finite(e->ot, 3 * n) || (E && !all_finite(e->cq, 5 * n)))
     return ms__fail(msg, MS_ERR_NONFINITE, "ewald: non-finite result (inputs too large?)");
   memcpy(vel, e->vt, 3 * n * sizeof(double));
   memcpy(rot, e->ot, 3 * n * sizeof(double));

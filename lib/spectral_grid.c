@@ -57,8 +57,7 @@ void ms__spectral_rule(ms_fcm_level level, double tol, double *sigma_dx, double 
   if (half_width) *half_width = hi;
 }
 
-/* Smallest 2^a 3^b 5^c 7^d >= m (FFTW is fastest on these). */
-static long smooth_up(long m) {
+long ms__smooth_up(long m) {
   if (m < 1) m = 1;
   for (long k = m;; k++) {
     long r = k;
@@ -108,9 +107,9 @@ ms_status ms__spectral_choose(const ms_fluid_params *p, size_t n, const double *
       double want = ceil(p->box[d] / h * (1 - 1e-12));
       if (!(want <= 65536))
         return ms__fail(msg, MS_ERR_NOMEM,
-                        "spectral: box side %c = %g needs %.3g grid points at dx = %.3g", axis_name[d],
-                        p->box[d], want, h);
-      ng[d] = (int)smooth_up(want < 8 ? 8 : (long)want);
+                        "spectral: box side %c = %g needs %.3g grid points at dx = %.3g",
+                        axis_name[d], p->box[d], want, h);
+      ng[d] = (int)ms__smooth_up(want < 8 ? 8 : (long)want);
       dx[d] = p->box[d] / ng[d];
       if (dx[d] > dxmax) dxmax = dx[d];
     }
@@ -142,7 +141,8 @@ ms_status ms__spectral_choose(const ms_fluid_params *p, size_t n, const double *
 
   size_t nzc = (size_t)ng[2] / 2 + 1;
   if ((double)ng[0] * (double)ng[1] * 2.0 * (double)nzc > (double)(SIZE_MAX / 8) / sizeof(double))
-    return ms__fail(msg, MS_ERR_NOMEM, "spectral: grid %d x %d x %d too large", ng[0], ng[1], ng[2]);
+    return ms__fail(msg, MS_ERR_NOMEM, "spectral: grid %d x %d x %d too large", ng[0], ng[1],
+                    ng[2]);
   size_t m = (size_t)ng[0] * (size_t)ng[1] * 2 * nzc;
 
   g->dvol = 1;

@@ -23,8 +23,12 @@
 #define MS__GRID_OMP_MIN ((size_t)24 * 24 * 26)
 
 /* Envelope widths of eqs. (14)-(15). */
-static inline double ms__sigma_delta(double a) { return a / sqrt(M_PI); }
-static inline double ms__sigma_xi(double a) { return a / cbrt(6.0 * sqrt(M_PI)); }
+static inline double ms__sigma_delta(double a) {
+  return a / sqrt(M_PI);
+}
+static inline double ms__sigma_xi(double a) {
+  return a / cbrt(6.0 * sqrt(M_PI));
+}
 
 /* The grid rule: for a requested relative accuracy tol at a level, the
  * smallest sigma_X,min / dx and the truncation half-width of the envelopes
@@ -32,6 +36,9 @@ static inline double ms__sigma_xi(double a) { return a / cbrt(6.0 * sqrt(M_PI));
 /* The x >= 1 where c x e^-x = q (bisection; c x e^-x decreases there):
  * the resolution rule of both periodic solvers. */
 double ms__solve_xexp(double c, double q);
+/* The smallest 2^a 3^b 5^c 7^d >= m (FFTW is fastest on these sizes): the
+ * grid sizes of both periodic solvers. */
+long ms__smooth_up(long m);
 void ms__spectral_rule(ms_fcm_level level, double tol, double *sigma_dx, double *half_width);
 
 /* A grid and how its fields are stored: each real component is ng0 x ng1 x
